@@ -1,0 +1,150 @@
+//! The variable table: one entry per FMI variable, holding both what modelDescription.xml says
+//! about it and how the model reads and writes it. It is the single source of truth — the XML
+//! writer and the get/set dispatch of the export layer both read it.
+
+/// FMI 2.0 causality (§2.2.7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+}
+
+/// FMI 2.0 variability (§2.2.7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// FMI 2.0 `initial` attribute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+/// How the model reads and writes one variable. The setter is `None` for variables that can
+/// never be set (outputs, calculated parameters).
+pub enum Access<M> {
+    Real(fn(&M) -> f64, Option<fn(&mut M, f64)>),
+    Integer(fn(&M) -> i32, Option<fn(&mut M, i32)>),
+    Boolean(fn(&M) -> bool, Option<fn(&mut M, bool)>),
+    String(fn(&M) -> &str, Option<fn(&mut M, &str)>),
+}
+
+/// The FMI base type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl VarType {
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
+
+/// One row of the table. The value reference is the row's index, so lookups are O(1).
+pub struct Variable<M> {
+    pub name: &'static str,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<Initial>,
+    /// Unit name; it must appear in the model's unit table.
+    pub unit: Option<&'static str>,
+    pub description: &'static str,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    /// For outputs: the names of the inputs this output depends on directly within a step
+    /// (`ModelStructure/Outputs/Unknown@dependencies`). `None` means "not declared" (depends on
+    /// everything); `Some(&[])` means "on no input directly".
+    pub depends_on: Option<&'static [&'static str]>,
+    pub access: Access<M>,
+}
+
+impl<M> Variable<M> {
+    pub fn var_type(&self) -> VarType {
+        match self.access {
+            Access::Real(..) => VarType::Real,
+            Access::Integer(..) => VarType::Integer,
+            Access::Boolean(..) => VarType::Boolean,
+            Access::String(..) => VarType::String,
+        }
+    }
+
+    /// May this variable be set at all (before initialization)?
+    pub fn settable(&self) -> bool {
+        match &self.access {
+            Access::Real(_, s) => s.is_some(),
+            Access::Integer(_, s) => s.is_some(),
+            Access::Boolean(_, s) => s.is_some(),
+            Access::String(_, s) => s.is_some(),
+        }
+    }
+}
+
+/// A unit of `UnitDefinitions`: its name and SI base-unit exponents
+/// (kg, m, s, A, K, mol, cd, rad), with an optional factor.
+#[derive(Debug, Clone, Copy)]
+pub struct Unit {
+    pub name: &'static str,
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub rad: i32,
+}
+
+/// A log category of `LogCategories`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LogCategory {
+    Events,
+    StatusWarning,
+    StatusError,
+    StatusFatal,
+    All,
+}
+
+impl LogCategory {
+    pub const ALL: [LogCategory; 5] = [
+        LogCategory::Events,
+        LogCategory::StatusWarning,
+        LogCategory::StatusError,
+        LogCategory::StatusFatal,
+        LogCategory::All,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            LogCategory::Events => "logEvents",
+            LogCategory::StatusWarning => "logStatusWarning",
+            LogCategory::StatusError => "logStatusError",
+            LogCategory::StatusFatal => "logStatusFatal",
+            LogCategory::All => "logAll",
+        }
+    }
+
+    pub fn description(self) -> &'static str {
+        match self {
+            LogCategory::Events => "mode switches, cycle evaluations, supervisor stops",
+            LogCategory::StatusWarning => "calls answered fmi2Warning",
+            LogCategory::StatusError => "calls answered fmi2Error",
+            LogCategory::StatusFatal => "calls answered fmi2Fatal",
+            LogCategory::All => "every log line, including call traces",
+        }
+    }
+}
