@@ -1,0 +1,271 @@
+//! Unpacking an `.fmu` archive.
+
+use std::fs;
+use std::io;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use crate::error::io_error;
+use crate::{Error, Library, ModelDescription};
+
+/// The FMI 2.0 platform directory under `binaries/` for this build.
+pub const PLATFORM: &str = if cfg!(target_os = "macos") {
+    if cfg!(target_pointer_width = "64") {
+        "darwin64"
+    } else {
+        "darwin32"
+    }
+} else if cfg!(target_pointer_width = "64") {
+    "linux64"
+} else {
+    "linux32"
+};
+
+/// The shared-library suffix FMI 2.0 uses on this platform.
+pub const LIBRARY_EXTENSION: &str = if cfg!(target_os = "macos") {
+    "dylib"
+} else {
+    "so"
+};
+
+/// A directory that is removed, with everything in it, on drop.
+#[derive(Debug)]
+pub(crate) struct TempDir {
+    path: PathBuf,
+}
+
+impl TempDir {
+    fn new(prefix: &str) -> Result<TempDir, Error> {
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let base = std::env::temp_dir();
+        loop {
+            let nanos = SystemTime::now()
+                .duration_since(UNIX_EPOCH)
+                .map_or(0, |d| d.subsec_nanos());
+            let path = base.join(format!(
+                "{prefix}-{}-{}-{nanos:08x}",
+                std::process::id(),
+                COUNTER.fetch_add(1, Ordering::Relaxed)
+            ));
+            // create_dir, unlike create_dir_all, fails on an existing
+            // directory, so two unpackers never share one.
+            match fs::create_dir(&path) {
+                Ok(()) => return Ok(TempDir { path }),
+                Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
+                Err(e) => {
+                    return Err(io_error(format!("creating {}", path.display()))(e));
+                }
+            }
+        }
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        // Nothing useful can be done about a failure here; the OS cleans the
+        // temp directory eventually.
+        let _ = fs::remove_dir_all(&self.path);
+    }
+}
+
+/// An FMU unpacked into a fresh temporary directory, removed when the
+/// `Fmu` and every [`Library`] and [`crate::Instance`] loaded from it are gone.
+#[derive(Debug)]
+pub struct Fmu {
+    dir: Arc<TempDir>,
+    model_description: ModelDescription,
+    binary: PathBuf,
+}
+
+impl Fmu {
+    /// Unzips `path`, parses its `modelDescription.xml` and works out where
+    /// its binary for this platform should be.
+    ///
+    /// Entries whose names are absolute or contain `..` are refused rather
+    /// than skipped: such an archive is broken or hostile. A missing binary is
+    /// only reported by [`Fmu::load`], so a source-only FMU can still be
+    /// inspected.
+    pub fn unpack(path: impl AsRef<Path>) -> Result<Fmu, Error> {
+        let path = path.as_ref();
+        let file = fs::File::open(path).map_err(io_error(format!("opening {}", path.display())))?;
+        let mut archive = zip::ZipArchive::new(io::BufReader::new(file))?;
+        let dir = TempDir::new("fmi-import")?;
+        extract(&mut archive, &dir.path)?;
+
+        let md_path = dir.path.join("modelDescription.xml");
+        let xml = fs::read_to_string(&md_path).map_err(io_error(format!(
+            "reading modelDescription.xml of {}",
+            path.display()
+        )))?;
+        let model_description = ModelDescription::parse(&xml)?;
+        let binary = dir.path.join("binaries").join(PLATFORM).join(format!(
+            "{}.{LIBRARY_EXTENSION}",
+            model_description.model_identifier
+        ));
+        Ok(Fmu {
+            dir: Arc::new(dir),
+            model_description,
+            binary,
+        })
+    }
+
+    /// The parsed `modelDescription.xml`.
+    pub fn model_description(&self) -> &ModelDescription {
+        &self.model_description
+    }
+
+    /// Where the archive was unpacked.
+    pub fn dir(&self) -> &Path {
+        &self.dir.path
+    }
+
+    /// `binaries/<platform>/<modelIdentifier>.<ext>` inside [`Fmu::dir`]; it
+    /// may not exist.
+    pub fn binary_path(&self) -> &Path {
+        &self.binary
+    }
+
+    /// The `resources` directory inside [`Fmu::dir`]; it may not exist.
+    pub fn resources_dir(&self) -> PathBuf {
+        self.dir.path.join("resources")
+    }
+
+    /// The `file://` URI of [`Fmu::resources_dir`], as `fmi2Instantiate`
+    /// expects it.
+    pub fn resource_uri(&self) -> String {
+        file_uri(&self.resources_dir())
+    }
+
+    /// Loads the binary. The library keeps the unpacked files alive, so the
+    /// resources stay readable even if this `Fmu` is dropped first.
+    pub fn load(&self) -> Result<Library, Error> {
+        if !self.binary.is_file() {
+            return Err(Error::MissingBinary(self.binary.clone()));
+        }
+        Library::open_inner(&self.binary, Some(Arc::clone(&self.dir)))
+    }
+}
+
+/// Whether a zip entry name stays inside the extraction directory.
+///
+/// Checked on the raw name rather than with the zip crate's own sanitising,
+/// because a suspicious name should fail the unpack, not be rewritten.
+pub(crate) fn is_safe_entry_name(name: &str) -> bool {
+    if name.is_empty() || name.contains('\0') || name.starts_with(['/', '\\']) {
+        return false;
+    }
+    // "C:foo" and "C:\foo" are absolute or drive-relative on Windows.
+    let bytes = name.as_bytes();
+    if bytes.len() >= 2 && bytes[1] == b':' && bytes[0].is_ascii_alphabetic() {
+        return false;
+    }
+    name.split(['/', '\\']).all(|part| part != "..")
+}
+
+fn extract<R: io::Read + io::Seek>(
+    archive: &mut zip::ZipArchive<R>,
+    dest: &Path,
+) -> Result<(), Error> {
+    for index in 0..archive.len() {
+        let mut entry = archive.by_index(index)?;
+        let name = entry.name().to_owned();
+        if !is_safe_entry_name(&name) {
+            return Err(Error::UnsafeZipEntry(name));
+        }
+        let relative: PathBuf = name
+            .split(['/', '\\'])
+            .filter(|part| !part.is_empty() && *part != ".")
+            .collect();
+        let target = dest.join(&relative);
+        if entry.is_dir() {
+            fs::create_dir_all(&target)
+                .map_err(io_error(format!("creating {}", target.display())))?;
+            continue;
+        }
+        if let Some(parent) = target.parent() {
+            fs::create_dir_all(parent)
+                .map_err(io_error(format!("creating {}", parent.display())))?;
+        }
+        // create_new: an archive listing one name twice is refused instead of
+        // silently keeping the last copy.
+        let mut out = fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&target)
+            .map_err(io_error(format!("creating {}", target.display())))?;
+        io::copy(&mut entry, &mut out).map_err(io_error(format!(
+            "extracting {name} to {}",
+            target.display()
+        )))?;
+    }
+    Ok(())
+}
+
+/// A `file://` URI for an absolute path, percent-encoding what RFC 3986
+/// does not allow in a path segment.
+pub(crate) fn file_uri(path: &Path) -> String {
+    use std::os::unix::ffi::OsStrExt;
+    let mut uri = String::from("file://");
+    for &byte in path.as_os_str().as_bytes() {
+        let keep = byte.is_ascii_alphanumeric() || b"/-._~!$&'()*+,;=:@".contains(&byte);
+        if keep {
+            uri.push(byte as char);
+        } else {
+            uri.push_str(&format!("%{byte:02X}"));
+        }
+    }
+    uri
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn entry_names() {
+        for ok in [
+            "modelDescription.xml",
+            "binaries/linux64/m.so",
+            "resources/",
+            "./resources/a..b.txt",
+            "documentation/index.html",
+        ] {
+            assert!(is_safe_entry_name(ok), "{ok} should be accepted");
+        }
+        for bad in [
+            "",
+            "/etc/passwd",
+            "\\windows\\x",
+            "../up.txt",
+            "resources/../../up.txt",
+            "resources\\..\\up.txt",
+            "..",
+            "C:/x",
+            "c:x",
+            "a\0b",
+        ] {
+            assert!(!is_safe_entry_name(bad), "{bad:?} should be refused");
+        }
+    }
+
+    #[test]
+    fn uri_encoding() {
+        assert_eq!(
+            file_uri(Path::new("/tmp/a b/ü%/res")),
+            "file:///tmp/a%20b/%C3%BC%25/res"
+        );
+    }
+
+    #[test]
+    fn temp_dirs_are_fresh_and_removed() {
+        let a = TempDir::new("fmi-import-test").unwrap();
+        let b = TempDir::new("fmi-import-test").unwrap();
+        assert_ne!(a.path, b.path);
+        fs::write(a.path.join("f"), b"x").unwrap();
+        let path = a.path.clone();
+        drop(a);
+        assert!(!path.exists());
+    }
+}

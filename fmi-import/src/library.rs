@@ -1,0 +1,181 @@
+//! Loading an FMU's shared library and resolving the FMI 2.0 functions.
+
+use std::ffi::{c_void, CStr, CString};
+use std::os::unix::ffi::OsStrExt;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use crate::ffi::Functions;
+use crate::fmu::TempDir;
+use crate::{Error, Instance};
+
+/// A loaded FMU binary with every FMI 2.0 Co-Simulation function resolved.
+///
+/// Cloning is cheap and shares the one `dlopen` handle; the library is
+/// closed when the last clone and the last [`Instance`] made from it are gone.
+///
+/// Loading runs the library's initialisers, and every later call trusts it
+/// to implement the FMI 2.0 C API as specified: only load FMUs you trust.
+#[derive(Clone, Debug)]
+pub struct Library {
+    inner: Arc<Inner>,
+}
+
+#[derive(Debug)]
+struct Inner {
+    handle: *mut c_void,
+    functions: Functions,
+    path: PathBuf,
+    /// Keeps an unpacked FMU's files (its resources in particular) on disk
+    /// while instances may still read them.
+    _unpacked: Option<Arc<TempDir>>,
+}
+
+// SAFETY: the handle is only passed to dlclose, once, on drop, and dlopen
+// handles are not tied to a thread; the function pointers are plain code
+// addresses. The FMI functions that take no instance (version, platform) are
+// stateless, and everything instance-bound goes through `Instance`, which is
+// not Sync.
+unsafe impl Send for Inner {}
+// SAFETY: see Send; a shared `&Inner` only reads immutable fields.
+unsafe impl Sync for Inner {}
+
+impl Drop for Inner {
+    fn drop(&mut self) {
+        // SAFETY: the handle came from a successful dlopen and no instance
+        // remains (each holds a clone of the Arc that owns this).
+        unsafe {
+            libc::dlclose(self.handle);
+        }
+    }
+}
+
+/// The thread's pending `dlerror()` message, if any.
+fn dlerror_message() -> Option<String> {
+    // SAFETY: dlerror returns NULL or a NUL-terminated string that stays valid
+    // until the next dl* call on this thread; it is copied at once.
+    unsafe {
+        let message = libc::dlerror();
+        (!message.is_null()).then(|| CStr::from_ptr(message).to_string_lossy().into_owned())
+    }
+}
+
+impl Library {
+    /// Loads a shared library directly (no FMU archive) and resolves every
+    /// FMI 2.0 common and Co-Simulation function by name.
+    ///
+    /// A library missing any of them is refused with
+    /// [`Error::MissingSymbols`] listing all that are missing.
+    pub fn open(path: impl AsRef<Path>) -> Result<Library, Error> {
+        Self::open_inner(path.as_ref(), None)
+    }
+
+    pub(crate) fn open_inner(
+        path: &Path,
+        unpacked: Option<Arc<TempDir>>,
+    ) -> Result<Library, Error> {
+        // dlopen searches the library path for a bare name; a path with a
+        // slash is taken as given, which is what a caller naming a file means.
+        let path = if path.components().count() == 1 && !path.is_absolute() {
+            Path::new(".").join(path)
+        } else {
+            path.to_path_buf()
+        };
+        let c_path = CString::new(path.as_os_str().as_bytes())?;
+        // Clear a stale message so the one read after a failure is ours.
+        dlerror_message();
+        // SAFETY: c_path is NUL-terminated. Loading runs the library's
+        // initialisers; trusting them is the documented premise of this type.
+        // RTLD_LOCAL keeps one FMU's symbols from satisfying another's.
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        if handle.is_null() {
+            return Err(Error::Load {
+                path,
+                message: dlerror_message().unwrap_or_else(|| "dlopen failed".into()),
+            });
+        }
+        let lookup = |name: &CStr| {
+            // SAFETY: handle is a live dlopen handle and name is NUL-terminated.
+            unsafe { libc::dlsym(handle, name.as_ptr()) }
+        };
+        // SAFETY: the names are the FMI 2.0 function names and the types their
+        // FMI 2.0 signatures; a library exporting a symbol of that name with
+        // another signature is not an FMU, which this type assumes it is. The
+        // addresses stay valid until dlclose, which only Inner's drop calls.
+        match unsafe { Functions::resolve(lookup) } {
+            Ok(functions) => Ok(Library {
+                inner: Arc::new(Inner {
+                    handle,
+                    functions,
+                    path,
+                    _unpacked: unpacked,
+                }),
+            }),
+            Err(symbols) => {
+                // SAFETY: the handle came from dlopen above and nothing else
+                // holds it.
+                unsafe {
+                    libc::dlclose(handle);
+                }
+                Err(Error::MissingSymbols { path, symbols })
+            }
+        }
+    }
+
+    /// The file that was loaded.
+    pub fn path(&self) -> &Path {
+        &self.inner.path
+    }
+
+    /// The raw function table, for calls the safe API does not offer
+    /// (deliberately wrong arguments, NULL pointers, …).
+    pub fn functions(&self) -> &Functions {
+        &self.inner.functions
+    }
+
+    /// `fmi2GetVersion()`, or `None` if the FMU returns NULL.
+    pub fn version(&self) -> Option<String> {
+        // SAFETY: fmi2GetVersion takes no arguments and returns NULL or a
+        // static NUL-terminated string.
+        unsafe { c_str_to_string((self.inner.functions.get_version)()) }
+    }
+
+    /// `fmi2GetTypesPlatform()`, or `None` if the FMU returns NULL.
+    pub fn types_platform(&self) -> Option<String> {
+        // SAFETY: as for version().
+        unsafe { c_str_to_string((self.inner.functions.get_types_platform)()) }
+    }
+
+    /// Calls `fmi2Instantiate` for Co-Simulation with `visible = false`.
+    ///
+    /// `resource_uri` is the `file://` URI of the FMU's `resources` directory
+    /// (see [`crate::Fmu::resource_uri`]); `None` passes NULL. On failure the
+    /// error carries whatever the FMU logged while refusing.
+    pub fn instantiate(
+        &self,
+        instance_name: &str,
+        guid: &str,
+        resource_uri: Option<&str>,
+        logging_on: bool,
+    ) -> Result<Instance, Error> {
+        Instance::new(self.clone(), instance_name, guid, resource_uri, logging_on)
+    }
+}
+
+/// Copies a C string the FMU owns.
+///
+/// # Safety
+///
+/// `ptr` is NULL or points to a NUL-terminated string.
+pub(crate) unsafe fn c_str_to_string(ptr: *const std::ffi::c_char) -> Option<String> {
+    if ptr.is_null() {
+        None
+    } else {
+        // SAFETY: non-null and NUL-terminated by this function's contract.
+        Some(
+            unsafe { CStr::from_ptr(ptr) }
+                .to_string_lossy()
+                .into_owned(),
+        )
+    }
+}
