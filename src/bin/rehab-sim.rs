@@ -1,1 +1,105 @@
-fn main() {}
+//! The closed loop in one process: `rehab-sim [--scenario NAME|FILE] [--stop S] [--step H]
+//! [--csv FILE] [--every N]`. Prints the mode timeline and the per-cycle table.
+
+use rehab_fmu::controller::params::Params;
+use rehab_fmu::plant::scenario::Scenario;
+use rehab_fmu::report::{CsvWriter, Summary};
+use rehab_fmu::sim::ClosedLoop;
+use std::io::Write;
+use std::process::ExitCode;
+
+struct Args {
+    scenario: String,
+    stop: Option<f64>,
+    step: f64,
+    csv: Option<String>,
+    every: u64,
+}
+
+fn parse() -> Result<Args, String> {
+    let mut a = Args {
+        scenario: "paper".into(),
+        stop: None,
+        step: 1e-3,
+        csv: None,
+        every: 10,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let mut value = || it.next().ok_or(format!("{flag} needs a value"));
+        match flag.as_str() {
+            "--scenario" => a.scenario = value()?,
+            "--stop" => a.stop = Some(value()?.parse().map_err(|e| format!("--stop: {e}"))?),
+            "--step" => a.step = value()?.parse().map_err(|e| format!("--step: {e}"))?,
+            "--csv" => a.csv = Some(value()?),
+            "--every" => a.every = value()?.parse().map_err(|e| format!("--every: {e}"))?,
+            "-h" | "--help" => {
+                return Err("usage: rehab-sim [--scenario NAME|FILE] [--stop S] [--step H] [--csv FILE] [--every N]".into())
+            }
+            other => return Err(format!("unknown argument {other} (try --help)")),
+        }
+    }
+    if !(a.step > 0.0 && a.step.is_finite()) {
+        return Err(format!("--step must be > 0, is {}", a.step));
+    }
+    Ok(a)
+}
+
+fn run() -> Result<(), String> {
+    let args = parse()?;
+    let scenario = Scenario::find(&args.scenario, None)?;
+    let stop = args.stop.unwrap_or(scenario.duration);
+    let mut params = Params::default();
+    params.sample_time = args.step;
+    params.l_max = rehab_fmu::controller::params::default_l_max(&params.robot, args.step);
+    let mut sim = ClosedLoop::new(params, scenario, args.step)?;
+    let mut csv = match &args.csv {
+        Some(path) => {
+            let f = std::fs::File::create(path).map_err(|e| format!("{path}: {e}"))?;
+            Some(CsvWriter::new(std::io::BufWriter::new(f), args.every).map_err(|e| e.to_string())?)
+        }
+        None => None,
+    };
+    let mut summary = Summary::default();
+    let mut lines = Vec::new();
+    let mut io_err = None;
+    let mut next_progress = 0.0;
+    sim.run_until(stop, |r| {
+        let row = r.row();
+        summary.add(&row);
+        for e in r.cmd.events.iter() {
+            lines.push(e.to_string());
+        }
+        if let Some(w) = csv.as_mut() {
+            if let Err(e) = w.write(&row) {
+                io_err.get_or_insert(e);
+            }
+        }
+        if r.t >= next_progress {
+            eprint!("\r  t = {:>6.1} s of {stop} s", r.t);
+            next_progress += 10.0;
+        }
+    });
+    eprintln!("\r  t = {stop:>6.1} s of {stop} s");
+    if let Some(e) = io_err {
+        return Err(format!("writing the CSV: {e}"));
+    }
+    if let Some(w) = csv {
+        w.finish().map_err(|e| e.to_string())?;
+    }
+    summary.attach_reasons(lines.iter().map(String::as_str));
+    let mut out = std::io::stdout().lock();
+    summary.print(&mut out).map_err(|e| e.to_string())?;
+    out.flush().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("rehab-sim: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

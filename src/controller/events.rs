@@ -1,0 +1,110 @@
+//! What a step reports: mode switches with their reason, cycle evaluations, supervisor faults.
+//! Events are plain values in a fixed-size list, formatted only when someone logs them, so a
+//! step allocates nothing.
+
+use super::modes::Mode;
+use super::supervisor::Fault;
+use std::fmt;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Reason {
+    /// ‖e‖ ≥ a (Eq 8)
+    ErrorAtLeastA { e_norm: f64, a: f64 },
+    /// ‖e‖ < a (Eq 8)
+    ErrorBelowA { e_norm: f64, a: f64 },
+    /// the supervisor stopped the robot
+    Supervisor(Fault),
+    /// α crossed 0.5 (Eq 9–10)
+    Alpha { alpha: f64, target: f64, r_par: f64 },
+    /// the `resume` input started a return to the path
+    Resume,
+}
+
+impl fmt::Display for Reason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Reason::ErrorAtLeastA { e_norm, a } => {
+                write!(f, "|e| = {e_norm:.4} rad >= a = {a:.4} rad")
+            }
+            Reason::ErrorBelowA { e_norm, a } => {
+                write!(f, "|e| = {e_norm:.4} rad < a = {a:.4} rad")
+            }
+            Reason::Supervisor(fault) => write!(f, "supervisor: {fault}"),
+            Reason::Alpha {
+                alpha,
+                target,
+                r_par,
+            } => write!(
+                f,
+                "alpha = {alpha:.3} crossed 0.5 towards {target:.3} (r_par = {r_par:.3} N)"
+            ),
+            Reason::Resume => write!(f, "resume requested: returning to the path"),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EventKind {
+    ModeSwitch { from: Mode, to: Mode, reason: Reason },
+    /// cycle `cycle` begins with the evaluation of the one before
+    CycleStart {
+        cycle: u32,
+        r_par: f64,
+        r_ort: f64,
+        eta: f64,
+        gamma: f64,
+    },
+    /// a supervisor stop ended: inputs sane again and ‖e‖ ≤ b
+    FaultCleared { e_norm: f64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Event {
+    pub t: f64,
+    pub kind: EventKind,
+}
+
+impl fmt::Display for Event {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "t = {:.3} s: ", self.t)?;
+        match &self.kind {
+            EventKind::ModeSwitch { from, to, reason } => write!(f, "{from} -> {to} ({reason})"),
+            EventKind::CycleStart {
+                cycle,
+                r_par,
+                r_ort,
+                eta,
+                gamma,
+            } => write!(
+                f,
+                "cycle {cycle} starts: r_par = {r_par:.3} N, r_ort = {r_ort:.3} N, eta = {eta:.4}, gamma = {gamma:.4}"
+            ),
+            EventKind::FaultCleared { e_norm } => write!(
+                f,
+                "supervisor stop cleared: inputs sane and |e| = {e_norm:.4} rad <= b"
+            ),
+        }
+    }
+}
+
+/// The events of one step (a handful at most).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Events {
+    items: [Option<Event>; 4],
+}
+
+impl Events {
+    pub fn push(&mut self, e: Event) {
+        if let Some(slot) = self.items.iter_mut().find(|s| s.is_none()) {
+            *slot = Some(e);
+        }
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = &Event> {
+        self.items.iter().flatten()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.items[0].is_none()
+    }
+}

@@ -1,0 +1,185 @@
+//! Periodic impedance learning (Eq 16–17, values of Eq 58): K(t), D(t) and τ_c(t) learn from
+//! their own values one period earlier, at a rate set by the iterative learning factor γ_j.
+//!
+//! Eq 16 is implicit in K(t): K(t) − K(t−T) = Q_K(s·eᵀ − (1+γ_j)·K(t)). Solved for K(t):
+//! K(t) = (I + (1+γ_j)·Q_K)⁻¹·(K(t−T) + Q_K·s·eᵀ), and likewise for D and τ_c.
+//!
+//! Storage of K(t−T) (the paper is silent): one slot per controller sample of the period,
+//! indexed by the phase of t within its cycle, sized once from T and t_s. Slots keep their
+//! value outside robot-dominant mode, so the learned profile survives a patient-dominant
+//! stretch. In the first cycle K = D = 0 and τ_c = 0 (under Eq 17).
+
+use super::params::Params;
+use crate::dynamics::solve2;
+use nalgebra::{Matrix2, Vector2};
+use serde::{Deserialize, Serialize};
+
+/// ζ of Eq 17/58 for an evaluation r_ort.
+pub fn zeta_step(r_ort: f64, p: &Params) -> f64 {
+    let m = r_ort.abs();
+    if m > p.r_ort_max {
+        p.zeta_down
+    } else if m < p.r_ort_min {
+        p.zeta_up
+    } else {
+        0.0
+    }
+}
+
+/// γ_j = (1 + ζ)(1 + γ_{j−1}) − 1 (Eq 17), kept inside (−1, 1) as the text under Eq 17
+/// states (SPEC §5 #1): unclamped, ζ = 0.3 leaves the range after three cycles.
+pub fn next_gamma(gamma_prev: f64, r_ort: f64, p: &Params) -> f64 {
+    let g = (1.0 + zeta_step(r_ort, p)) * (1.0 + gamma_prev) - 1.0;
+    let lim = 1.0 - p.gamma_margin;
+    g.clamp(-lim, lim)
+}
+
+/// The learned terms at one phase of the period.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Learned {
+    pub k: Matrix2<f64>,
+    pub d: Matrix2<f64>,
+    pub tau_c: Vector2<f64>,
+}
+
+/// The inverses (I + (1+γ)Q)⁻¹ of one cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Rates {
+    k: Matrix2<f64>,
+    d: Matrix2<f64>,
+    tau_c: Matrix2<f64>,
+}
+
+fn inv_plus(q: &Matrix2<f64>, gamma: f64) -> Matrix2<f64> {
+    let m = Matrix2::identity() + q * (1.0 + gamma);
+    // I + (1+γ)Q is positive definite for γ > −1 and Q positive definite.
+    let c0 = solve2(&m, &Vector2::new(1.0, 0.0));
+    let c1 = solve2(&m, &Vector2::new(0.0, 1.0));
+    Matrix2::from_columns(&[c0, c1])
+}
+
+impl Rates {
+    pub fn new(gamma: f64, p: &Params) -> Rates {
+        Rates {
+            k: inv_plus(&p.q_k, gamma),
+            d: inv_plus(&p.q_d, gamma),
+            tau_c: inv_plus(&p.q_tc, gamma),
+        }
+    }
+}
+
+/// One update of Eq 16 from the value one period earlier. `ed` is e (Eq 16) or ė (the
+/// consistent gradient, SPEC §5 #4) for D's update.
+pub fn update(
+    prev: &Learned,
+    rates: &Rates,
+    s: &Vector2<f64>,
+    e: &Vector2<f64>,
+    ed: &Vector2<f64>,
+    p: &Params,
+) -> Learned {
+    Learned {
+        k: rates.k * (prev.k + p.q_k * s * e.transpose()),
+        d: rates.d * (prev.d + p.q_d * s * ed.transpose()),
+        tau_c: rates.tau_c * (prev.tau_c + p.q_tc * s),
+    }
+}
+
+/// K(t−T), D(t−T), τ_c(t−T) for every sample of one period.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct LearningBuffer {
+    slots: Vec<Learned>,
+    sample_time: f64,
+}
+
+impl LearningBuffer {
+    pub fn new(p: &Params) -> LearningBuffer {
+        LearningBuffer {
+            slots: vec![Learned::default(); p.samples_per_period()],
+            sample_time: p.sample_time,
+        }
+    }
+
+    /// Slot of a phase in [0, T).
+    pub fn index(&self, phase: f64) -> Option<usize> {
+        if self.slots.is_empty() {
+            return None;
+        }
+        let i = (phase / self.sample_time + 1e-6).floor().max(0.0) as usize;
+        Some(i.min(self.slots.len() - 1))
+    }
+
+    pub fn get(&self, idx: Option<usize>) -> Learned {
+        idx.map(|i| self.slots[i]).unwrap_or_default()
+    }
+
+    pub fn set(&mut self, idx: Option<usize>, value: Learned) {
+        if let Some(i) = idx {
+            self.slots[i] = value;
+        }
+    }
+
+    pub fn bytes(&self) -> usize {
+        self.slots.capacity() * std::mem::size_of::<Learned>()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gamma_stays_inside_its_range() {
+        let p = Params::default();
+        let mut g = 0.0;
+        for _ in 0..30 {
+            g = next_gamma(g, 0.0, &p);
+            assert!(g < 1.0 && g > -1.0);
+        }
+        assert!((g - 0.95).abs() < 1e-12);
+        for _ in 0..30 {
+            g = next_gamma(g, 2.0, &p);
+            assert!(g < 1.0 && g > -1.0);
+        }
+        assert!(next_gamma(0.0, 0.3, &p) == 0.0);
+        assert!((next_gamma(0.0, -0.7, &p) + 0.3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn one_update_of_eq16_by_hand() {
+        // Q_K = 50 I, γ = 0: K = (K_prev + 50·s·eᵀ)/51.
+        let p = Params::default();
+        let rates = Rates::new(0.0, &p);
+        let prev = Learned {
+            k: Matrix2::new(0.51, 0.0, 0.0, 1.02),
+            d: Matrix2::zeros(),
+            tau_c: Vector2::new(3.1, 0.0),
+        };
+        let s = Vector2::new(0.1, -0.2);
+        let e = Vector2::new(0.02, 0.01);
+        let next = update(&prev, &rates, &s, &e, &e, &p);
+        // s·eᵀ = [[0.002, 0.001], [-0.004, -0.002]]
+        let k_expect = Matrix2::new(0.51 + 0.1, 0.05, -0.2, 1.02 - 0.1) / 51.0;
+        assert!((next.k - k_expect).norm() < 1e-15);
+        // Q_D = 10 I: D = 10·s·eᵀ/11
+        let d_expect = Matrix2::new(0.02, 0.01, -0.04, -0.02) / 11.0;
+        assert!((next.d - d_expect).norm() < 1e-15);
+        // Q_τc = 30 I: τ_c = (τ_prev + 30 s)/31 = (3.1 + 3, −6)/31
+        assert!((next.tau_c - Vector2::new(6.1, -6.0) / 31.0).norm() < 1e-15);
+        // and the solved form satisfies the implicit Eq 16
+        let lhs = next.k - prev.k;
+        let rhs = p.q_k * (s * e.transpose() - next.k);
+        assert!((lhs - rhs).norm() < 1e-14);
+    }
+
+    #[test]
+    fn buffer_is_sized_from_period_and_sample_time() {
+        let p = Params::default();
+        let b = LearningBuffer::new(&p);
+        assert_eq!(b.index(0.0), Some(0));
+        assert_eq!(b.index(9.9995), Some(9999));
+        assert_eq!(b.index(0.0030000000001), Some(3));
+        assert_eq!(b.index(0.0029999999), Some(3));
+        assert_eq!(b.bytes(), 10_000 * 80);
+    }
+}

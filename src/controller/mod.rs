@@ -1,0 +1,512 @@
+//! The multi-mode adaptive controller of Liang et al. (2024), one sample at a time.
+//!
+//! Sampling (the paper is continuous-time): the controller samples q, q̇, F_h at the start of
+//! each step and holds τ_r over the step. The unified law is Eq 3,
+//!
+//!   τ_r = M·q̈_ref + C·q̇_ref + G + α(K·e + D·ė) + L·s + τ_c,
+//!   q̇_ref = (1 − β)(q̇_d + α·A·e + (1 − α)·q̇_h),  s = q̇_ref − q̇,  e = q_d − q,
+//!
+//! with q̈_ref the backward difference of q̇_ref over the last step (the paper does not say how
+//! q̈_ref is formed; a difference needs no derivative of the measured speed).
+
+pub mod admittance;
+pub mod assistance;
+pub mod compensation;
+pub mod evaluation;
+pub mod events;
+pub mod learning;
+pub mod modes;
+pub mod params;
+pub mod supervisor;
+
+use crate::dynamics::{max_eigenvalue, min_eigenvalue};
+use events::{Event, EventKind, Events, Reason};
+use evaluation::CycleIntegral;
+use learning::{Learned, LearningBuffer, Rates};
+use modes::{AlphaSmoother, BetaExit, Mode};
+use nalgebra::{Matrix2, Vector2};
+use params::Params;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use supervisor::{Fault, Sample};
+
+/// Everything the controller outputs for one step (the FMU's outputs, and a few diagnostics).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Command {
+    /// τ_r, N·m (Eq 3), after saturation
+    pub tau: Vector2<f64>,
+    pub q_des: Vector2<f64>,
+    pub dq_des: Vector2<f64>,
+    pub alpha: f64,
+    pub beta: f64,
+    pub mode: Mode,
+    pub cycle: u32,
+    pub r_par: f64,
+    pub r_ort: f64,
+    pub eta: f64,
+    pub gamma: f64,
+    pub e_norm: f64,
+    pub lambda_min_l: f64,
+    pub lambda_max_l: f64,
+    pub k_norm: f64,
+    pub d_norm: f64,
+    pub tau_c_norm: f64,
+    pub dq_h: Vector2<f64>,
+    pub dq_ref: Vector2<f64>,
+    /// τ_h = Jᵀ·F_h, N·m (Eq 2)
+    pub tau_h: Vector2<f64>,
+    /// τ_c, N·m
+    pub tau_c: Vector2<f64>,
+    /// the supervisor fault holding the robot, if any
+    pub fault: Option<Fault>,
+    pub events: Events,
+}
+
+/// A stop's braking profile: q̇_ref = ρ(t − t_stop)·q̇_stop, ρ falling from 1 to 0 along cos²
+/// over T_brake. The paper's stop sets q̇_ref = 0 at once; differentiated, that jump is an
+/// impulse in M·q̈_ref, and damping alone (L·s = −L·q̇ with L ≈ 4) takes seconds to stop the
+/// leg. The brake keeps s continuous and stops within T_brake; after it, Eq 24 holds as written.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Brake {
+    t_stop: f64,
+    dq_stop: Vector2<f64>,
+}
+
+impl Brake {
+    /// (q̇_ref, q̈_ref) at time t.
+    fn reference(&self, t: f64, t_brake: f64) -> (Vector2<f64>, Vector2<f64>) {
+        if t_brake <= 0.0 {
+            return (Vector2::zeros(), Vector2::zeros());
+        }
+        let x = ((t - self.t_stop) / t_brake).clamp(0.0, 1.0);
+        if x >= 1.0 {
+            return (Vector2::zeros(), Vector2::zeros());
+        }
+        let u = x * PI / 2.0;
+        let rho = u.cos().powi(2);
+        let rho_dot = -(2.0 * u).sin() * PI / (2.0 * t_brake);
+        (self.dq_stop * rho, self.dq_stop * rho_dot)
+    }
+}
+
+/// The controller's learned and running state. Everything the next step depends on is here,
+/// so a snapshot of this struct is a complete FMU state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MultiModeController {
+    params: Params,
+    t0: f64,
+    /// task cycle j, from 1
+    cycle: u32,
+    integral: CycleIntegral,
+    r_par: f64,
+    r_ort: f64,
+    eta: f64,
+    gamma: f64,
+    rates: Rates,
+    l_last: Matrix2<f64>,
+    alpha: AlphaSmoother,
+    beta: BetaExit,
+    dq_h: Vector2<f64>,
+    /// (t, q̇_ref) of the previous sample, for q̈_ref
+    prev: Option<(f64, Vector2<f64>)>,
+    buffer: LearningBuffer,
+    mode: Mode,
+    fault: Option<Fault>,
+    brake: Option<Brake>,
+    last_trusted: Sample,
+}
+
+/// The values the law needs at one sample, computed once.
+struct Frame {
+    t: f64,
+    x: Sample,
+    e: Vector2<f64>,
+    de: Vector2<f64>,
+    dq_d: Vector2<f64>,
+    tau_h: Vector2<f64>,
+    alpha: f64,
+    beta: f64,
+    slot: Option<usize>,
+}
+
+/// The law's result at one sample, before it is committed to the state.
+struct Law {
+    tau: Vector2<f64>,
+    dq_ref: Vector2<f64>,
+    l: Matrix2<f64>,
+    learned: Learned,
+    tau_c: Vector2<f64>,
+    store: bool,
+    brake: Option<Brake>,
+}
+
+/// Tolerance for deciding that t has reached a cycle boundary: far below any sample time,
+/// far above the rounding of t = k·h over a long run.
+const TIME_EPS: f64 = 1e-7;
+
+impl MultiModeController {
+    /// A controller with the given parameters, ready to run from `t0`. The parameters are
+    /// checked first.
+    pub fn new(params: Params, t0: f64) -> Result<Self, params::ParamError> {
+        params.validate()?;
+        Ok(Self::new_unchecked(params, t0))
+    }
+
+    /// A controller whose parameters are not checked yet (an FMU in its instantiated state);
+    /// `initialize` checks them and sizes the buffers.
+    pub fn new_unchecked(params: Params, t0: f64) -> Self {
+        let q0 = Vector2::new(7.0 * PI / 36.0, -13.0 * PI / 36.0);
+        let mut c = MultiModeController {
+            rates: Rates::new(0.0, &params),
+            l_last: params.l0,
+            buffer: LearningBuffer::default(),
+            params,
+            t0,
+            cycle: 1,
+            integral: CycleIntegral::default(),
+            r_par: 0.0,
+            r_ort: 0.0,
+            eta: 0.0,
+            gamma: 0.0,
+            alpha: AlphaSmoother::default(),
+            beta: BetaExit::default(),
+            dq_h: Vector2::zeros(),
+            prev: None,
+            mode: Mode::SafetyStop,
+            fault: None,
+            brake: None,
+            last_trusted: Sample {
+                q: q0,
+                dq: Vector2::zeros(),
+                fh: Vector2::zeros(),
+                resume: false,
+            },
+        };
+        c.start_first_cycle();
+        if c.params.validate().is_ok() {
+            c.buffer = LearningBuffer::new(&c.params);
+        }
+        c
+    }
+
+    /// Check the parameters, size the learning buffers and start cycle 1 at `t0`.
+    pub fn initialize(&mut self, t0: f64) -> Result<(), params::ParamError> {
+        self.params.validate()?;
+        *self = Self::new_unchecked(self.params.clone(), t0);
+        Ok(())
+    }
+
+    /// η_1, γ_1 from r_1 of Table 1 (Eq 14, 17 with η_0 = γ_0 = 0).
+    fn start_first_cycle(&mut self) {
+        self.cycle = 1;
+        self.r_par = self.params.r1_par;
+        self.r_ort = self.params.r1_ort;
+        self.eta = 0.0;
+        self.gamma = 0.0;
+        self.adapt_to_evaluation();
+    }
+
+    /// The periodic adjustment of L and γ (Eq 14–17) happens in robot-dominant mode: it is
+    /// applied when the cycle's evaluation calls for robot assistance (α(r_j) ≥ 0.5) and
+    /// held otherwise, so a patient-dominant stretch does not erode the learned assistance.
+    fn adapt_to_evaluation(&mut self) {
+        let p = &self.params;
+        if modes::alpha(self.r_par, p.c, p.d) >= 0.5 {
+            self.eta = assistance::next_eta(self.eta, self.r_par, p);
+            self.gamma = learning::next_gamma(self.gamma, self.r_ort, p);
+        }
+        self.rates = Rates::new(self.gamma, &self.params);
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// Tunable parameters (SPEC §2: a, b, c, d, the r-bounds, L0) may change between steps;
+    /// the caller validates.
+    pub fn params_mut(&mut self) -> &mut Params {
+        &mut self.params
+    }
+
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    pub fn cycle(&self) -> u32 {
+        self.cycle
+    }
+
+    /// Heap bytes held by the learning buffers.
+    pub fn buffer_bytes(&self) -> usize {
+        self.buffer.bytes()
+    }
+
+    /// What the next step would command, without changing the state (initialization mode).
+    /// The learning buffers are lent out for the copy rather than cloned.
+    pub fn preview(&mut self, t: f64, x: &Sample) -> Command {
+        let buffer = std::mem::take(&mut self.buffer);
+        let mut probe = self.clone();
+        self.buffer = buffer;
+        probe.step(t, self.params.sample_time, x)
+    }
+
+    /// One sample at time t; the command is held over [t, t + h].
+    pub fn step(&mut self, t: f64, h: f64, input: &Sample) -> Command {
+        let mut events = Events::default();
+        let p = self.params;
+
+        // Supervisor, before anything uses the inputs.
+        let input_fault = supervisor::check_inputs(input, &p);
+        let x = supervisor::sanitize(input, &self.last_trusted);
+        if input_fault.is_none() {
+            self.last_trusted = x;
+        }
+
+        self.advance_cycles(t, &mut events);
+
+        let d = p.trajectory.at(t - self.t0);
+        let e = d.q - x.q;
+        let de = d.dq - x.dq;
+        let e_norm = e.norm();
+
+        match (self.fault, input_fault) {
+            (None, Some(f)) => self.fault = Some(f),
+            (Some(_), None) if e_norm <= p.b => {
+                self.fault = None;
+                events.push(Event {
+                    t,
+                    kind: EventKind::FaultCleared { e_norm },
+                });
+            }
+            (Some(_), Some(f)) => self.fault = Some(f),
+            _ => {}
+        }
+
+        let tau_h = p.robot.jacobian(&x.q).transpose() * x.fh;
+        let slot = self
+            .buffer
+            .index(t - self.t0 - (self.cycle - 1) as f64 * p.period);
+        let mut frame = Frame {
+            t,
+            x,
+            e,
+            de,
+            dq_d: d.dq,
+            tau_h,
+            alpha: 0.0,
+            beta: 1.0,
+            slot,
+        };
+
+        let mut alpha_state = self.alpha;
+        let mut beta_state = self.beta;
+        let beta_eq8 = if self.fault.is_some() {
+            1.0
+        } else {
+            modes::beta(e_norm, p.a, p.b)
+        };
+        frame.beta = beta_state.update(t, beta_eq8, p.t_beta);
+        let alpha_target = modes::alpha(self.r_par, p.c, p.d);
+        frame.alpha = if frame.beta >= 1.0 {
+            alpha_state.reset_to_zero();
+            0.0
+        } else {
+            if self.mode == Mode::SafetyStop {
+                alpha_state.settle(t, alpha_target);
+            }
+            alpha_state.update(t, alpha_target, p.t_smo)
+        };
+        let mut mode = Mode::from_factors(frame.alpha, frame.beta);
+        let mut law = self.law(&frame, mode, &p);
+
+        // Saturation: a demand beyond the limit stops the robot at once, this very sample.
+        if self.fault.is_none() {
+            if let Some(f) = supervisor::check_torque(&law.tau, &p) {
+                self.fault = Some(f);
+                beta_state = self.beta;
+                frame.beta = beta_state.update(t, 1.0, p.t_beta);
+                alpha_state.reset_to_zero();
+                frame.alpha = 0.0;
+                mode = Mode::SafetyStop;
+                law = self.law(&frame, mode, &p);
+            }
+        }
+        let tau = law
+            .tau
+            .map(|v| if v.is_finite() { v.clamp(-p.tau_max, p.tau_max) } else { 0.0 });
+
+        if mode != self.mode {
+            let reason = if mode == Mode::SafetyStop {
+                match self.fault {
+                    Some(f) => Reason::Supervisor(f),
+                    None => Reason::ErrorAtLeastA { e_norm, a: p.a },
+                }
+            } else if self.mode == Mode::SafetyStop {
+                Reason::ErrorBelowA { e_norm, a: p.a }
+            } else {
+                Reason::Alpha {
+                    alpha: frame.alpha,
+                    target: alpha_state.target(),
+                    r_par: self.r_par,
+                }
+            };
+            events.push(Event {
+                t,
+                kind: EventKind::ModeSwitch {
+                    from: self.mode,
+                    to: mode,
+                    reason,
+                },
+            });
+        }
+
+        // Commit.
+        self.alpha = alpha_state;
+        self.beta = beta_state;
+        self.mode = mode;
+        self.brake = law.brake;
+        if law.store {
+            self.buffer.set(slot, law.learned);
+        }
+        if mode == Mode::RobotDominant {
+            self.l_last = law.l;
+        }
+        self.prev = Some((t, law.dq_ref));
+        // Eq 20 over [t, t+h]. In a stop the patient's torque is neutralised (τ_c + τ_h = 0),
+        // so it is not remembered as a speed demand: q̇_h relaxes to zero.
+        let drive = if mode == Mode::SafetyStop {
+            Vector2::zeros()
+        } else {
+            tau_h
+        };
+        if h > 0.0 && h.is_finite() {
+            self.dq_h = admittance::advance(&self.dq_h, &drive, &p.m_im, &p.b_im, h);
+            let xd_dot = p.robot.jacobian(&d.q) * d.dq;
+            self.integral.add(&x.fh, &xd_dot, h);
+        }
+
+        Command {
+            tau,
+            q_des: d.q,
+            dq_des: d.dq,
+            alpha: frame.alpha,
+            beta: frame.beta,
+            mode,
+            cycle: self.cycle,
+            r_par: self.r_par,
+            r_ort: self.r_ort,
+            eta: self.eta,
+            gamma: self.gamma,
+            e_norm,
+            lambda_min_l: min_eigenvalue(&law.l),
+            lambda_max_l: max_eigenvalue(&law.l),
+            k_norm: law.learned.k.norm(),
+            d_norm: law.learned.d.norm(),
+            tau_c_norm: law.tau_c.norm(),
+            dq_h: self.dq_h,
+            dq_ref: law.dq_ref,
+            tau_h,
+            tau_c: law.tau_c,
+            fault: self.fault,
+            events,
+        }
+    }
+
+    /// Close every cycle that ended before t: r_j from the cycle just ended (Eq 4–5, SPEC §5
+    /// #5), then η_j and γ_j.
+    fn advance_cycles(&mut self, t: f64, events: &mut Events) {
+        let period = self.params.period;
+        while t - self.t0 >= self.cycle as f64 * period - TIME_EPS {
+            let (r_par, r_ort) = self.integral.finish(period);
+            self.r_par = r_par;
+            self.r_ort = r_ort;
+            self.cycle += 1;
+            self.adapt_to_evaluation();
+            events.push(Event {
+                t,
+                kind: EventKind::CycleStart {
+                    cycle: self.cycle,
+                    r_par,
+                    r_ort,
+                    eta: self.eta,
+                    gamma: self.gamma,
+                },
+            });
+        }
+    }
+
+    /// Eq 3 in the given mode, from the state before this sample.
+    fn law(&self, f: &Frame, mode: Mode, p: &Params) -> Law {
+        let robot = &p.robot;
+        let x = &f.x;
+
+        let (dq_ref, ddq_ref, brake) = if mode == Mode::SafetyStop {
+            let brake = match (self.mode, self.brake) {
+                (Mode::SafetyStop, Some(b)) => b,
+                _ => Brake {
+                    t_stop: f.t,
+                    dq_stop: x.dq,
+                },
+            };
+            let (v, a) = brake.reference(f.t, p.t_brake);
+            (v, a, Some(brake))
+        } else {
+            let dq_ref = (f.dq_d + p.a_gain * f.e * f.alpha + self.dq_h * (1.0 - f.alpha))
+                * (1.0 - f.beta);
+            let ddq_ref = match self.prev {
+                Some((tp, vp)) if f.t > tp => (dq_ref - vp) / (f.t - tp),
+                _ => Vector2::zeros(),
+            };
+            (dq_ref, ddq_ref, None)
+        };
+        let s = dq_ref - x.dq;
+
+        let reference = robot.mass(&x.q) * ddq_ref
+            + robot.coriolis(&x.q, &x.dq) * dq_ref
+            + robot.gravity(&x.q);
+
+        let before = self.buffer.get(f.slot);
+        let (learned, store) = if mode == Mode::RobotDominant {
+            if self.cycle <= 1 {
+                (Learned::default(), true)
+            } else {
+                let ed = if p.d_learning_consistent { f.de } else { f.e };
+                (
+                    learning::update(&before, &self.rates, &s, &f.e, &ed, p),
+                    true,
+                )
+            }
+        } else {
+            (before, false)
+        };
+
+        let impedance = if mode == Mode::SafetyStop {
+            Vector2::zeros()
+        } else {
+            (learned.k * f.e + learned.d * f.de) * f.alpha
+        };
+
+        let l = match mode {
+            Mode::RobotDominant => assistance::robot_dominant_gain(self.eta, p),
+            _ => assistance::held_gain(self.cycle, &self.l_last, p),
+        };
+
+        let tau_c = match mode {
+            Mode::RobotDominant => learned.tau_c,
+            Mode::PatientDominant => {
+                compensation::compensated(&f.tau_h, &s, p.theta_c, p.s_min) - f.tau_h
+            }
+            Mode::SafetyStop => -f.tau_h,
+        };
+
+        Law {
+            tau: reference + impedance + l * s + tau_c,
+            dq_ref,
+            l,
+            learned,
+            tau_c,
+            store,
+            brake,
+        }
+    }
+}

@@ -1,0 +1,427 @@
+//! Every parameter of the controller: Table 1 and Eqs 56–58 as defaults, plus the few the
+//! product adds where the paper is unsafe or silent (SPEC §4–5). `validate` is run before a
+//! run starts and names the parameter and the rule it breaks.
+
+use crate::dynamics::{max_eigenvalue, min_eigenvalue, Robot};
+use crate::trajectory::Trajectory;
+use nalgebra::Matrix2;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use std::fmt;
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Params {
+    // --- mode shift factors, Eq 8–9 ---
+    /// safety-stop threshold on ‖e‖, rad
+    pub a: f64,
+    /// lower edge of β's transition band, rad
+    pub b: f64,
+    /// r_par above which the patient leads, N
+    pub c: f64,
+    /// r_par below which the robot leads fully, N
+    pub d: f64,
+    /// smoothing time of α, Eq 10, s
+    pub t_smo: f64,
+
+    // --- assistance level, Eq 14–15 and 57 ---
+    /// L_0, N·m·s/rad
+    pub l0: Matrix2<f64>,
+    pub r_par_min: f64,
+    pub r_par_max: f64,
+    /// η when r_par < r_par_min (Eq 57: 0.2)
+    pub eta_up: f64,
+    /// η when r_par > r_par_max (Eq 57: −0.2)
+    pub eta_down: f64,
+
+    // --- impedance learning, Eq 16–17 and 58 ---
+    pub q_k: Matrix2<f64>,
+    pub q_d: Matrix2<f64>,
+    pub q_tc: Matrix2<f64>,
+    pub r_ort_min: f64,
+    pub r_ort_max: f64,
+    /// ζ when |r_ort| < r_ort_min (Eq 58: 0.3)
+    pub zeta_up: f64,
+    /// ζ when |r_ort| > r_ort_max (Eq 58: −0.3)
+    pub zeta_down: f64,
+    /// task period T, s
+    pub period: f64,
+
+    // --- patient-dominant mode, Eq 20–23 ---
+    pub m_im: Matrix2<f64>,
+    pub b_im: Matrix2<f64>,
+    /// s_min of Eq 22, rad/s
+    pub s_min: f64,
+    /// θ_c of Eq 23, rad
+    pub theta_c: f64,
+
+    // --- evaluation, Eq 4–5 ---
+    /// r_1^par, N
+    pub r1_par: f64,
+    /// r_1^ort, N
+    pub r1_ort: f64,
+
+    /// A of q̇_ref (under Eq 3), 1/s
+    pub a_gain: Matrix2<f64>,
+    /// robot model of the reference term (Eq 55)
+    pub robot: Robot,
+    /// desired trajectory (Eq 56)
+    pub trajectory: Trajectory,
+
+    // --- beyond the paper ---
+    /// controller sample time t_s, s: the resolution of the learning buffers over one period
+    pub sample_time: f64,
+    /// γ_j is kept in [−1 + m, 1 − m] (SPEC §5 #1)
+    pub gamma_margin: f64,
+    /// upper bound on λ_max(L), N·m·s/rad (SPEC §5 #2)
+    pub l_max: f64,
+    /// time over which β leaves 1 when a stop ends, s (SPEC §5 #3)
+    pub t_beta: f64,
+    /// time over which q̇_ref is brought to zero when a stop begins, s (0: the paper's damping only)
+    pub t_brake: f64,
+    /// learn D from s·ėᵀ (the consistent gradient) instead of Eq 16's s·eᵀ (SPEC §5 #4)
+    pub d_learning_consistent: bool,
+
+    // --- safety supervisor (SPEC §4) ---
+    /// per-joint torque limit, N·m
+    pub tau_max: f64,
+    /// joint range, rad
+    pub q_min: [f64; 2],
+    pub q_max: [f64; 2],
+    /// per-joint speed limit, rad/s
+    pub dq_max: f64,
+    /// interaction-force limit on ‖F_h‖, N
+    pub fh_max: f64,
+    /// speed of the return to the path after `resume`, rad/s
+    pub resume_speed: f64,
+}
+
+fn diag(a: f64, b: f64) -> Matrix2<f64> {
+    Matrix2::new(a, 0.0, 0.0, b)
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        let robot = Robot::default();
+        let sample_time = 1e-3;
+        Params {
+            a: PI / 12.0,
+            b: PI / 18.0,
+            c: -0.1,
+            d: -0.4,
+            t_smo: 1.7,
+            l0: diag(4.0, 4.0),
+            r_par_min: -2.0,
+            r_par_max: -1.0,
+            eta_up: 0.2,
+            eta_down: -0.2,
+            q_k: diag(50.0, 50.0),
+            q_d: diag(10.0, 10.0),
+            q_tc: diag(30.0, 30.0),
+            r_ort_min: 0.1,
+            r_ort_max: 0.5,
+            zeta_up: 0.3,
+            zeta_down: -0.3,
+            period: 10.0,
+            m_im: diag(120.0, 60.0),
+            b_im: diag(60.0, 30.0),
+            s_min: 0.008,
+            theta_c: 4.0 * PI / 9.0,
+            r1_par: -1.0,
+            r1_ort: 0.0,
+            a_gain: diag(10.0, 10.0),
+            robot,
+            trajectory: Trajectory::default(),
+            sample_time,
+            gamma_margin: 0.05,
+            l_max: default_l_max(&robot, sample_time),
+            t_beta: 2.0,
+            t_brake: 0.5,
+            d_learning_consistent: false,
+            tau_max: 200.0,
+            q_min: [-30f64.to_radians(), -150f64.to_radians()],
+            q_max: [110f64.to_radians(), -5f64.to_radians()],
+            dq_max: 3.0,
+            fh_max: 150.0,
+            resume_speed: 0.3,
+        }
+    }
+}
+
+/// The default bound on λ_max(L). The sliding term L·s is a velocity feedback sampled every
+/// t_s and held: per sample the speed error shrinks by the factor (1 − t_s·L/m) along an
+/// inertia direction m, which oscillates beyond t_s·L/m = 1 and diverges beyond 2. With m the
+/// smallest inertia of any posture and a factor 2 of margin to the oscillation limit,
+/// λ_max(L) ≤ m_min / (2·t_s) (≈ 55 N·m·s/rad for Table 1 at 1 kHz).
+pub fn default_l_max(robot: &Robot, sample_time: f64) -> f64 {
+    robot.smallest_inertia() / (2.0 * sample_time)
+}
+
+/// A parameter that breaks a rule: its name (as the FMU calls it) and the rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamError {
+    pub name: &'static str,
+    pub rule: String,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "parameter {}: {}", self.name, self.rule)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+fn fail(name: &'static str, rule: String) -> Result<(), ParamError> {
+    Err(ParamError { name, rule })
+}
+
+fn positive(name: &'static str, v: f64) -> Result<(), ParamError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        fail(name, format!("must be a finite number > 0, is {v}"))
+    }
+}
+
+fn non_negative(name: &'static str, v: f64) -> Result<(), ParamError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        fail(name, format!("must be a finite number >= 0, is {v}"))
+    }
+}
+
+fn finite(name: &'static str, v: f64) -> Result<(), ParamError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        fail(name, format!("must be finite, is {v}"))
+    }
+}
+
+fn in_open(name: &'static str, v: f64, lo: f64, hi: f64) -> Result<(), ParamError> {
+    if v > lo && v < hi {
+        Ok(())
+    } else {
+        fail(name, format!("must lie in ({lo}, {hi}), is {v}"))
+    }
+}
+
+fn spd(name: &'static str, m: &Matrix2<f64>) -> Result<(), ParamError> {
+    if m.iter().any(|v| !v.is_finite()) {
+        return fail(name, format!("must be finite, is {m:?}"));
+    }
+    if m[(0, 1)] != m[(1, 0)] {
+        return fail(
+            name,
+            format!(
+                "must be symmetric, but [1,2] = {} and [2,1] = {}",
+                m[(0, 1)],
+                m[(1, 0)]
+            ),
+        );
+    }
+    let lo = min_eigenvalue(m);
+    if lo > 0.0 {
+        Ok(())
+    } else {
+        fail(
+            name,
+            format!("must be positive definite, its smallest eigenvalue is {lo}"),
+        )
+    }
+}
+
+impl Params {
+    /// Number of samples in one task period.
+    pub fn samples_per_period(&self) -> usize {
+        (self.period / self.sample_time).round() as usize
+    }
+
+    /// Check every rule; the first broken one is reported.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("a", self.a)?;
+        positive("b", self.b)?;
+        if self.b >= self.a {
+            fail("b", format!("must be < a = {}, is {}", self.a, self.b))?;
+        }
+        finite("c", self.c)?;
+        finite("d", self.d)?;
+        if self.d >= self.c {
+            fail("d", format!("must be < c = {}, is {}", self.c, self.d))?;
+        }
+        non_negative("T_smo", self.t_smo)?;
+
+        spd("L0", &self.l0)?;
+        finite("r_par_min", self.r_par_min)?;
+        finite("r_par_max", self.r_par_max)?;
+        if self.r_par_min > self.r_par_max {
+            fail(
+                "r_par_min",
+                format!(
+                    "must be <= r_par_max = {}, is {}",
+                    self.r_par_max, self.r_par_min
+                ),
+            )?;
+        }
+        in_open("eta_up", self.eta_up, 0.0, 1.0)?;
+        in_open("eta_down", self.eta_down, -1.0, 0.0)?;
+
+        spd("Q_K", &self.q_k)?;
+        spd("Q_D", &self.q_d)?;
+        spd("Q_tauc", &self.q_tc)?;
+        non_negative("r_ort_min", self.r_ort_min)?;
+        finite("r_ort_max", self.r_ort_max)?;
+        if self.r_ort_min > self.r_ort_max {
+            fail(
+                "r_ort_min",
+                format!(
+                    "must be <= r_ort_max = {}, is {}",
+                    self.r_ort_max, self.r_ort_min
+                ),
+            )?;
+        }
+        in_open("zeta_up", self.zeta_up, 0.0, 1.0)?;
+        in_open("zeta_down", self.zeta_down, -1.0, 0.0)?;
+
+        positive("T", self.period)?;
+        positive("ts", self.sample_time)?;
+        let n = self.period / self.sample_time;
+        if (n - n.round()).abs() > 1e-6 * n.max(1.0) || n.round() < 1.0 {
+            fail(
+                "T",
+                format!(
+                    "must be a whole number of samples ts = {}, is {} ({} samples)",
+                    self.sample_time, self.period, n
+                ),
+            )?;
+        }
+
+        spd("M_im", &self.m_im)?;
+        spd("B_im", &self.b_im)?;
+        positive("s_min", self.s_min)?;
+        in_open("theta_c", self.theta_c, 0.0, PI / 2.0)?;
+        finite("r1_par", self.r1_par)?;
+        finite("r1_ort", self.r1_ort)?;
+        spd("A", &self.a_gain)?;
+
+        let r = &self.robot;
+        positive("m1", r.m1)?;
+        positive("m2", r.m2)?;
+        positive("l1", r.l1)?;
+        positive("l2", r.l2)?;
+        positive("lc1", r.lc1)?;
+        positive("lc2", r.lc2)?;
+        non_negative("g", r.g)?;
+
+        let tr = &self.trajectory;
+        finite("qd_offset1", tr.offset[0])?;
+        finite("qd_offset2", tr.offset[1])?;
+        finite("qd_amp1", tr.amplitude[0])?;
+        finite("qd_amp2", tr.amplitude[1])?;
+        finite("qd_omega", tr.omega)?;
+
+        in_open("gamma_margin", self.gamma_margin, 0.0, 1.0)?;
+        positive("L_max", self.l_max)?;
+        let l0_max = max_eigenvalue(&self.l0);
+        if self.l_max < l0_max {
+            fail(
+                "L_max",
+                format!("must be >= lambda_max(L0) = {l0_max}, is {}", self.l_max),
+            )?;
+        }
+        non_negative("T_beta", self.t_beta)?;
+        non_negative("T_brake", self.t_brake)?;
+
+        positive("tau_max", self.tau_max)?;
+        for (i, name_lo, name_hi) in [(0, "q1_min", "q1_max"), (1, "q2_min", "q2_max")] {
+            finite(name_lo, self.q_min[i])?;
+            finite(name_hi, self.q_max[i])?;
+            if self.q_min[i] >= self.q_max[i] {
+                fail(
+                    name_lo,
+                    format!(
+                        "must be < {name_hi} = {}, is {}",
+                        self.q_max[i], self.q_min[i]
+                    ),
+                )?;
+            }
+        }
+        positive("dq_max", self.dq_max)?;
+        positive("Fh_max", self.fh_max)?;
+        positive("resume_speed", self.resume_speed)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid() {
+        Params::default().validate().unwrap();
+    }
+
+    #[test]
+    fn default_l_bound_follows_from_inertia_and_sample_time() {
+        let p = Params::default();
+        let expected = p.robot.smallest_inertia() / (2.0 * p.sample_time);
+        assert_eq!(p.l_max, expected);
+        assert!(p.l_max > 50.0 && p.l_max < 60.0, "{}", p.l_max);
+    }
+
+    fn refused(mutate: impl FnOnce(&mut Params)) -> ParamError {
+        let mut p = Params::default();
+        mutate(&mut p);
+        p.validate().expect_err("should be refused")
+    }
+
+    #[test]
+    fn every_rule_is_refused_with_its_name() {
+        let cases: Vec<(&str, Box<dyn FnOnce(&mut Params)>)> = vec![
+            ("b", Box::new(|p| p.b = p.a)),
+            ("b", Box::new(|p| p.b = 1.0)),
+            ("a", Box::new(|p| p.a = -0.1)),
+            ("d", Box::new(|p| p.d = p.c)),
+            ("r_par_min", Box::new(|p| p.r_par_min = 0.0)),
+            ("r_ort_min", Box::new(|p| p.r_ort_min = 0.9)),
+            ("T", Box::new(|p| p.period = 0.0)),
+            ("T", Box::new(|p| p.period = 10.0005)),
+            ("ts", Box::new(|p| p.sample_time = -1e-3)),
+            ("L0", Box::new(|p| p.l0[(0, 0)] = -1.0)),
+            ("L0", Box::new(|p| p.l0[(0, 1)] = 1.0)),
+            ("Q_K", Box::new(|p| p.q_k = Matrix2::zeros())),
+            ("Q_D", Box::new(|p| p.q_d[(1, 1)] = 0.0)),
+            ("Q_tauc", Box::new(|p| p.q_tc[(0, 0)] = f64::NAN)),
+            ("M_im", Box::new(|p| p.m_im = diag(1.0, -1.0))),
+            ("B_im", Box::new(|p| p.b_im = Matrix2::new(1.0, 2.0, 2.0, 1.0))),
+            ("A", Box::new(|p| p.a_gain = diag(0.0, 1.0))),
+            ("theta_c", Box::new(|p| p.theta_c = PI / 2.0)),
+            ("theta_c", Box::new(|p| p.theta_c = 0.0)),
+            ("s_min", Box::new(|p| p.s_min = 0.0)),
+            ("m1", Box::new(|p| p.robot.m1 = 0.0)),
+            ("m2", Box::new(|p| p.robot.m2 = -8.0)),
+            ("l1", Box::new(|p| p.robot.l1 = 0.0)),
+            ("l2", Box::new(|p| p.robot.l2 = f64::INFINITY)),
+            ("lc1", Box::new(|p| p.robot.lc1 = 0.0)),
+            ("lc2", Box::new(|p| p.robot.lc2 = -0.4)),
+            ("eta_up", Box::new(|p| p.eta_up = 1.0)),
+            ("eta_down", Box::new(|p| p.eta_down = 0.1)),
+            ("zeta_up", Box::new(|p| p.zeta_up = 0.0)),
+            ("zeta_down", Box::new(|p| p.zeta_down = -1.0)),
+            ("L_max", Box::new(|p| p.l_max = 3.0)),
+            ("gamma_margin", Box::new(|p| p.gamma_margin = 0.0)),
+            ("T_smo", Box::new(|p| p.t_smo = -1.0)),
+            ("tau_max", Box::new(|p| p.tau_max = 0.0)),
+            ("q1_min", Box::new(|p| p.q_min[0] = p.q_max[0])),
+            ("dq_max", Box::new(|p| p.dq_max = 0.0)),
+            ("Fh_max", Box::new(|p| p.fh_max = f64::NAN)),
+        ];
+        for (name, mutate) in cases {
+            let err = refused(mutate);
+            assert_eq!(err.name, name, "{err}");
+            assert!(err.to_string().contains(name));
+        }
+    }
+}

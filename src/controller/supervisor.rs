@@ -1,0 +1,181 @@
+//! The safety supervisor (beyond the paper, SPEC §4): every sample, before the command leaves,
+//! anything the controller cannot trust — a non-finite input, a joint outside its range, a
+//! speed or interaction force beyond its limit, a torque demand beyond saturation — ends in
+//! safety-stop at once. A supervisor stop is left only when the inputs are sane again and
+//! ‖e‖ ≤ b (hysteresis: a stop is not left at the edge that caused it).
+
+use super::params::Params;
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// What the supervisor could not trust.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Fault {
+    /// index into `INPUT_NAMES`
+    NonFinite { input: usize },
+    JointRange { joint: usize, value: f64, min: f64, max: f64 },
+    Speed { joint: usize, value: f64, limit: f64 },
+    Force { value: f64, limit: f64 },
+    Torque { joint: usize, value: f64, limit: f64 },
+}
+
+impl fmt::Display for Fault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Fault::NonFinite { input } => {
+                write!(f, "input {} is not a finite number", INPUT_NAMES[input])
+            }
+            Fault::JointRange { joint, value, min, max } => write!(
+                f,
+                "q{} = {value:.4} rad outside the joint range [{min:.4}, {max:.4}] rad",
+                joint + 1
+            ),
+            Fault::Speed { joint, value, limit } => write!(
+                f,
+                "|dq{}| = {:.4} rad/s exceeds dq_max = {limit} rad/s",
+                joint + 1,
+                value.abs()
+            ),
+            Fault::Force { value, limit } => {
+                write!(f, "|Fh| = {value:.2} N exceeds Fh_max = {limit} N")
+            }
+            Fault::Torque { joint, value, limit } => write!(
+                f,
+                "demanded |tau{}| = {:.2} N.m exceeds tau_max = {limit} N.m",
+                joint + 1,
+                value.abs()
+            ),
+        }
+    }
+}
+
+/// The controller's Real inputs, in `Sample` order.
+pub const INPUT_NAMES: [&str; 6] = ["q1", "q2", "dq1", "dq2", "Fh_x", "Fh_y"];
+
+/// One sample of the controller's inputs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    /// measured joint angles, rad
+    pub q: Vector2<f64>,
+    /// measured joint speeds, rad/s
+    pub dq: Vector2<f64>,
+    /// interaction force at the robot end, N
+    pub fh: Vector2<f64>,
+    /// request to leave a safety-stop (SPEC §5 #8)
+    pub resume: bool,
+}
+
+/// Check the inputs against the limits; the first fault found is reported.
+pub fn check_inputs(x: &Sample, p: &Params) -> Option<Fault> {
+    let values = [x.q[0], x.q[1], x.dq[0], x.dq[1], x.fh[0], x.fh[1]];
+    if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+        return Some(Fault::NonFinite { input: i });
+    }
+    for j in 0..2 {
+        if x.q[j] < p.q_min[j] || x.q[j] > p.q_max[j] {
+            return Some(Fault::JointRange {
+                joint: j,
+                value: x.q[j],
+                min: p.q_min[j],
+                max: p.q_max[j],
+            });
+        }
+    }
+    for j in 0..2 {
+        if x.dq[j].abs() > p.dq_max {
+            return Some(Fault::Speed {
+                joint: j,
+                value: x.dq[j],
+                limit: p.dq_max,
+            });
+        }
+    }
+    let f = x.fh.norm();
+    if f > p.fh_max {
+        return Some(Fault::Force {
+            value: f,
+            limit: p.fh_max,
+        });
+    }
+    None
+}
+
+/// The first joint whose torque demand exceeds the saturation limit.
+pub fn check_torque(tau: &Vector2<f64>, p: &Params) -> Option<Fault> {
+    (0..2)
+        .find(|&j| tau[j].abs() > p.tau_max || !tau[j].is_finite())
+        .map(|j| Fault::Torque {
+            joint: j,
+            value: tau[j],
+            limit: p.tau_max,
+        })
+}
+
+/// A sample the law can compute with: non-finite angles and speeds are replaced by the last
+/// trusted ones, a non-finite force by zero (nothing to neutralise that can be known).
+pub fn sanitize(x: &Sample, last_trusted: &Sample) -> Sample {
+    let pick = |v: f64, last: f64| if v.is_finite() { v } else { last };
+    let mut out = *x;
+    for j in 0..2 {
+        out.q[j] = pick(x.q[j], last_trusted.q[j]);
+        out.dq[j] = pick(x.dq[j], last_trusted.dq[j]);
+        out.fh[j] = pick(x.fh[j], 0.0);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sane() -> Sample {
+        Sample {
+            q: Vector2::new(0.6, -1.1),
+            dq: Vector2::new(0.1, -0.1),
+            fh: Vector2::new(3.0, -2.0),
+            resume: false,
+        }
+    }
+
+    #[test]
+    fn sane_inputs_pass() {
+        assert_eq!(check_inputs(&sane(), &Params::default()), None);
+    }
+
+    #[test]
+    fn each_limit_is_caught() {
+        let p = Params::default();
+        let mut x = sane();
+        x.fh[1] = f64::NAN;
+        assert_eq!(check_inputs(&x, &p), Some(Fault::NonFinite { input: 5 }));
+        assert!(check_inputs(&x, &p).unwrap().to_string().contains("Fh_y"));
+        let mut x = sane();
+        x.q[1] = 0.1;
+        assert!(matches!(check_inputs(&x, &p), Some(Fault::JointRange { joint: 1, .. })));
+        let mut x = sane();
+        x.dq[0] = -3.5;
+        assert!(matches!(check_inputs(&x, &p), Some(Fault::Speed { joint: 0, .. })));
+        let mut x = sane();
+        x.fh = Vector2::new(120.0, 120.0);
+        assert!(matches!(check_inputs(&x, &p), Some(Fault::Force { .. })));
+        assert!(matches!(
+            check_torque(&Vector2::new(10.0, -250.0), &p),
+            Some(Fault::Torque { joint: 1, .. })
+        ));
+        assert_eq!(check_torque(&Vector2::new(199.0, -199.0), &p), None);
+    }
+
+    #[test]
+    fn sanitize_keeps_the_last_trusted_values() {
+        let last = sane();
+        let mut x = sane();
+        x.q[0] = f64::INFINITY;
+        x.fh[0] = f64::NAN;
+        x.dq[1] = 0.7;
+        let s = sanitize(&x, &last);
+        assert_eq!(s.q[0], last.q[0]);
+        assert_eq!(s.fh[0], 0.0);
+        assert_eq!(s.dq[1], 0.7);
+    }
+}

@@ -1,0 +1,6 @@
+//! The plant the controller is validated against: the leg of Eq 55 and a virtual patient
+//! driven by a scenario file.
+
+pub mod leg;
+pub mod patient;
+pub mod scenario;

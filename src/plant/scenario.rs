@@ -1,0 +1,235 @@
+//! Scenario files: how the virtual patient behaves, cycle by cycle, and timed events such as a
+//! push. TOML, so a user can copy a shipped one and edit it.
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The patient's behaviour during a cycle (every field optional in a `[[cycles]]` entry:
+/// what is left out comes from `[patient]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Behaviour {
+    /// stiffness pulling the foot towards the target the patient sees (Eq 11), N/m
+    pub k_h: f64,
+    /// damping towards the target's velocity (Eq 11), N·s/m
+    pub d_h: f64,
+    /// effort along the desired path (its sign: + ahead of the robot, − lagging), N
+    pub f_par: f64,
+    /// effort across the path (positive: to the left of the direction of travel), N
+    pub f_ort: f64,
+}
+
+impl Default for Behaviour {
+    fn default() -> Self {
+        Behaviour {
+            k_h: 0.0,
+            d_h: 0.0,
+            f_par: 0.0,
+            f_ort: 0.0,
+        }
+    }
+}
+
+/// Overrides for cycles `from..=to` (1-based, cycle j covers [(j−1)T, jT)).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CycleRange {
+    pub from: u32,
+    pub to: u32,
+    pub k_h: Option<f64>,
+    pub d_h: Option<f64>,
+    pub f_par: Option<f64>,
+    pub f_ort: Option<f64>,
+}
+
+/// A push on top of the behaviour: along and across the path, faded in and out along sin²
+/// over `ramp` seconds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Push {
+    pub start: f64,
+    pub duration: f64,
+    #[serde(default)]
+    pub ramp: f64,
+    #[serde(default)]
+    pub f_par: f64,
+    #[serde(default)]
+    pub f_ort: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// the task period the cycle numbers refer to, s
+    pub period: f64,
+    /// how long the scenario is meant to run, s
+    pub duration: f64,
+    pub patient: Behaviour,
+    #[serde(default)]
+    pub cycles: Vec<CycleRange>,
+    #[serde(default)]
+    pub pushes: Vec<Push>,
+}
+
+/// The scenarios shipped with the crate, by name.
+pub const BUILT_IN: [(&str, &str); 4] = [
+    ("paper", include_str!("../../scenarios/paper.toml")),
+    ("passive", include_str!("../../scenarios/passive.toml")),
+    ("weak", include_str!("../../scenarios/weak.toml")),
+    ("strong", include_str!("../../scenarios/strong.toml")),
+];
+
+impl Scenario {
+    pub fn parse(text: &str) -> Result<Scenario, String> {
+        let s: Scenario = toml::from_str(text).map_err(|e| format!("scenario: {e}"))?;
+        s.check()?;
+        Ok(s)
+    }
+
+    pub fn load(path: &Path) -> Result<Scenario, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read scenario {}: {e}", path.display()))?;
+        Self::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    pub fn built_in(name: &str) -> Option<Scenario> {
+        BUILT_IN
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, text)| Self::parse(text).expect("shipped scenarios parse"))
+    }
+
+    /// A built-in scenario by name, or a file in `dir` named `<name>.toml`.
+    pub fn find(name: &str, dir: Option<&Path>) -> Result<Scenario, String> {
+        if let Some(dir) = dir {
+            let path = dir.join(format!("{name}.toml"));
+            if path.is_file() {
+                return Self::load(&path);
+            }
+        }
+        if let Some(s) = Self::built_in(name) {
+            return Ok(s);
+        }
+        let p = Path::new(name);
+        if p.is_file() {
+            return Self::load(p);
+        }
+        let known: Vec<&str> = BUILT_IN.iter().map(|(n, _)| *n).collect();
+        Err(format!(
+            "unknown scenario `{name}` (built in: {})",
+            known.join(", ")
+        ))
+    }
+
+    fn check(&self) -> Result<(), String> {
+        if !(self.period > 0.0 && self.period.is_finite()) {
+            return Err(format!("period must be > 0, is {}", self.period));
+        }
+        if !(self.duration > 0.0 && self.duration.is_finite()) {
+            return Err(format!("duration must be > 0, is {}", self.duration));
+        }
+        for c in &self.cycles {
+            if c.from < 1 || c.to < c.from {
+                return Err(format!("cycles from = {}, to = {}: need 1 <= from <= to", c.from, c.to));
+            }
+        }
+        for p in &self.pushes {
+            if !(p.duration > 0.0) || p.ramp < 0.0 || 2.0 * p.ramp > p.duration {
+                return Err(format!(
+                    "push at {} s: need duration > 0 and 0 <= 2·ramp <= duration",
+                    p.start
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The behaviour in force at time t.
+    pub fn behaviour_at(&self, t: f64) -> Behaviour {
+        let cycle = (t / self.period + 1e-9).floor() as i64 + 1;
+        let mut b = self.patient;
+        for c in &self.cycles {
+            if cycle >= c.from as i64 && cycle <= c.to as i64 {
+                b.k_h = c.k_h.unwrap_or(b.k_h);
+                b.d_h = c.d_h.unwrap_or(b.d_h);
+                b.f_par = c.f_par.unwrap_or(b.f_par);
+                b.f_ort = c.f_ort.unwrap_or(b.f_ort);
+            }
+        }
+        b
+    }
+
+    /// (along, across) push force at time t, N.
+    pub fn push_at(&self, t: f64) -> (f64, f64) {
+        let mut out = (0.0, 0.0);
+        for p in &self.pushes {
+            let x = t - p.start;
+            if x < 0.0 || x > p.duration {
+                continue;
+            }
+            let edge = x.min(p.duration - x);
+            let w = if p.ramp > 0.0 && edge < p.ramp {
+                (edge / p.ramp * std::f64::consts::FRAC_PI_2).sin().powi(2)
+            } else {
+                1.0
+            };
+            out.0 += w * p.f_par;
+            out.1 += w * p.f_ort;
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_shipped_scenario_parses() {
+        for (name, _) in BUILT_IN {
+            let s = Scenario::built_in(name).unwrap();
+            assert_eq!(s.name, name);
+        }
+    }
+
+    #[test]
+    fn cycles_override_the_default_behaviour() {
+        let s = Scenario::parse(
+            r#"
+            name = "t"
+            period = 10.0
+            duration = 30.0
+            patient = { k_h = 5.0, d_h = 1.0, f_par = 0.0, f_ort = 0.0 }
+            [[cycles]]
+            from = 2
+            to = 2
+            f_par = -3.0
+            [[pushes]]
+            start = 21.0
+            duration = 2.0
+            ramp = 0.5
+            f_ort = 40.0
+            "#,
+        )
+        .unwrap();
+        assert_eq!(s.behaviour_at(5.0).f_par, 0.0);
+        assert_eq!(s.behaviour_at(10.0).f_par, -3.0);
+        assert_eq!(s.behaviour_at(15.0).k_h, 5.0);
+        assert_eq!(s.behaviour_at(20.0).f_par, 0.0);
+        assert_eq!(s.push_at(20.9), (0.0, 0.0));
+        assert!((s.push_at(21.25).1 - 20.0).abs() < 1e-9);
+        assert_eq!(s.push_at(22.0).1, 40.0);
+    }
+
+    #[test]
+    fn bad_files_are_refused_with_a_reason() {
+        let err = Scenario::parse("name = \"x\"\nperiod = 0.0\nduration = 1.0\npatient = { k_h = 0.0, d_h = 0.0, f_par = 0.0, f_ort = 0.0 }").unwrap_err();
+        assert!(err.contains("period"), "{err}");
+        let err = Scenario::parse("name = \"x\"\nperiod = 1.0\nduration = 1.0\nbogus = 3\npatient = { k_h = 0.0, d_h = 0.0, f_par = 0.0, f_ort = 0.0 }").unwrap_err();
+        assert!(err.contains("bogus"), "{err}");
+        assert!(Scenario::find("nonexistent", None).unwrap_err().contains("paper"));
+    }
+}

@@ -1,0 +1,95 @@
+//! The closed loop in one process: controller + virtual patient + leg, coupled as an FMI master
+//! couples the two FMUs (SPEC §2, Gauss–Seidel): the leg's outputs at t go to the controller,
+//! the controller's command for [t, t+h] goes to the leg, then the leg steps.
+
+use crate::controller::params::Params;
+use crate::controller::supervisor::Sample;
+use crate::controller::{Command, MultiModeController};
+use crate::plant::leg::Leg;
+use crate::plant::patient::Target;
+use crate::plant::scenario::Scenario;
+use nalgebra::Vector2;
+
+/// One communication point: the leg's outputs at t and the command computed from them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Record {
+    pub t: f64,
+    pub q: Vector2<f64>,
+    pub dq: Vector2<f64>,
+    pub fh: Vector2<f64>,
+    pub x: Vector2<f64>,
+    pub cmd: Command,
+}
+
+pub struct ClosedLoop {
+    pub controller: MultiModeController,
+    pub leg: Leg,
+    pub h: f64,
+    pub t0: f64,
+    pub k: u64,
+    /// the `resume` input as the master sets it
+    pub resume: bool,
+}
+
+impl ClosedLoop {
+    pub fn new(params: Params, scenario: Scenario, h: f64) -> Result<ClosedLoop, String> {
+        let controller = MultiModeController::new(params, 0.0).map_err(|e| e.to_string())?;
+        let leg = Leg::new(params.robot, scenario, 0.0);
+        Ok(ClosedLoop {
+            controller,
+            leg,
+            h,
+            t0: 0.0,
+            k: 0,
+            resume: false,
+        })
+    }
+
+    pub fn time(&self) -> f64 {
+        self.t0 + self.k as f64 * self.h
+    }
+
+    /// One communication step.
+    pub fn step(&mut self) -> Record {
+        let t = self.time();
+        let sample = Sample {
+            q: self.leg.q,
+            dq: self.leg.dq,
+            fh: self.leg.fh,
+            resume: self.resume,
+        };
+        let cmd = self.controller.step(t, self.h, &sample);
+        let rec = Record {
+            t,
+            q: self.leg.q,
+            dq: self.leg.dq,
+            fh: self.leg.fh,
+            x: self.leg.end_point(),
+            cmd,
+        };
+        self.leg.tau = cmd.tau;
+        self.leg.target = Target {
+            q: cmd.q_des,
+            dq: cmd.dq_des,
+        };
+        self.leg.step(self.h);
+        self.k += 1;
+        rec
+    }
+
+    /// Run until `stop`, handing every record to `each`.
+    pub fn run_until(&mut self, stop: f64, mut each: impl FnMut(&Record)) {
+        while self.time() < stop - 0.5 * self.h {
+            let r = self.step();
+            each(&r);
+        }
+    }
+}
+
+/// Every record of a run of `scenario` with `params` from 0 to `stop`.
+pub fn simulate(params: Params, scenario: Scenario, h: f64, stop: f64) -> Result<Vec<Record>, String> {
+    let mut sim = ClosedLoop::new(params, scenario, h)?;
+    let mut out = Vec::with_capacity((stop / h) as usize + 1);
+    sim.run_until(stop, |r| out.push(*r));
+    Ok(out)
+}
