@@ -56,7 +56,10 @@ fn run() -> Result<(), String> {
     let mut csv = match &args.csv {
         Some(path) => {
             let f = std::fs::File::create(path).map_err(|e| format!("{path}: {e}"))?;
-            Some(CsvWriter::new(std::io::BufWriter::new(f), args.every).map_err(|e| e.to_string())?)
+            Some(
+                CsvWriter::new(std::io::BufWriter::new(f), args.every)
+                    .map_err(|e| e.to_string())?,
+            )
         }
         None => None,
     };

@@ -40,7 +40,12 @@ pub fn c_of_tau(tau_h: &Vector2<f64>, s: &Vector2<f64>, theta_c: f64) -> Vector2
 }
 
 /// τ_c + τ_h of Eq 21.
-pub fn compensated(tau_h: &Vector2<f64>, s: &Vector2<f64>, theta_c: f64, s_min: f64) -> Vector2<f64> {
+pub fn compensated(
+    tau_h: &Vector2<f64>,
+    s: &Vector2<f64>,
+    theta_c: f64,
+    s_min: f64,
+) -> Vector2<f64> {
     c_of_tau(tau_h, s, theta_c) * mu(s.norm(), s_min)
 }
 

@@ -45,7 +45,11 @@ impl fmt::Display for Reason {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum EventKind {
-    ModeSwitch { from: Mode, to: Mode, reason: Reason },
+    ModeSwitch {
+        from: Mode,
+        to: Mode,
+        reason: Reason,
+    },
     /// cycle `cycle` begins with the evaluation of the one before
     CycleStart {
         cycle: u32,

@@ -20,8 +20,8 @@ pub mod params;
 pub mod supervisor;
 
 use crate::dynamics::{max_eigenvalue, min_eigenvalue};
-use events::{Event, EventKind, Events, Reason};
 use evaluation::CycleIntegral;
+use events::{Event, EventKind, Events, Reason};
 use learning::{Learned, LearningBuffer, Rates};
 use modes::{AlphaSmoother, BetaExit, Mode};
 use nalgebra::{Matrix2, Vector2};
@@ -192,7 +192,7 @@ impl MultiModeController {
     /// Check the parameters, size the learning buffers and start cycle 1 at `t0`.
     pub fn initialize(&mut self, t0: f64) -> Result<(), params::ParamError> {
         self.params.validate()?;
-        *self = Self::new_unchecked(self.params.clone(), t0);
+        *self = Self::new_unchecked(self.params, t0);
         Ok(())
     }
 
@@ -331,9 +331,13 @@ impl MultiModeController {
                 law = self.law(&frame, mode, &p);
             }
         }
-        let tau = law
-            .tau
-            .map(|v| if v.is_finite() { v.clamp(-p.tau_max, p.tau_max) } else { 0.0 });
+        let tau = law.tau.map(|v| {
+            if v.is_finite() {
+                v.clamp(-p.tau_max, p.tau_max)
+            } else {
+                0.0
+            }
+        });
 
         if mode != self.mode {
             let reason = if mode == Mode::SafetyStop {
@@ -451,8 +455,8 @@ impl MultiModeController {
             let (v, a) = brake.reference(f.t, p.t_brake);
             (v, a, Some(brake))
         } else {
-            let dq_ref = (f.dq_d + p.a_gain * f.e * f.alpha + self.dq_h * (1.0 - f.alpha))
-                * (1.0 - f.beta);
+            let dq_ref =
+                (f.dq_d + p.a_gain * f.e * f.alpha + self.dq_h * (1.0 - f.alpha)) * (1.0 - f.beta);
             let ddq_ref = match self.prev {
                 Some((tp, vp)) if f.t > tp => (dq_ref - vp) / (f.t - tp),
                 _ => Vector2::zeros(),
@@ -461,9 +465,8 @@ impl MultiModeController {
         };
         let s = dq_ref - x.dq;
 
-        let reference = robot.mass(&x.q) * ddq_ref
-            + robot.coriolis(&x.q, &x.dq) * dq_ref
-            + robot.gravity(&x.q);
+        let reference =
+            robot.mass(&x.q) * ddq_ref + robot.coriolis(&x.q, &x.dq) * dq_ref + robot.gravity(&x.q);
 
         let before = self.buffer.get(f.slot);
         let (learned, store) = if mode == Mode::RobotDominant {

@@ -379,7 +379,8 @@ mod tests {
 
     #[test]
     fn every_rule_is_refused_with_its_name() {
-        let cases: Vec<(&str, Box<dyn FnOnce(&mut Params)>)> = vec![
+        type Mutation = Box<dyn FnOnce(&mut Params)>;
+        let cases: Vec<(&str, Mutation)> = vec![
             ("b", Box::new(|p| p.b = p.a)),
             ("b", Box::new(|p| p.b = 1.0)),
             ("a", Box::new(|p| p.a = -0.1)),
@@ -395,7 +396,10 @@ mod tests {
             ("Q_D", Box::new(|p| p.q_d[(1, 1)] = 0.0)),
             ("Q_tauc", Box::new(|p| p.q_tc[(0, 0)] = f64::NAN)),
             ("M_im", Box::new(|p| p.m_im = diag(1.0, -1.0))),
-            ("B_im", Box::new(|p| p.b_im = Matrix2::new(1.0, 2.0, 2.0, 1.0))),
+            (
+                "B_im",
+                Box::new(|p| p.b_im = Matrix2::new(1.0, 2.0, 2.0, 1.0)),
+            ),
             ("A", Box::new(|p| p.a_gain = diag(0.0, 1.0))),
             ("theta_c", Box::new(|p| p.theta_c = PI / 2.0)),
             ("theta_c", Box::new(|p| p.theta_c = 0.0)),

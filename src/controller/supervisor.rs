@@ -13,11 +13,29 @@ use std::fmt;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Fault {
     /// index into `INPUT_NAMES`
-    NonFinite { input: usize },
-    JointRange { joint: usize, value: f64, min: f64, max: f64 },
-    Speed { joint: usize, value: f64, limit: f64 },
-    Force { value: f64, limit: f64 },
-    Torque { joint: usize, value: f64, limit: f64 },
+    NonFinite {
+        input: usize,
+    },
+    JointRange {
+        joint: usize,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
+    Speed {
+        joint: usize,
+        value: f64,
+        limit: f64,
+    },
+    Force {
+        value: f64,
+        limit: f64,
+    },
+    Torque {
+        joint: usize,
+        value: f64,
+        limit: f64,
+    },
 }
 
 impl fmt::Display for Fault {
@@ -26,12 +44,21 @@ impl fmt::Display for Fault {
             Fault::NonFinite { input } => {
                 write!(f, "input {} is not a finite number", INPUT_NAMES[input])
             }
-            Fault::JointRange { joint, value, min, max } => write!(
+            Fault::JointRange {
+                joint,
+                value,
+                min,
+                max,
+            } => write!(
                 f,
                 "q{} = {value:.4} rad outside the joint range [{min:.4}, {max:.4}] rad",
                 joint + 1
             ),
-            Fault::Speed { joint, value, limit } => write!(
+            Fault::Speed {
+                joint,
+                value,
+                limit,
+            } => write!(
                 f,
                 "|dq{}| = {:.4} rad/s exceeds dq_max = {limit} rad/s",
                 joint + 1,
@@ -40,7 +67,11 @@ impl fmt::Display for Fault {
             Fault::Force { value, limit } => {
                 write!(f, "|Fh| = {value:.2} N exceeds Fh_max = {limit} N")
             }
-            Fault::Torque { joint, value, limit } => write!(
+            Fault::Torque {
+                joint,
+                value,
+                limit,
+            } => write!(
                 f,
                 "demanded |tau{}| = {:.2} N.m exceeds tau_max = {limit} N.m",
                 joint + 1,
@@ -152,10 +183,16 @@ mod tests {
         assert!(check_inputs(&x, &p).unwrap().to_string().contains("Fh_y"));
         let mut x = sane();
         x.q[1] = 0.1;
-        assert!(matches!(check_inputs(&x, &p), Some(Fault::JointRange { joint: 1, .. })));
+        assert!(matches!(
+            check_inputs(&x, &p),
+            Some(Fault::JointRange { joint: 1, .. })
+        ));
         let mut x = sane();
         x.dq[0] = -3.5;
-        assert!(matches!(check_inputs(&x, &p), Some(Fault::Speed { joint: 0, .. })));
+        assert!(matches!(
+            check_inputs(&x, &p),
+            Some(Fault::Speed { joint: 0, .. })
+        ));
         let mut x = sane();
         x.fh = Vector2::new(120.0, 120.0);
         assert!(matches!(check_inputs(&x, &p), Some(Fault::Force { .. })));

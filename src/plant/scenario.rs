@@ -133,11 +133,15 @@ impl Scenario {
         }
         for c in &self.cycles {
             if c.from < 1 || c.to < c.from {
-                return Err(format!("cycles from = {}, to = {}: need 1 <= from <= to", c.from, c.to));
+                return Err(format!(
+                    "cycles from = {}, to = {}: need 1 <= from <= to",
+                    c.from, c.to
+                ));
             }
         }
         for p in &self.pushes {
-            if !(p.duration > 0.0) || p.ramp < 0.0 || 2.0 * p.ramp > p.duration {
+            if p.duration.is_nan() || p.duration <= 0.0 || p.ramp < 0.0 || 2.0 * p.ramp > p.duration
+            {
                 return Err(format!(
                     "push at {} s: need duration > 0 and 0 <= 2·ramp <= duration",
                     p.start
@@ -230,6 +234,8 @@ mod tests {
         assert!(err.contains("period"), "{err}");
         let err = Scenario::parse("name = \"x\"\nperiod = 1.0\nduration = 1.0\nbogus = 3\npatient = { k_h = 0.0, d_h = 0.0, f_par = 0.0, f_ort = 0.0 }").unwrap_err();
         assert!(err.contains("bogus"), "{err}");
-        assert!(Scenario::find("nonexistent", None).unwrap_err().contains("paper"));
+        assert!(Scenario::find("nonexistent", None)
+            .unwrap_err()
+            .contains("paper"));
     }
 }

@@ -1,0 +1,358 @@
+//! The paper's behaviour (SPEC §3) and the fixes of SPEC §5, each shown by running the real
+//! controller against the real leg and virtual patient.
+
+use rehab_fmu::controller::modes::Mode;
+use rehab_fmu::controller::params::Params;
+use rehab_fmu::plant::scenario::Scenario;
+use rehab_fmu::sim::{simulate, ClosedLoop, Record};
+use std::sync::OnceLock;
+
+const H: f64 = 1e-3;
+
+fn run(name: &str) -> Vec<Record> {
+    simulate(
+        Params::default(),
+        Scenario::built_in(name).unwrap(),
+        H,
+        280.0,
+    )
+    .unwrap()
+}
+
+fn paper() -> &'static [Record] {
+    static RUN: OnceLock<Vec<Record>> = OnceLock::new();
+    RUN.get_or_init(|| run("paper"))
+}
+
+fn weak() -> &'static [Record] {
+    static RUN: OnceLock<Vec<Record>> = OnceLock::new();
+    RUN.get_or_init(|| run("weak"))
+}
+
+/// Maximal runs of one mode: (mode, start, end).
+fn segments(run: &[Record]) -> Vec<(Mode, f64, f64)> {
+    let mut out: Vec<(Mode, f64, f64)> = Vec::new();
+    for r in run {
+        match out.last_mut() {
+            Some(seg) if seg.0 == r.cmd.mode => seg.2 = r.t + H,
+            _ => out.push((r.cmd.mode, r.t, r.t + H)),
+        }
+    }
+    out
+}
+
+fn first_exit(run: &[Record]) -> f64 {
+    run.iter().find(|r| r.cmd.beta < 1.0).unwrap().t
+}
+
+/// Per cycle: (r_par, r_ort, γ_j, λ_min(L) at the cycle's end, RMS ‖e‖, main mode).
+struct Cycle {
+    r_par: f64,
+    r_ort: f64,
+    gamma: f64,
+    lambda_end: f64,
+    rms_e: f64,
+    all_robot: bool,
+}
+
+fn cycles(run: &[Record]) -> Vec<Cycle> {
+    let mut out: Vec<Cycle> = Vec::new();
+    let mut sum = 0.0;
+    let mut n = 0.0;
+    let mut current = 0;
+    for r in run {
+        if r.cmd.cycle != current {
+            current = r.cmd.cycle;
+            sum = 0.0;
+            n = 0.0;
+            out.push(Cycle {
+                r_par: r.cmd.r_par,
+                r_ort: r.cmd.r_ort,
+                gamma: r.cmd.gamma,
+                lambda_end: 0.0,
+                rms_e: 0.0,
+                all_robot: true,
+            });
+        }
+        let c = out.last_mut().unwrap();
+        sum += r.cmd.e_norm * r.cmd.e_norm;
+        n += 1.0;
+        c.rms_e = (sum / n).sqrt();
+        c.lambda_end = r.cmd.lambda_min_l;
+        c.all_robot &= r.cmd.mode == Mode::RobotDominant;
+    }
+    out
+}
+
+#[test]
+fn starts_in_safety_stop_holds_the_leg_and_leaves_at_4_435_s() {
+    let run = paper();
+    let r0 = &run[0];
+    assert!(
+        (r0.cmd.e_norm - 0.360).abs() < 5e-4,
+        "‖e(0)‖ = {}",
+        r0.cmd.e_norm
+    );
+    assert_eq!(r0.cmd.mode, Mode::SafetyStop);
+    let exit = first_exit(run);
+    assert!((exit - 4.435).abs() <= 0.01, "β first < 1 at {exit}");
+    for r in run.iter().take_while(|r| r.t < exit) {
+        assert_eq!(r.cmd.beta, 1.0);
+        assert!(
+            r.dq.norm() < 1e-6,
+            "the leg moved at t = {}: {}",
+            r.t,
+            r.dq.norm()
+        );
+        // τ_c neutralises τ_h (Eq 24).
+        assert!((r.cmd.tau_c + r.cmd.tau_h).norm() < 1e-12, "t = {}", r.t);
+    }
+    // The patient does push during the stop, so the neutralisation is tested, not vacuous.
+    assert!(run
+        .iter()
+        .take_while(|r| r.t < exit)
+        .any(|r| r.cmd.tau_h.norm() > 1.0));
+    // Then robot-dominant with r_1 = −1 (α = 1).
+    let after = run.iter().find(|r| r.t > exit + 1.0).unwrap();
+    assert_eq!(after.cmd.mode, Mode::RobotDominant);
+    assert_eq!(after.cmd.alpha, 1.0);
+}
+
+#[test]
+fn the_paper_scenario_shows_the_modes_in_order() {
+    let run = paper();
+    let segs = segments(run);
+    let modes: Vec<Mode> = segs.iter().map(|s| s.0).collect();
+    use Mode::*;
+    assert_eq!(
+        modes,
+        [
+            SafetyStop,
+            RobotDominant,
+            PatientDominant,
+            RobotDominant,
+            PatientDominant,
+            SafetyStop
+        ],
+        "{segs:?}"
+    );
+    for s in &segs[1..5] {
+        assert!(s.2 - s.1 >= 10.0, "{s:?} lasts less than a cycle");
+    }
+    // The final stop: the leg is at rest (< 0.05 rad/s) within 2 s and stays so.
+    let stop = segs[5].1;
+    for r in run.iter().filter(|r| r.t >= stop + 2.0) {
+        assert!(r.dq.norm() < 0.05, "t = {}: {}", r.t, r.dq.norm());
+    }
+    assert!(run.last().unwrap().t - stop > 2.0);
+}
+
+#[test]
+fn assistance_and_learning_factor_follow_the_evaluation() {
+    let p = Params::default();
+    let cs = cycles(paper());
+    let mut rising = 0;
+    let mut flat = 0;
+    let mut falling = 0;
+    let mut gamma_falls = 0;
+    for j in 1..cs.len() {
+        let (prev, c) = (&cs[j - 1], &cs[j]);
+        if !(prev.all_robot && c.all_robot) {
+            continue;
+        }
+        if c.r_par < p.r_par_min {
+            assert!(c.lambda_end > prev.lambda_end, "cycle {}", j + 1);
+            rising += 1;
+        } else if c.r_par > p.r_par_max {
+            assert!(c.lambda_end < prev.lambda_end, "cycle {}", j + 1);
+            falling += 1;
+        } else {
+            assert_eq!(c.lambda_end, prev.lambda_end, "cycle {}", j + 1);
+            flat += 1;
+        }
+        if c.r_ort.abs() > p.r_ort_max {
+            // falls, unless it already sits on its clamp (SPEC §5 #1)
+            let floor = -(1.0 - p.gamma_margin);
+            assert!(
+                c.gamma < prev.gamma || (c.gamma == floor && prev.gamma == floor),
+                "γ at cycle {}",
+                j + 1
+            );
+            gamma_falls += 1;
+        }
+    }
+    assert!(
+        rising >= 2 && flat >= 2 && falling >= 2,
+        "{rising} {flat} {falling}"
+    );
+    assert!(gamma_falls >= 5, "{gamma_falls}");
+    // The paper: |r_ort| > r_max in cycles 2–7, and γ falls there.
+    for (j, c) in cs.iter().enumerate().take(7).skip(1) {
+        assert!(
+            c.r_ort.abs() > p.r_ort_max,
+            "cycle {}: r_ort = {}",
+            j + 1,
+            c.r_ort
+        );
+    }
+}
+
+#[test]
+fn a_weak_patient_stays_robot_dominant_and_the_error_falls() {
+    let run = weak();
+    let exit = first_exit(run);
+    assert!(run
+        .iter()
+        .filter(|r| r.t > exit + 0.1)
+        .all(|r| r.cmd.mode == Mode::RobotDominant));
+    let cs = cycles(run);
+    println!("weak patient, per cycle:");
+    println!("  j  r_par     lambda_min(L)  RMS |e| [rad]");
+    for (j, c) in cs.iter().enumerate() {
+        println!(
+            "{:>3}  {:>7.3}  {:>12.3}  {:.6}",
+            j + 1,
+            c.r_par,
+            c.lambda_end,
+            c.rms_e
+        );
+    }
+    assert!(
+        cs.last().unwrap().rms_e < cs[1].rms_e,
+        "last {} vs cycle 2 {}",
+        cs.last().unwrap().rms_e,
+        cs[1].rms_e
+    );
+    // cycle over cycle, while L rises
+    for j in 2..8 {
+        assert!(cs[j].rms_e < cs[j - 1].rms_e, "cycle {}", j + 1);
+    }
+}
+
+#[test]
+fn a_passive_patient_reads_as_able_and_goes_patient_dominant() {
+    // Eq 9: F_h = 0 gives r_par = 0 > c.
+    let run = run("passive");
+    let cs = cycles(&run);
+    assert!(cs[1..].iter().all(|c| c.r_par.abs() < 1e-12));
+    assert!(run
+        .iter()
+        .filter(|r| r.t > 12.0)
+        .all(|r| r.cmd.mode == Mode::PatientDominant));
+}
+
+#[test]
+fn gamma_stays_in_its_range_and_l_under_its_bound() {
+    let p = Params::default();
+    for r in paper().iter().chain(weak()) {
+        assert!(
+            r.cmd.gamma > -1.0 && r.cmd.gamma < 1.0,
+            "γ = {}",
+            r.cmd.gamma
+        );
+        assert!(
+            r.cmd.lambda_max_l <= p.l_max * (1.0 + 1e-12),
+            "λ = {}",
+            r.cmd.lambda_max_l
+        );
+    }
+    // The weak patient drives L to the bound, and 280 s stay stable.
+    assert!(weak().last().unwrap().cmd.lambda_max_l > 0.99 * p.l_max);
+    for r in weak().iter().filter(|r| r.t >= 10.0) {
+        assert!(
+            r.cmd.tau.norm() < 150.0,
+            "t = {}: ‖τ‖ = {}",
+            r.t,
+            r.cmd.tau.norm()
+        );
+        assert!(r.cmd.fault.is_none());
+    }
+}
+
+#[test]
+fn without_the_bound_l_grows_until_the_loop_chatters() {
+    // The literal Eq 14 (SPEC §5 #2): the same weak patient, L unbounded.
+    let p = Params {
+        l_max: 1e9,
+        ..Params::default()
+    };
+    let mut sim = ClosedLoop::new(p, Scenario::built_in("weak").unwrap(), H).unwrap();
+    let mut peak: f64 = 0.0;
+    let mut lambda: f64 = 0.0;
+    sim.run_until(280.0, |r| {
+        peak = peak.max(r.cmd.tau.norm());
+        lambda = lambda.max(r.cmd.lambda_max_l);
+    });
+    assert!(lambda > 400.0, "λ_max(L) = {lambda}");
+    assert!(peak > 150.0, "peak ‖τ‖ = {peak}");
+}
+
+#[test]
+fn leaving_the_stop_is_gentle_and_on_time() {
+    let run = paper();
+    let exit = first_exit(run);
+    assert!((exit - 4.435).abs() <= 0.01);
+    for r in run.iter().filter(|r| r.t >= 4.4 && r.t <= 10.0) {
+        assert!(
+            r.cmd.tau.norm() <= 120.0,
+            "t = {}: ‖τ‖ = {}",
+            r.t,
+            r.cmd.tau.norm()
+        );
+        assert!(r.dq.norm() <= 0.6, "t = {}: ‖q̇‖ = {}", r.t, r.dq.norm());
+    }
+}
+
+#[test]
+fn the_literal_exit_jolts() {
+    // With β leaving 1 as Eq 8 says (T_beta = 0) the torque jumps (SPEC §5 #3): the gentle
+    // exit of the test above is the product's doing.
+    let p = Params {
+        t_beta: 0.0,
+        ..Params::default()
+    };
+    let mut sim = ClosedLoop::new(p, Scenario::built_in("paper").unwrap(), H).unwrap();
+    let mut peak: f64 = 0.0;
+    sim.run_until(10.0, |r| {
+        if r.t >= 4.4 {
+            peak = peak.max(r.cmd.tau.norm());
+        }
+    });
+    assert!(peak > 150.0, "peak ‖τ‖ = {peak}");
+}
+
+/// Speed error ‖q̇ − (q̇_d + q̇_h)‖ in patient-dominant mode. The leg follows q̇_ref through the
+/// exact reference term and L·s; the patient's torque passes only inside the θ_c cone and is
+/// faded by μ(s) below s_min (Eq 21–23): a torque pushing s beyond s_min is passed in full
+/// and opposed by L·s and by the change of q̇_h it causes, so s settles inside the band where μ
+/// fades it, ‖s‖ < s_min (0.008 rad/s).
+#[test]
+fn patient_dominant_speed_converges_to_the_modified_reference() {
+    let p = Params::default();
+    let bound = p.s_min;
+    for name in ["paper", "strong"] {
+        let run = if name == "paper" {
+            paper().to_vec()
+        } else {
+            run(name)
+        };
+        let segs = segments(&run);
+        let mut checked = 0;
+        for (mode, start, end) in segs {
+            if mode != Mode::PatientDominant || end - start < 10.0 {
+                continue;
+            }
+            let mut worst: f64 = 0.0;
+            for r in run.iter().filter(|r| {
+                r.t > start + 3.0 && r.t < end && r.cmd.alpha == 0.0 && r.cmd.beta == 0.0
+            }) {
+                let err = (r.dq - (r.cmd.dq_des + r.cmd.dq_h)).norm();
+                worst = worst.max(err);
+                checked += 1;
+            }
+            println!("{name}: patient-dominant {start:.1}–{end:.1} s, worst speed error {worst:.5} rad/s");
+            assert!(worst < bound, "{name}: {worst} ≥ {bound}");
+        }
+        assert!(checked > 10_000, "{name}: {checked}");
+    }
+}
