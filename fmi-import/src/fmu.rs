@@ -72,6 +72,10 @@ impl Drop for TempDir {
 
 /// An FMU unpacked into a fresh temporary directory, removed when the
 /// `Fmu` and every [`Library`] and [`crate::Instance`] loaded from it are gone.
+///
+/// Each unpack is a separate copy of the binary, which the dynamic loader maps
+/// separately: two unpacks of one FMU do not share its global variables,
+/// whereas two [`Library`]s loaded from the same file do.
 #[derive(Debug)]
 pub struct Fmu {
     dir: Arc<TempDir>,

@@ -74,6 +74,13 @@ impl Library {
         path: &Path,
         unpacked: Option<Arc<TempDir>>,
     ) -> Result<Library, Error> {
+        if path.as_os_str().is_empty() {
+            // dlopen("") would hand back the running program itself.
+            return Err(Error::Load {
+                path: path.to_path_buf(),
+                message: "empty path".into(),
+            });
+        }
         // dlopen searches the library path for a bare name; a path with a
         // slash is taken as given, which is what a caller naming a file means.
         let path = if path.components().count() == 1 && !path.is_absolute() {
