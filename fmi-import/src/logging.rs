@@ -2,6 +2,7 @@
 //! message, and `calloc`/`free` for the FMU's memory.
 
 use std::ffi::{c_char, c_int, c_void};
+use std::io::Write;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use crate::ffi;
@@ -110,9 +111,15 @@ impl LogSink {
 
     fn record(&self, line: LogLine) {
         if self.echo {
-            eprintln!(
+            // Not eprintln!: it panics if stderr is gone, and a panic cannot
+            // unwind out of the FMU's call into this callback.
+            let _ = writeln!(
+                std::io::stderr(),
                 "[{}] {} {}: {}",
-                line.status, line.instance, line.category, line.message
+                line.status,
+                line.instance,
+                line.category,
+                line.message
             );
         }
         self.lock().push(line);
@@ -231,6 +238,17 @@ mod tests {
         assert_eq!(lines.len(), 1);
         assert_eq!(lines[0].message, format!("[{long}] 7"));
         assert!(sink.lines().is_empty(), "take() empties the record");
+    }
+
+    #[test]
+    fn messages_around_the_stack_buffer_size_are_exact() {
+        // The C side formats into 512 bytes first and falls back to the heap.
+        for len in [510, 511, 512, 513] {
+            let sink = LogSink::new();
+            let text = std::ffi::CString::new("m".repeat(len)).unwrap();
+            log!(sink, 0, c"cat".as_ptr(), c"%s".as_ptr(), text.as_ptr());
+            assert_eq!(sink.lines()[0].message.len(), len);
+        }
     }
 
     #[test]

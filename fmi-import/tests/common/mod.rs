@@ -53,9 +53,7 @@ fn compile(source: &str, cell: &'static OnceLock<PathBuf>) -> &'static Path {
         let tmp = out_dir.join(format!("{stem}.{}.so.tmp", std::process::id()));
         let out = out_dir.join(format!("{stem}.so"));
         let status = Command::new(env!("FMI_IMPORT_TEST_CC"))
-            .args([
-                "-shared", "-fPIC", "-O1", "-Wall", "-Wextra", "-o",
-            ])
+            .args(["-shared", "-fPIC", "-O1", "-Wall", "-Wextra", "-o"])
             .arg(&tmp)
             .arg(fixtures.join(source))
             .status()
