@@ -7,9 +7,37 @@ use std::io::{self, Write};
 
 /// The CSV columns: `time`, the controller's contract outputs, the leg's, then diagnostics.
 pub const COLUMNS: [&str; 32] = [
-    "time", "tau1", "tau2", "q_des1", "q_des2", "dq_des1", "dq_des2", "alpha", "beta", "mode",
-    "cycle", "r_par", "r_ort", "eta", "gamma", "e_norm", "q1", "q2", "dq1", "dq2", "Fh_x", "Fh_y",
-    "x", "y", "lambda_min_L", "lambda_max_L", "K_norm", "D_norm", "tauc_norm", "dq_h1", "dq_h2",
+    "time",
+    "tau1",
+    "tau2",
+    "q_des1",
+    "q_des2",
+    "dq_des1",
+    "dq_des2",
+    "alpha",
+    "beta",
+    "mode",
+    "cycle",
+    "r_par",
+    "r_ort",
+    "eta",
+    "gamma",
+    "e_norm",
+    "q1",
+    "q2",
+    "dq1",
+    "dq2",
+    "Fh_x",
+    "Fh_y",
+    "x",
+    "y",
+    "lambda_min_L",
+    "lambda_max_L",
+    "K_norm",
+    "D_norm",
+    "tauc_norm",
+    "dq_h1",
+    "dq_h2",
     "resume",
 ];
 
@@ -203,9 +231,15 @@ impl Summary {
     pub fn attach_reasons<'a>(&mut self, lines: impl IntoIterator<Item = &'a str>) {
         let mut reasons: Vec<(f64, String)> = Vec::new();
         for line in lines {
-            let Some(rest) = line.strip_prefix("t = ") else { continue };
-            let Some((t, tail)) = rest.split_once(" s: ") else { continue };
-            let (Ok(t), Some(open)) = (t.parse::<f64>(), tail.find(" (")) else { continue };
+            let Some(rest) = line.strip_prefix("t = ") else {
+                continue;
+            };
+            let Some((t, tail)) = rest.split_once(" s: ") else {
+                continue;
+            };
+            let (Ok(t), Some(open)) = (t.parse::<f64>(), tail.find(" (")) else {
+                continue;
+            };
             if tail.contains(" -> ") {
                 reasons.push((t, tail[open + 2..tail.len().saturating_sub(1)].to_string()));
             }
@@ -231,7 +265,11 @@ impl Summary {
 
     pub fn print(&self, out: &mut impl Write) -> io::Result<()> {
         writeln!(out, "Mode timeline")?;
-        writeln!(out, "  {:>9}  {:<16}    {:<16}  reason", "t [s]", "from", "to")?;
+        writeln!(
+            out,
+            "  {:>9}  {:<16}    {:<16}  reason",
+            "t [s]", "from", "to"
+        )?;
         for s in &self.switches {
             writeln!(
                 out,
@@ -247,7 +285,17 @@ impl Summary {
         writeln!(
             out,
             "  {:>3} {:>8} {:>8} {:>8} {:>8} {:>9} {:>10} {:>6} {:>6} {:>6} {:>9}",
-            "j", "r_par", "r_ort", "eta", "gamma", "lmin(L)", "RMS|e|", "stop", "robot", "pat.", "max|tau|"
+            "j",
+            "r_par",
+            "r_ort",
+            "eta",
+            "gamma",
+            "lmin(L)",
+            "RMS|e|",
+            "stop",
+            "robot",
+            "pat.",
+            "max|tau|"
         )?;
         writeln!(
             out,

@@ -72,6 +72,8 @@ impl ClosedLoop {
             q: cmd.q_des,
             dq: cmd.dq_des,
         };
+        // The leg's clock is the master's communication point, as an FMU's is.
+        self.leg.t = t;
         self.leg.step(self.h);
         self.k += 1;
         rec
@@ -87,7 +89,12 @@ impl ClosedLoop {
 }
 
 /// Every record of a run of `scenario` with `params` from 0 to `stop`.
-pub fn simulate(params: Params, scenario: Scenario, h: f64, stop: f64) -> Result<Vec<Record>, String> {
+pub fn simulate(
+    params: Params,
+    scenario: Scenario,
+    h: f64,
+    stop: f64,
+) -> Result<Vec<Record>, String> {
     let mut sim = ClosedLoop::new(params, scenario, h)?;
     let mut out = Vec::with_capacity((stop / h) as usize + 1);
     sim.run_until(stop, |r| out.push(*r));

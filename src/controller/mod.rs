@@ -17,6 +17,7 @@ pub mod events;
 pub mod learning;
 pub mod modes;
 pub mod params;
+pub mod recovery;
 pub mod supervisor;
 
 use crate::dynamics::{max_eigenvalue, min_eigenvalue};
@@ -26,12 +27,13 @@ use learning::{Learned, LearningBuffer, Rates};
 use modes::{AlphaSmoother, BetaExit, Mode};
 use nalgebra::{Matrix2, Vector2};
 use params::Params;
+use recovery::Homing;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use supervisor::{Fault, Sample};
 
 /// Everything the controller outputs for one step (the FMU's outputs, and a few diagnostics).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Command {
     /// τ_r, N·m (Eq 3), after saturation
     pub tau: Vector2<f64>,
@@ -59,6 +61,8 @@ pub struct Command {
     pub tau_c: Vector2<f64>,
     /// the supervisor fault holding the robot, if any
     pub fault: Option<Fault>,
+    /// what happened this step; not part of the state
+    #[serde(skip)]
     pub events: Events,
 }
 
@@ -114,6 +118,10 @@ pub struct MultiModeController {
     fault: Option<Fault>,
     brake: Option<Brake>,
     last_trusted: Sample,
+    /// trajectory time minus controller time, set when `resume` re-anchors the phase
+    phase_offset: f64,
+    homing: Option<Homing>,
+    resume_before: bool,
 }
 
 /// The values the law needs at one sample, computed once.
@@ -127,6 +135,9 @@ struct Frame {
     alpha: f64,
     beta: f64,
     slot: Option<usize>,
+    /// the speed a stop brakes from: the measured one when it can be trusted, else the last
+    /// trusted one, within ±dq_max (a glitch must not become a braking reference)
+    brake_from: Vector2<f64>,
 }
 
 /// The law's result at one sample, before it is committed to the state.
@@ -175,6 +186,9 @@ impl MultiModeController {
             mode: Mode::SafetyStop,
             fault: None,
             brake: None,
+            phase_offset: 0.0,
+            homing: None,
+            resume_before: false,
             last_trusted: Sample {
                 q: q0,
                 dq: Vector2::zeros(),
@@ -264,7 +278,28 @@ impl MultiModeController {
 
         self.advance_cycles(t, &mut events);
 
-        let d = p.trajectory.at(t - self.t0);
+        // Resume (SPEC §5 #8): a rising edge in a stop, with sane inputs.
+        let resume_edge = input.resume && !self.resume_before;
+        self.resume_before = input.resume;
+        let mut resumed = false;
+        if resume_edge && self.mode == Mode::SafetyStop && input_fault.is_none() {
+            let tau = recovery::nearest_phase(&p.trajectory, p.period, &x.q);
+            self.phase_offset = tau - (t - self.t0);
+            let path = p.trajectory.at(tau);
+            self.homing = Some(Homing::start(t, &x.q, &path.q, p.resume_speed));
+            self.fault = None;
+            self.dq_h = Vector2::zeros();
+            resumed = true;
+        }
+        let path = p.trajectory.at(t - self.t0 + self.phase_offset);
+        let d = match self.homing.and_then(|h| h.target(t, &path)) {
+            Some(target) => target,
+            None => {
+                self.homing = None;
+                path
+            }
+        };
+        let homing = self.homing.is_some();
         let e = d.q - x.q;
         let de = d.dq - x.dq;
         let e_norm = e.norm();
@@ -296,6 +331,12 @@ impl MultiModeController {
             alpha: 0.0,
             beta: 1.0,
             slot,
+            brake_from: if input_fault.is_some() {
+                self.last_trusted.dq
+            } else {
+                x.dq
+            }
+            .map(|v| v.clamp(-p.dq_max, p.dq_max)),
         };
 
         let mut alpha_state = self.alpha;
@@ -311,10 +352,12 @@ impl MultiModeController {
             alpha_state.reset_to_zero();
             0.0
         } else {
+            // homing is robot-led; Eq 10 takes α from 1 to its Eq 9 value afterwards
+            let target = if homing { 1.0 } else { alpha_target };
             if self.mode == Mode::SafetyStop {
-                alpha_state.settle(t, alpha_target);
+                alpha_state.settle(t, target);
             }
-            alpha_state.update(t, alpha_target, p.t_smo)
+            alpha_state.update(t, target, p.t_smo)
         };
         let mut mode = Mode::from_factors(frame.alpha, frame.beta);
         let mut law = self.law(&frame, mode, &p);
@@ -345,6 +388,8 @@ impl MultiModeController {
                     Some(f) => Reason::Supervisor(f),
                     None => Reason::ErrorAtLeastA { e_norm, a: p.a },
                 }
+            } else if self.mode == Mode::SafetyStop && (homing || resumed) {
+                Reason::Resume
             } else if self.mode == Mode::SafetyStop {
                 Reason::ErrorBelowA { e_norm, a: p.a }
             } else {
@@ -449,7 +494,7 @@ impl MultiModeController {
                 (Mode::SafetyStop, Some(b)) => b,
                 _ => Brake {
                     t_stop: f.t,
-                    dq_stop: x.dq,
+                    dq_stop: f.brake_from,
                 },
             };
             let (v, a) = brake.reference(f.t, p.t_brake);
@@ -469,7 +514,7 @@ impl MultiModeController {
             robot.mass(&x.q) * ddq_ref + robot.coriolis(&x.q, &x.dq) * dq_ref + robot.gravity(&x.q);
 
         let before = self.buffer.get(f.slot);
-        let (learned, store) = if mode == Mode::RobotDominant {
+        let (learned, store) = if mode == Mode::RobotDominant && self.homing.is_none() {
             if self.cycle <= 1 {
                 (Learned::default(), true)
             } else {

@@ -11,12 +11,13 @@ use super::scenario::Scenario;
 use crate::dynamics::Robot;
 use crate::trajectory::Trajectory;
 use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// q0 of §5: [7π/36, −13π/36], at rest.
 pub const Q0: [f64; 2] = [7.0 * PI / 36.0, -13.0 * PI / 36.0];
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Leg {
     pub robot: Robot,
     pub scenario: Scenario,

@@ -10,9 +10,10 @@ use super::scenario::Scenario;
 use crate::controller::evaluation::path_directions;
 use crate::dynamics::Robot;
 use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
 
 /// The target the patient sees (the controller's q_des, dq_des outputs).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Target {
     pub q: Vector2<f64>,
     pub dq: Vector2<f64>,
