@@ -25,6 +25,9 @@ pub enum Error {
     UnsafeZipEntry(String),
     /// `modelDescription.xml` is malformed or violates FMI 2.0.
     ModelDescription(String),
+    /// The two FMUs cannot be coupled or set up as asked (a missing contract variable, a
+    /// refused parameter, an initialization that failed).
+    Coupling(String),
     /// The FMU has no binary for this platform.
     MissingBinary(PathBuf),
     /// `dlopen` refused the library.
@@ -68,6 +71,7 @@ impl fmt::Display for Error {
                 write!(f, "FMU archive entry {name:?} points outside the archive")
             }
             Error::ModelDescription(msg) => write!(f, "invalid modelDescription.xml: {msg}"),
+            Error::Coupling(msg) => write!(f, "{msg}"),
             Error::MissingBinary(path) => {
                 write!(f, "FMU has no binary for this platform: {}", path.display())
             }

@@ -36,6 +36,7 @@ mod fmu;
 mod instance;
 mod library;
 mod logging;
+pub mod master;
 mod model_description;
 mod status;
 
