@@ -11,10 +11,12 @@
 //! | [`sim`] | the closed loop in one process |
 //! | [`report`] | mode timeline, per-cycle table, CSV |
 //! | [`fmi`] | the FMI 2.0 Co-Simulation export layer |
+//! | [`models`] | the exported models and the registry `fmi2Instantiate` searches by GUID |
 
 pub mod controller;
 pub mod dynamics;
 pub mod fmi;
+pub mod models;
 pub mod plant;
 pub mod report;
 pub mod sim;

@@ -1,13 +1,32 @@
 //! The FMI 2.0 Co-Simulation export layer, generic over [`model::FmuModel`].
 //!
-//! modelDescription.xml ([`model_description`]), the GUID ([`guid`]), a table check
-//! ([`check_variables`]) and documentation/index.html ([`documentation_html`]) are all written
-//! from the same variable table the code uses.
+//! A model adapter implements [`model::FmuModel`] (its variable table and life-cycle hooks)
+//! and is listed in `crate::models::registry()` with [`entry`]. The layer then provides:
+//!
+//! * the exported C API ([`functions`]), dispatching to the model whose GUID the importer
+//!   passes to `fmi2Instantiate` — one shared library serves every registered model;
+//! * the FMI state machine, value-reference checks, logging and FMU-state (de)serialization;
+//! * modelDescription.xml ([`model_description`]), the GUID ([`guid`]), a table check
+//!   ([`check_variables`]) and documentation/index.html ([`documentation_html`]), all from the
+//!   same variable table the code uses.
 
+mod boundary;
 pub mod describe;
 mod documentation;
+mod fmu_state;
+pub mod functions;
 mod hash;
+mod instance;
+mod instantiate;
+mod log;
 pub mod model;
+mod registry;
+mod snapshots;
+mod state;
+pub mod types;
+mod uri;
+mod values;
 pub mod variables;
 
 pub use describe::{check_variables, documentation_html, guid, model_description};
+pub use registry::{entry, ModelEntry};

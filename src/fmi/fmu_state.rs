@@ -1,0 +1,249 @@
+//! The byte format of a saved FMU state. The same bytes serve fmi2GetFMUstate (kept in memory)
+//! and fmi2SerializeFMUstate (handed to the master, maybe written to disk and read back by a
+//! later build), so they carry everything needed to refuse foreign or damaged input:
+//!
+//! ```text
+//! magic        8 bytes  "RHBFMUST"
+//! version      u32      FORMAT_VERSION
+//! guid         u32 length + UTF-8 bytes   (the model the state belongs to)
+//! fmi state    u8       FmiState code
+//! start time   f64
+//! time         f64      where the next fmi2DoStep must start
+//! stop time    u8 flag + f64
+//! step size    u8 flag + f64   (first step size, for FMUs that cannot vary it)
+//! model        u64 length + the model's own snapshot bytes
+//! checksum     u64      FNV-1a of every byte before it
+//! ```
+//!
+//! All numbers little-endian, so a state written on one machine reads on another.
+
+use super::hash::Fnv1a;
+use super::state::FmiState;
+
+const MAGIC: &[u8; 8] = b"RHBFMUST";
+
+fn checksum(bytes: &[u8]) -> u64 {
+    let mut h = Fnv1a::new();
+    h.write(bytes);
+    h.finish()
+}
+pub(crate) const FORMAT_VERSION: u32 = 1;
+
+/// What the layer itself must restore, besides the model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LayerState {
+    pub(crate) fmi_state: FmiState,
+    pub(crate) start_time: f64,
+    pub(crate) time: f64,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) step_size: Option<f64>,
+}
+
+pub(crate) fn encode(guid: &str, layer: &LayerState, model: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(80 + guid.len() + model.len());
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+    out.extend_from_slice(guid.as_bytes());
+    out.push(layer.fmi_state.code());
+    out.extend_from_slice(&layer.start_time.to_le_bytes());
+    out.extend_from_slice(&layer.time.to_le_bytes());
+    for optional in [layer.stop_time, layer.step_size] {
+        out.push(u8::from(optional.is_some()));
+        out.extend_from_slice(&optional.unwrap_or(0.0).to_le_bytes());
+    }
+    out.extend_from_slice(&(model.len() as u64).to_le_bytes());
+    out.extend_from_slice(model);
+    let sum = checksum(&out);
+    out.extend_from_slice(&sum.to_le_bytes());
+    out
+}
+
+struct Cursor<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Cursor<'a> {
+    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
+        let end = self
+            .at
+            .checked_add(n)
+            .filter(|end| *end <= self.bytes.len());
+        match end {
+            Some(end) => {
+                let slice = &self.bytes[self.at..end];
+                self.at = end;
+                Ok(slice)
+            }
+            None => Err(format!(
+                "truncated FMU state: {} bytes end before the {what}",
+                self.bytes.len()
+            )),
+        }
+    }
+
+    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
+        let mut a = [0u8; N];
+        a.copy_from_slice(self.take(N, what)?);
+        Ok(a)
+    }
+
+    fn u8(&mut self, what: &str) -> Result<u8, String> {
+        Ok(self.array::<1>(what)?[0])
+    }
+
+    fn u32(&mut self, what: &str) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(self.array(what)?))
+    }
+
+    fn u64(&mut self, what: &str) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(self.array(what)?))
+    }
+
+    fn f64(&mut self, what: &str) -> Result<f64, String> {
+        let v = f64::from_le_bytes(self.array(what)?);
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("corrupted FMU state: the {what} is not finite"))
+        }
+    }
+
+    fn optional_f64(&mut self, what: &str) -> Result<Option<f64>, String> {
+        let flag = self.u8(what)?;
+        let v = self.f64(what)?;
+        match flag {
+            0 => Ok(None),
+            1 => Ok(Some(v)),
+            _ => Err(format!("corrupted FMU state: bad flag for the {what}")),
+        }
+    }
+}
+
+/// Checks `bytes` against the format and this model's GUID; returns the layer's fields and
+/// the model's part. Header problems are reported before the checksum so that a state from
+/// another model or version says so rather than "corrupted".
+pub(crate) fn decode<'a>(guid: &str, bytes: &'a [u8]) -> Result<(LayerState, &'a [u8]), String> {
+    let mut c = Cursor { bytes, at: 0 };
+    if c.take(MAGIC.len(), "format tag")? != MAGIC {
+        return Err("not an FMU state of this FMU (unknown format tag)".to_string());
+    }
+    let version = c.u32("format version")?;
+    if version != FORMAT_VERSION {
+        return Err(format!(
+            "FMU state format version {version} is not supported (this build reads version {FORMAT_VERSION})"
+        ));
+    }
+    let guid_len = c.u32("model GUID")? as usize;
+    let stored_guid = c.take(guid_len, "model GUID")?;
+    if stored_guid != guid.as_bytes() {
+        return Err(format!(
+            "the FMU state belongs to the model with GUID {}, not to this model ({guid})",
+            String::from_utf8_lossy(stored_guid)
+        ));
+    }
+    let body_end = bytes
+        .len()
+        .checked_sub(8)
+        .ok_or_else(|| "truncated FMU state: no checksum".to_string())?;
+    let code = c.u8("FMI state")?;
+    let start_time = c.f64("start time")?;
+    let time = c.f64("current time")?;
+    let stop_time = c.optional_f64("stop time")?;
+    let step_size = c.optional_f64("step size")?;
+    let model_len = usize::try_from(c.u64("model data length")?)
+        .map_err(|_| "corrupted FMU state: model data length too large".to_string())?;
+    let model = c.take(model_len, "end of the model data")?;
+    let stored_sum = c.u64("checksum")?;
+    if c.at != bytes.len() {
+        return Err(format!(
+            "corrupted FMU state: {} bytes after the end of the state",
+            bytes.len() - c.at
+        ));
+    }
+    if checksum(&bytes[..body_end]) != stored_sum {
+        return Err("corrupted FMU state: checksum mismatch".to_string());
+    }
+    let fmi_state = FmiState::from_snapshot_code(code)
+        .ok_or_else(|| format!("corrupted FMU state: invalid FMI state code {code}"))?;
+    let layer = LayerState {
+        fmi_state,
+        start_time,
+        time,
+        stop_time,
+        step_size,
+    };
+    Ok((layer, model))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GUID: &str = "{00000000-0000-8000-8000-000000000000}";
+
+    fn sample() -> (LayerState, Vec<u8>) {
+        let layer = LayerState {
+            fmi_state: FmiState::StepComplete,
+            start_time: 0.0,
+            time: 1.25,
+            stop_time: Some(10.0),
+            step_size: None,
+        };
+        (layer, vec![1, 2, 3, 4, 5])
+    }
+
+    #[test]
+    fn round_trip() {
+        let (layer, model) = sample();
+        let bytes = encode(GUID, &layer, &model);
+        let (back, model_back) = decode(GUID, &bytes).unwrap();
+        assert_eq!(back, layer);
+        assert_eq!(model_back, &model[..]);
+    }
+
+    #[test]
+    fn every_truncation_is_refused() {
+        let (layer, model) = sample();
+        let bytes = encode(GUID, &layer, &model);
+        for n in 0..bytes.len() {
+            assert!(decode(GUID, &bytes[..n]).is_err(), "accepted {n} bytes");
+        }
+    }
+
+    #[test]
+    fn every_single_bit_flip_is_refused() {
+        let (layer, model) = sample();
+        let bytes = encode(GUID, &layer, &model);
+        for i in 0..bytes.len() {
+            for bit in 0..8 {
+                let mut damaged = bytes.clone();
+                damaged[i] ^= 1 << bit;
+                assert!(
+                    decode(GUID, &damaged).is_err(),
+                    "accepted flip at {i}.{bit}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn foreign_version_and_model_are_named() {
+        let (layer, model) = sample();
+        let mut bytes = encode(GUID, &layer, &model);
+        let other = decode("{other}", &bytes).unwrap_err();
+        assert!(other.contains("belongs to the model with GUID"), "{other}");
+        bytes[8..12].copy_from_slice(&7u32.to_le_bytes());
+        let version = decode(GUID, &bytes).unwrap_err();
+        assert!(version.contains("version 7"), "{version}");
+    }
+
+    #[test]
+    fn a_state_that_cannot_be_saved_is_refused() {
+        let (mut layer, model) = sample();
+        layer.fmi_state = FmiState::Error;
+        let bytes = encode(GUID, &layer, &model);
+        assert!(decode(GUID, &bytes).unwrap_err().contains("FMI state code"));
+    }
+}

@@ -1,0 +1,80 @@
+//! The models this binary serves. One shared library carries both FMUs, so fmi2Instantiate
+//! picks the model by the GUID the importer read from the archive's modelDescription.xml.
+
+use super::describe;
+use super::instance::{AnyInstance, Instance};
+use super::log::Logger;
+use super::model::FmuModel;
+use std::path::PathBuf;
+
+type Instantiate = fn(Logger, Option<PathBuf>) -> Result<Box<dyn AnyInstance>, String>;
+
+/// One model of the registry, built with [`entry`]. Everything the packager needs is reachable
+/// from here without naming the model type.
+pub struct ModelEntry {
+    identifier: fn() -> &'static str,
+    guid: fn() -> &'static str,
+    model_description: fn() -> Result<String, String>,
+    documentation_html: fn(&str) -> String,
+    instantiate: Instantiate,
+}
+
+fn model_identifier<M: FmuModel>() -> &'static str {
+    M::info().model_identifier
+}
+
+fn instantiate<M: FmuModel>(
+    log: Logger,
+    resources: Option<PathBuf>,
+) -> Result<Box<dyn AnyInstance>, String> {
+    Ok(Box::new(Instance::<M>::new(log, resources)?))
+}
+
+/// The registry entry of `M`; `const` so the registry can be a plain `static` array.
+pub const fn entry<M: FmuModel>() -> ModelEntry {
+    ModelEntry {
+        identifier: model_identifier::<M>,
+        guid: describe::guid::<M>,
+        model_description: describe::model_description::<M>,
+        documentation_html: describe::documentation_html::<M>,
+        instantiate: instantiate::<M>,
+    }
+}
+
+impl ModelEntry {
+    /// `modelIdentifier`: the archive's name and the name of the binary inside it.
+    pub fn identifier(&self) -> &'static str {
+        (self.identifier)()
+    }
+
+    pub fn guid(&self) -> &'static str {
+        (self.guid)()
+    }
+
+    /// See [`describe::model_description`].
+    pub fn model_description(&self) -> Result<String, String> {
+        (self.model_description)()
+    }
+
+    /// See [`describe::documentation_html`].
+    pub fn documentation_html(&self, prose_html: &str) -> String {
+        (self.documentation_html)(prose_html)
+    }
+
+    pub(crate) fn instantiate(
+        &self,
+        log: Logger,
+        resources: Option<PathBuf>,
+    ) -> Result<Box<dyn AnyInstance>, String> {
+        (self.instantiate)(log, resources)
+    }
+}
+
+/// Every model fmi2Instantiate can pick from.
+pub(crate) fn models() -> impl Iterator<Item = &'static ModelEntry> {
+    crate::models::registry().iter()
+}
+
+pub(crate) fn find(guid: &str) -> Option<&'static ModelEntry> {
+    models().find(|m| m.guid() == guid)
+}
