@@ -85,6 +85,10 @@ pub(crate) trait AnyInstance {
     fn get_status(&mut self, call: Call, kind: c_int, out: StatusOut<'_>) -> Fmi2Status;
     /// A panic escaped the model: log it and refuse everything but fmi2FreeInstance.
     fn panicked(&mut self, call: Call, message: &str);
+    #[cfg(test)]
+    fn fmi_state(&self) -> FmiState;
+    #[cfg(test)]
+    fn force_state(&mut self, state: FmiState);
 }
 
 pub(crate) struct Instance<M: FmuModel> {
@@ -463,5 +467,15 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
             "{}: internal error: {message}; the instance can only be freed",
             call.name()
         ));
+    }
+
+    #[cfg(test)]
+    fn fmi_state(&self) -> FmiState {
+        self.state
+    }
+
+    #[cfg(test)]
+    fn force_state(&mut self, state: FmiState) {
+        self.state = state;
     }
 }

@@ -28,5 +28,8 @@ mod uri;
 mod values;
 pub mod variables;
 
+#[cfg(test)]
+mod tests;
+
 pub use describe::{check_variables, documentation_html, guid, model_description};
 pub use registry::{entry, ModelEntry};

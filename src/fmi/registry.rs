@@ -70,9 +70,13 @@ impl ModelEntry {
     }
 }
 
-/// Every model fmi2Instantiate can pick from.
+/// Every model fmi2Instantiate can pick from: the crate's registry, plus the test fixtures in
+/// test builds so that the real extern functions can be exercised in-process.
 pub(crate) fn models() -> impl Iterator<Item = &'static ModelEntry> {
-    crate::models::registry().iter()
+    let shipped = crate::models::registry().iter();
+    #[cfg(test)]
+    let shipped = shipped.chain(super::tests::fixture::registry().iter());
+    shipped
 }
 
 pub(crate) fn find(guid: &str) -> Option<&'static ModelEntry> {

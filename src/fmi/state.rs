@@ -119,6 +119,41 @@ const ERROR: u16 = 1 << FmiState::Error as u16;
 const FATAL: u16 = 1 << FmiState::Fatal as u16;
 
 impl Call {
+    #[cfg(test)]
+    pub(crate) const ALL: [Call; 31] = [
+        Call::SetDebugLogging,
+        Call::FreeInstance,
+        Call::SetupExperiment,
+        Call::EnterInitializationMode,
+        Call::ExitInitializationMode,
+        Call::Terminate,
+        Call::Reset,
+        Call::GetReal,
+        Call::GetInteger,
+        Call::GetBoolean,
+        Call::GetString,
+        Call::SetReal,
+        Call::SetInteger,
+        Call::SetBoolean,
+        Call::SetString,
+        Call::GetFMUstate,
+        Call::SetFMUstate,
+        Call::FreeFMUstate,
+        Call::SerializedFMUstateSize,
+        Call::SerializeFMUstate,
+        Call::DeSerializeFMUstate,
+        Call::GetDirectionalDerivative,
+        Call::SetRealInputDerivatives,
+        Call::GetRealOutputDerivatives,
+        Call::DoStep,
+        Call::CancelStep,
+        Call::GetStatus,
+        Call::GetRealStatus,
+        Call::GetIntegerStatus,
+        Call::GetBooleanStatus,
+        Call::GetStringStatus,
+    ];
+
     pub(crate) fn name(self) -> &'static str {
         match self {
             Call::SetDebugLogging => "fmi2SetDebugLogging",
