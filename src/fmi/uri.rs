@@ -75,14 +75,14 @@ mod tests {
     #[test]
     fn accepts_the_spellings_importers_use() {
         for uri in [
-            "file:///tmp/fmu/resources",
-            "file:/tmp/fmu/resources",
-            "file://localhost/tmp/fmu/resources",
-            "FILE:///tmp/fmu/resources",
+            "file:///data/fmu/resources",
+            "file:/data/fmu/resources",
+            "file://localhost/data/fmu/resources",
+            "FILE:///data/fmu/resources",
         ] {
             assert_eq!(
                 resource_path(uri).unwrap(),
-                PathBuf::from("/tmp/fmu/resources"),
+                PathBuf::from("/data/fmu/resources"),
                 "{uri}"
             );
         }
@@ -92,8 +92,8 @@ mod tests {
     #[test]
     fn decodes_percent_escapes() {
         assert_eq!(
-            resource_path("file:///tmp/my%20fmu/r%C3%A9sources/").unwrap(),
-            PathBuf::from("/tmp/my fmu/résources/")
+            resource_path("file:///data/my%20fmu/r%C3%A9sources/").unwrap(),
+            PathBuf::from("/data/my fmu/résources/")
         );
     }
 
@@ -103,9 +103,9 @@ mod tests {
             "http://example.org/resources",
             "file://server/share/resources",
             "file:relative/path",
-            "file:///tmp/bad%2",
-            "file:///tmp/bad%zz",
-            "/tmp/plain/path",
+            "file:///data/bad%2",
+            "file:///data/bad%zz",
+            "/data/plain/path",
             "",
         ] {
             assert!(resource_path(uri).is_err(), "{uri}");

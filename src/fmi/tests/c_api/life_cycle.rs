@@ -274,9 +274,9 @@ fn one_binary_serves_each_model_by_guid() {
 
 #[test]
 fn resource_uris_are_decoded_or_dropped_with_a_warning() {
-    let mut f = Fmu::try_new(lag_guid(), Some("file:///tmp/my%20fmu/resources"), true);
+    let mut f = Fmu::try_new(lag_guid(), Some("file:///data/my%20fmu/resources"), true);
     f.ok(f.enter_init());
-    assert_eq!(f.get_string(vr::RESOURCES), "/tmp/my fmu/resources");
+    assert_eq!(f.get_string(vr::RESOURCES), "/data/my fmu/resources");
     f.free();
 
     let mut f = Fmu::try_new(lag_guid(), Some("http://example.org/r"), true);
