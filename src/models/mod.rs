@@ -1,11 +1,16 @@
 //! The models this crate exports as FMUs, and the registry `fmi2Instantiate` searches by GUID.
 
+pub mod controller;
+pub mod leg;
+mod table;
+
 use crate::fmi::ModelEntry;
 
 /// Every model the shared library serves. Each entry is `crate::fmi::entry::<Model>()`.
 pub fn registry() -> &'static [ModelEntry] {
     static REGISTRY: &[ModelEntry] = &[
-        // RehabController and Leg2Dof are registered here
+        crate::fmi::entry::<controller::RehabController>(),
+        crate::fmi::entry::<leg::Leg2Dof>(),
     ];
     REGISTRY
 }

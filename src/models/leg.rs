@@ -1,0 +1,233 @@
+//! Leg2Dof: the leg of Eq 55 with its virtual patient, as an FMU. The scenario that drives the
+//! patient is a parameter: a built-in name, or a file `<name>.toml` in the FMU's resources.
+
+use super::table::{self, continuous, out_real, real_input};
+use crate::dynamics::Robot;
+use crate::fmi::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
+use crate::fmi::variables::{Access, Causality, Variability, Variable};
+use crate::plant::leg::{Leg, Q0};
+use crate::plant::scenario::Scenario;
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Leg2Dof {
+    leg: Leg,
+    scenario: String,
+    q0: [f64; 2],
+    #[serde(skip)]
+    resources: Option<PathBuf>,
+}
+
+static INFO: ModelInfo = ModelInfo {
+    model_name: "Leg2Dof",
+    model_identifier: "Leg2Dof",
+    description: "2-DOF human-robot leg (Eq 55 of Liang et al. 2024) with a virtual patient \
+        that applies the interaction force at the robot end, driven by a scenario.",
+    units: table::UNITS,
+    default_experiment: (0.0, 280.0, 0.001),
+    can_handle_variable_communication_step_size: true,
+    can_get_and_set_fmu_state: true,
+    can_serialize_fmu_state: true,
+};
+
+macro_rules! robot_par {
+    ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
+        Variable {
+            name: $name,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: None,
+            unit: Some($unit),
+            description: $desc,
+            min: None,
+            max: None,
+            depends_on: None,
+            access: Access::Real(
+                |m: &Leg2Dof| m.leg.robot.$field,
+                Some(|m: &mut Leg2Dof, v: f64| m.leg.robot.$field = v),
+            ),
+        }
+    };
+}
+
+fn fixed_real(
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    get: fn(&Leg2Dof) -> f64,
+    set: fn(&mut Leg2Dof, f64),
+) -> Variable<Leg2Dof> {
+    Variable {
+        name,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: None,
+        unit: Some(unit),
+        description,
+        min: None,
+        max: None,
+        depends_on: None,
+        access: Access::Real(get, Some(set)),
+    }
+}
+
+fn table() -> Vec<Variable<Leg2Dof>> {
+    let state: Option<&'static [&'static str]> = Some(&[]);
+    let v: Vec<Variable<Leg2Dof>> = vec![
+        real_input("tau1", "N.m", "actuation torque, hip", |m| m.leg.tau[0], |m, x| m.leg.tau[0] = x),
+        real_input("tau2", "N.m", "actuation torque, knee", |m| m.leg.tau[1], |m, x| m.leg.tau[1] = x),
+        real_input("q_des1", "rad", "target hip angle the virtual patient sees", |m| m.leg.target.q[0], |m, x| m.leg.target.q[0] = x),
+        real_input("q_des2", "rad", "target knee angle the virtual patient sees", |m| m.leg.target.q[1], |m, x| m.leg.target.q[1] = x),
+        real_input("dq_des1", "rad/s", "target hip speed the virtual patient sees", |m| m.leg.target.dq[0], |m, x| m.leg.target.dq[0] = x),
+        real_input("dq_des2", "rad/s", "target knee speed the virtual patient sees", |m| m.leg.target.dq[1], |m, x| m.leg.target.dq[1] = x),
+        continuous(out_real("q1", "rad", "hip angle from the horizontal (Eq 55)", |m| m.leg.q[0], state)),
+        continuous(out_real("q2", "rad", "knee angle relative to the thigh (Eq 55)", |m| m.leg.q[1], state)),
+        continuous(out_real("dq1", "rad/s", "hip speed", |m| m.leg.dq[0], state)),
+        continuous(out_real("dq2", "rad/s", "knee speed", |m| m.leg.dq[1], state)),
+        out_real("Fh_x", "N", "interaction force of the patient at the robot end, x; sampled at each communication point and held over the step", |m| m.leg.fh[0], state),
+        out_real("Fh_y", "N", "interaction force of the patient at the robot end, y; sampled at each communication point and held over the step", |m| m.leg.fh[1], state),
+        continuous(out_real("x", "m", "end point x = l1 cos q1 + l2 cos(q1+q2)", |m| m.leg.end_point()[0], state)),
+        continuous(out_real("y", "m", "end point y = l1 sin q1 + l2 sin(q1+q2)", |m| m.leg.end_point()[1], state)),
+        robot_par!("m1", "kg", "thigh mass", m1),
+        robot_par!("m2", "kg", "calf mass", m2),
+        robot_par!("l1", "m", "thigh length", l1),
+        robot_par!("l2", "m", "calf length", l2),
+        robot_par!("lc1", "m", "hip to thigh centre of mass", lc1),
+        robot_par!("lc2", "m", "knee to calf centre of mass", lc2),
+        robot_par!("g", "m/s2", "acceleration of gravity", g),
+        fixed_real("q1_0", "rad", "initial hip angle (7 pi/36)", |m| m.q0[0], |m, v| m.q0[0] = v),
+        fixed_real("q2_0", "rad", "initial knee angle (-13 pi/36)", |m| m.q0[1], |m, v| m.q0[1] = v),
+        fixed_real("max_substep", "s", "longest RK4 sub-step inside a communication step", |m| m.leg.max_substep, |m, v| m.leg.max_substep = v),
+        Variable {
+            name: "scenario",
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: None,
+            unit: None,
+            description: "virtual patient scenario: paper, passive, weak, strong, or a file <name>.toml in resources/",
+            min: None,
+            max: None,
+            depends_on: None,
+            access: Access::String(|m| m.scenario.as_str(), Some(|m, s| m.scenario = s.to_string())),
+        },
+    ];
+    v
+}
+
+impl Leg2Dof {
+    fn check(&self) -> Result<(), String> {
+        let r: &Robot = &self.leg.robot;
+        for (name, v) in [
+            ("m1", r.m1),
+            ("m2", r.m2),
+            ("l1", r.l1),
+            ("l2", r.l2),
+            ("lc1", r.lc1),
+            ("lc2", r.lc2),
+            ("max_substep", self.leg.max_substep),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!(
+                    "parameter {name}: must be a finite number > 0, is {v}"
+                ));
+            }
+        }
+        if !(r.g.is_finite() && r.g >= 0.0) {
+            return Err(format!(
+                "parameter g: must be a finite number >= 0, is {}",
+                r.g
+            ));
+        }
+        for (name, v) in [("q1_0", self.q0[0]), ("q2_0", self.q0[1])] {
+            if !v.is_finite() {
+                return Err(format!("parameter {name}: must be finite, is {v}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The leg at rest at q0 at time t, with F_h sampled there.
+    fn place(&mut self, t: f64) {
+        self.leg.q = Vector2::new(self.q0[0], self.q0[1]);
+        self.leg.dq = Vector2::zeros();
+        self.leg.t = t;
+        self.leg.sample_force();
+    }
+}
+
+impl FmuModel for Leg2Dof {
+    fn info() -> &'static ModelInfo {
+        &INFO
+    }
+
+    fn variables() -> &'static [Variable<Self>] {
+        static VARS: OnceLock<Vec<Variable<Leg2Dof>>> = OnceLock::new();
+        VARS.get_or_init(table)
+    }
+
+    fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
+        let scenario = Scenario::built_in("paper").expect("the paper scenario is built in");
+        Ok(Leg2Dof {
+            leg: Leg::new(Robot::default(), scenario, 0.0),
+            scenario: "paper".into(),
+            q0: Q0,
+            resources: resources.map(Path::to_path_buf),
+        })
+    }
+
+    fn refresh_outputs(&mut self) {
+        if self.check().is_ok() {
+            if let Ok(s) = Scenario::find(&self.scenario, self.resources.as_deref()) {
+                self.leg.scenario = s;
+            }
+            self.place(self.leg.t);
+        }
+    }
+
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), String> {
+        self.check()?;
+        self.leg.scenario = Scenario::find(&self.scenario, self.resources.as_deref())
+            .map_err(|e| format!("parameter scenario: {e}"))?;
+        self.place(start_time);
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn EventSink) -> StepOutcome {
+        const NAMES: [&str; 6] = ["tau1", "tau2", "q_des1", "q_des2", "dq_des1", "dq_des2"];
+        let l = &self.leg;
+        let inputs = [
+            l.tau[0],
+            l.tau[1],
+            l.target.q[0],
+            l.target.q[1],
+            l.target.dq[0],
+            l.target.dq[1],
+        ];
+        if let Some(i) = inputs.iter().position(|v| !v.is_finite()) {
+            return StepOutcome::Error(format!(
+                "input {} is not a finite number ({})",
+                NAMES[i], inputs[i]
+            ));
+        }
+        self.leg.t = t;
+        self.leg.step(h);
+        StepOutcome::Ok
+    }
+
+    fn snapshot(&self) -> Vec<u8> {
+        postcard::to_allocvec(self).expect("the leg state serializes")
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let mut m: Leg2Dof = postcard::from_bytes(bytes)
+            .map_err(|e| format!("Leg2Dof state does not decode: {e}"))?;
+        m.check()
+            .map_err(|e| format!("Leg2Dof state holds invalid parameters: {e}"))?;
+        m.resources = self.resources.clone();
+        *self = m;
+        Ok(())
+    }
+}

@@ -1,0 +1,199 @@
+//! Pieces both variable tables use: the units of `UnitDefinitions` and constructors for the
+//! common kinds of rows.
+
+use crate::fmi::variables::{Access, Causality, Initial, Unit, Variability, Variable};
+
+/// Every unit either model declares, with its SI base-unit exponents.
+pub const UNITS: &[Unit] = &[
+    Unit {
+        name: "1",
+        kg: 0,
+        m: 0,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "rad",
+        kg: 0,
+        m: 0,
+        s: 0,
+        rad: 1,
+    },
+    Unit {
+        name: "rad/s",
+        kg: 0,
+        m: 0,
+        s: -1,
+        rad: 1,
+    },
+    Unit {
+        name: "1/s",
+        kg: 0,
+        m: 0,
+        s: -1,
+        rad: 0,
+    },
+    Unit {
+        name: "s",
+        kg: 0,
+        m: 0,
+        s: 1,
+        rad: 0,
+    },
+    Unit {
+        name: "m",
+        kg: 0,
+        m: 1,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "kg",
+        kg: 1,
+        m: 0,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "kg.m2",
+        kg: 1,
+        m: 2,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "m/s2",
+        kg: 0,
+        m: 1,
+        s: -2,
+        rad: 0,
+    },
+    Unit {
+        name: "N",
+        kg: 1,
+        m: 1,
+        s: -2,
+        rad: 0,
+    },
+    Unit {
+        name: "N/m",
+        kg: 1,
+        m: 0,
+        s: -2,
+        rad: 0,
+    },
+    Unit {
+        name: "N.s/m",
+        kg: 1,
+        m: 0,
+        s: -1,
+        rad: 0,
+    },
+    Unit {
+        name: "N.m",
+        kg: 1,
+        m: 2,
+        s: -2,
+        rad: 0,
+    },
+    Unit {
+        name: "N.m/rad",
+        kg: 1,
+        m: 2,
+        s: -2,
+        rad: -1,
+    },
+    Unit {
+        name: "N.m.s/rad",
+        kg: 1,
+        m: 2,
+        s: -1,
+        rad: -1,
+    },
+    Unit {
+        name: "N.m.s/rad3",
+        kg: 1,
+        m: 2,
+        s: -1,
+        rad: -3,
+    },
+    Unit {
+        name: "N.m.s2/rad3",
+        kg: 1,
+        m: 2,
+        s: 0,
+        rad: -3,
+    },
+];
+
+/// A continuous Real input; its start value is what the getter reads from a new instance.
+pub fn real_input<M>(
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    get: fn(&M) -> f64,
+    set: fn(&mut M, f64),
+) -> Variable<M> {
+    Variable {
+        name,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: None,
+        unit: Some(unit),
+        description,
+        min: None,
+        max: None,
+        depends_on: None,
+        access: Access::Real(get, Some(set)),
+    }
+}
+
+/// A Real output, calculated from the inputs in initialization mode. `variability` is
+/// discrete for the sampled controller (its outputs change only at communication points).
+pub fn out_real<M>(
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    get: fn(&M) -> f64,
+    depends_on: Option<&'static [&'static str]>,
+) -> Variable<M> {
+    Variable {
+        name,
+        causality: Causality::Output,
+        variability: Variability::Discrete,
+        initial: Some(Initial::Calculated),
+        unit: Some(unit),
+        description,
+        min: None,
+        max: None,
+        depends_on,
+        access: Access::Real(get, None),
+    }
+}
+
+/// An Integer output.
+pub fn out_int<M>(
+    name: &'static str,
+    description: &'static str,
+    get: fn(&M) -> i32,
+    depends_on: Option<&'static [&'static str]>,
+) -> Variable<M> {
+    Variable {
+        name,
+        causality: Causality::Output,
+        variability: Variability::Discrete,
+        initial: Some(Initial::Calculated),
+        unit: None,
+        description,
+        min: None,
+        max: None,
+        depends_on,
+        access: Access::Integer(get, None),
+    }
+}
+
+/// The same row, declared continuous (a plant's state outputs).
+pub fn continuous<M>(mut v: Variable<M>) -> Variable<M> {
+    v.variability = Variability::Continuous;
+    v
+}
