@@ -468,20 +468,15 @@ impl FmuModel for RehabController {
     }
 
     fn instantiate(_resources: Option<&Path>) -> Result<Self, String> {
-        let ctrl = MultiModeController::new_unchecked(Params::default(), 0.0);
+        let mut ctrl = MultiModeController::new_unchecked(Params::default(), 0.0);
         let input = Sample {
             q: Vector2::new(Q0[0], Q0[1]),
             dq: Vector2::zeros(),
             fh: Vector2::zeros(),
             resume: false,
         };
-        let mut m = RehabController {
-            out: MultiModeController::new_unchecked(Params::default(), 0.0).preview(0.0, &input),
-            ctrl,
-            input,
-        };
-        m.refresh_outputs();
-        Ok(m)
+        let out = ctrl.preview(0.0, &input);
+        Ok(RehabController { ctrl, input, out })
     }
 
     fn refresh_outputs(&mut self) {
