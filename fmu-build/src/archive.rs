@@ -85,3 +85,56 @@ pub fn write_fmu(
     std::fs::write(&path, buf.into_inner()).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(path)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn workspace_root() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .unwrap()
+            .to_path_buf()
+    }
+
+    #[test]
+    fn the_same_inputs_give_the_same_bytes() {
+        let root = workspace_root();
+        let so = b"\x7fELF stand-in for the shared library".to_vec();
+        let dirs = [0, 1].map(|i| {
+            let d = std::env::temp_dir().join(format!("fmu-build-det-{}-{i}", std::process::id()));
+            std::fs::create_dir_all(&d).unwrap();
+            d
+        });
+        for entry in rehab_fmu::models::registry() {
+            let a = std::fs::read(write_fmu(entry, &so, &root, &dirs[0]).unwrap()).unwrap();
+            let b = std::fs::read(write_fmu(entry, &so, &root, &dirs[1]).unwrap()).unwrap();
+            assert_eq!(a, b, "{}", entry.identifier());
+            // and the archive holds what an importer looks for, with '/' separators
+            let mut zip = zip::ZipArchive::new(std::io::Cursor::new(a)).unwrap();
+            let names: Vec<String> = (0..zip.len())
+                .map(|i| zip.by_index(i).unwrap().name().to_string())
+                .collect();
+            let id = entry.identifier();
+            for want in [
+                "modelDescription.xml".to_string(),
+                format!("binaries/linux64/{id}.so"),
+                "documentation/index.html".to_string(),
+            ] {
+                assert!(names.contains(&want), "{id}: {names:?}");
+            }
+            assert!(names
+                .iter()
+                .all(|n| !n.starts_with('/') && !n.starts_with('.')));
+            if id == "Leg2Dof" {
+                assert!(
+                    names.contains(&"resources/paper.toml".to_string()),
+                    "{names:?}"
+                );
+            }
+        }
+        for d in dirs {
+            std::fs::remove_dir_all(d).unwrap();
+        }
+    }
+}
