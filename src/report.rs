@@ -110,7 +110,7 @@ impl<W: Write> CsvWriter<W> {
     }
 
     pub fn write(&mut self, row: &Row) -> io::Result<()> {
-        if self.n % self.every == 0 {
+        if self.n.is_multiple_of(self.every) {
             let mut first = true;
             for (i, v) in row.iter().enumerate() {
                 if !first {
