@@ -1,0 +1,32 @@
+//! The packaged shared library exports exactly the FMI 2.0 common and Co-Simulation API: every
+//! function fmpy resolves at load, and nothing else an importer could trip on.
+
+mod common;
+
+use std::collections::BTreeSet;
+use std::process::Command;
+
+#[test]
+fn the_binary_exports_every_fmi2_function_and_nothing_else() {
+    let expected: BTreeSet<&str> = fmi_import::ffi::FUNCTION_NAMES.iter().copied().collect();
+    assert_eq!(expected.len(), 34);
+    for name in ["RehabController", "Leg2Dof"] {
+        let fmu = common::fmu(name);
+        // Every symbol resolves (the importer refuses a library that lacks one).
+        let lib = fmu.load().unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(lib.version().as_deref(), Some("2.0"));
+        assert_eq!(lib.types_platform().as_deref(), Some("default"));
+        let out = Command::new("nm")
+            .args(["-D", "--defined-only"])
+            .arg(fmu.binary_path())
+            .output()
+            .expect("nm (binutils) runs");
+        assert!(out.status.success(), "nm failed on {name}");
+        let defined: BTreeSet<String> = String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter_map(|l| l.split_whitespace().nth(2).map(str::to_string))
+            .collect();
+        let defined: BTreeSet<&str> = defined.iter().map(String::as_str).collect();
+        assert_eq!(defined, expected, "{name}: exported symbols");
+    }
+}
