@@ -217,6 +217,19 @@ impl Master {
                 "logStatusFatal",
             ]
         };
+        if !options.log_all {
+            // Instantiated with loggingOn, every category is on, and fmi2SetDebugLogging with a
+            // list only switches the listed ones: switch all off first, so that only those
+            // log (logAll traces every call, which costs more than the step itself).
+            ok(c.set_debug_logging(false, &[])?, "fmi2SetDebugLogging")?;
+            ok(p.set_debug_logging(false, &[])?, "fmi2SetDebugLogging")?;
+            // ... and forget the call traces logged before, which nobody asked for.
+            for inst in [&c, &p] {
+                if let Ok(mut lines) = inst.log_handle().lock() {
+                    lines.retain(|l| l.status != Status::Ok || l.category != "logAll");
+                }
+            }
+        }
         ok(c.set_debug_logging(true, cats)?, "fmi2SetDebugLogging")?;
         ok(p.set_debug_logging(true, cats)?, "fmi2SetDebugLogging")?;
 

@@ -1,0 +1,141 @@
+//! The interface contract both FMUs must follow (README, "Interface contract"), checked on the
+//! model descriptions before anything is loaded, so a wrong FMU, or the two swapped, is refused
+//! with every missing or mis-declared variable listed.
+
+use fmi_import::master::{CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER};
+use fmi_import::{Causality, ModelDescription, VarType};
+
+/// Controller outputs the summary is computed from (besides `tau1`, `tau2`).
+pub const SUMMARY_OUTPUTS: [&str; 3] = ["mode", "cycle", "e_norm"];
+/// An optional controller output: true while the safety supervisor holds the robot.
+pub const SUPERVISOR_STOP: &str = "supervisor_stop";
+
+/// A causality as a sentence names it.
+pub fn role(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "a parameter",
+        Causality::CalculatedParameter => "a calculated parameter",
+        Causality::Input => "an input",
+        Causality::Output => "an output",
+        Causality::Local => "a local variable",
+        Causality::Independent => "the independent variable",
+    }
+}
+
+fn need(
+    md: &ModelDescription,
+    name: &str,
+    causality: Causality,
+    types: &[VarType],
+    problems: &mut Vec<String>,
+) {
+    match md.variable(name) {
+        None => problems.push(format!("{name} is missing")),
+        Some(v) => {
+            if v.causality != causality {
+                problems.push(format!(
+                    "{name} is {}; the contract needs {}",
+                    role(v.causality),
+                    role(causality)
+                ));
+            }
+            if !types.contains(&v.var_type) {
+                problems.push(format!(
+                    "{name} is {:?}; the contract needs {}",
+                    v.var_type,
+                    types
+                        .iter()
+                        .map(|t| format!("{t:?}"))
+                        .collect::<Vec<_>>()
+                        .join(" or ")
+                ));
+            }
+        }
+    }
+}
+
+const REAL: &[VarType] = &[VarType::Real];
+const NUMBER: &[VarType] = &[VarType::Integer, VarType::Enumeration, VarType::Real];
+
+/// What keeps `md` from being the controller of a coupling (empty: nothing).
+pub fn controller_problems(md: &ModelDescription) -> Vec<String> {
+    let mut p = Vec::new();
+    for name in PLANT_TO_CONTROLLER {
+        need(md, name, Causality::Input, REAL, &mut p);
+    }
+    for name in CONTROLLER_TO_PLANT {
+        need(md, name, Causality::Output, REAL, &mut p);
+    }
+    need(md, "mode", Causality::Output, NUMBER, &mut p);
+    need(md, "cycle", Causality::Output, NUMBER, &mut p);
+    need(md, "e_norm", Causality::Output, REAL, &mut p);
+    if md.variable(SUPERVISOR_STOP).is_some() {
+        need(
+            md,
+            SUPERVISOR_STOP,
+            Causality::Output,
+            &[VarType::Boolean, VarType::Integer, VarType::Real],
+            &mut p,
+        );
+    }
+    p
+}
+
+/// What keeps `md` from being the leg of a coupling (empty: nothing).
+pub fn leg_problems(md: &ModelDescription) -> Vec<String> {
+    let mut p = Vec::new();
+    for name in PLANT_TO_CONTROLLER {
+        need(md, name, Causality::Output, REAL, &mut p);
+    }
+    for name in CONTROLLER_TO_PLANT {
+        need(md, name, Causality::Input, REAL, &mut p);
+    }
+    p
+}
+
+fn report(flag: &str, path: &str, md: &ModelDescription, side: &str, p: &[String]) -> String {
+    format!(
+        "{flag} {path} ({}) does not follow the {side} side of the interface contract:\n  - {}",
+        md.model_name,
+        p.join("\n  - ")
+    )
+}
+
+/// Both FMUs checked; the error lists every problem and says when the two look swapped.
+pub fn check(
+    controller: &ModelDescription,
+    controller_path: &str,
+    leg: &ModelDescription,
+    leg_path: &str,
+) -> Result<(), String> {
+    let cp = controller_problems(controller);
+    let lp = leg_problems(leg);
+    let mut msgs = Vec::new();
+    if !cp.is_empty() {
+        msgs.push(report(
+            "--controller",
+            controller_path,
+            controller,
+            "controller",
+            &cp,
+        ));
+    }
+    if !lp.is_empty() {
+        msgs.push(report("--leg", leg_path, leg, "leg", &lp));
+    }
+    if msgs.is_empty() {
+        return Ok(());
+    }
+    if controller_problems(leg).is_empty() && leg_problems(controller).is_empty() {
+        msgs.push("(the two follow the contract the other way round: were --controller and --leg swapped?)".into());
+    } else if !cp.is_empty() && leg_problems(controller).is_empty() {
+        msgs.push(format!(
+            "({controller_path} looks like a leg FMU, not a controller)"
+        ));
+    } else if !lp.is_empty() && controller_problems(leg).is_empty() {
+        msgs.push(format!(
+            "({leg_path} looks like a controller FMU, not a leg)"
+        ));
+    }
+    Err(msgs.join("\n"))
+}

@@ -1,0 +1,453 @@
+//! `rehab-cosim` as a user runs it: the binary on the packaged FMUs (the test command builds
+//! them first: `cargo run --release -p fmu-build -- --no-cosim`).
+
+use rehab_fmu::controller::modes::Mode;
+use rehab_fmu::controller::params::Params;
+use rehab_fmu::plant::scenario::Scenario;
+use rehab_fmu::report::{self, Summary};
+use rehab_fmu::sim::simulate;
+use serde_json::Value;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicU32, Ordering};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+fn fmu(name: &str) -> PathBuf {
+    let p = root().join("target/fmu").join(format!("{name}.fmu"));
+    assert!(
+        p.is_file(),
+        "{} is missing: build the FMUs with `cargo run --release -p fmu-build -- --no-cosim`",
+        p.display()
+    );
+    p
+}
+
+/// A fresh scratch directory for one test.
+fn scratch(tag: &str) -> PathBuf {
+    static N: AtomicU32 = AtomicU32::new(0);
+    let d = std::env::temp_dir().join(format!(
+        "rehab-cosim-test-{}-{tag}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    ));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn cosim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rehab-cosim"))
+        .args(args)
+        .output()
+        .expect("rehab-cosim runs")
+}
+
+/// Run with the two packaged FMUs and `extra`; the summary, or a panic with stderr.
+fn summary(extra: &[&str]) -> Value {
+    let (c, l) = (fmu("RehabController"), fmu("Leg2Dof"));
+    let mut args = vec![
+        "--controller",
+        c.to_str().unwrap(),
+        "--leg",
+        l.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let out = cosim(&args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{args:?} failed: {stderr}");
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(stdout.lines().count(), 1, "one JSON line: {stdout}");
+    serde_json::from_str(stdout.trim()).unwrap()
+}
+
+/// Run expecting failure; (exit code, stderr).
+fn failure(args: &[&str]) -> (i32, String) {
+    let out = cosim(args);
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert!(out.stdout.is_empty(), "no summary on failure");
+    (
+        out.status.code().unwrap(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("{v} is not a number"))
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0)
+}
+
+#[test]
+fn the_paper_run_summary_equals_the_in_process_simulators_table() {
+    let s = summary(&[]);
+    let records = simulate(
+        Params::default(),
+        Scenario::built_in("paper").unwrap(),
+        1e-3,
+        280.0,
+    )
+    .unwrap();
+    let mut want = Summary::default();
+    for r in &records {
+        want.add(&r.row());
+    }
+    assert_eq!(s["controller"], "RehabController");
+    assert_eq!(s["leg"], "Leg2Dof");
+    assert_eq!(s["steps"].as_u64().unwrap(), records.len() as u64);
+    assert_eq!((f(&s["stop"]), f(&s["step"])), (280.0, 1e-3));
+
+    let rms = s["rms_e_per_cycle"].as_array().unwrap();
+    assert_eq!(rms.len(), want.cycles.len());
+    assert_eq!(s["cycles"].as_u64().unwrap(), 28);
+    for (got, c) in rms.iter().zip(&want.cycles) {
+        assert!(
+            close(f(got), c.rms_e()),
+            "cycle {}: {got} vs {}",
+            c.cycle,
+            c.rms_e()
+        );
+    }
+    let peak = want.cycles.iter().map(|c| c.peak_tau).fold(0.0, f64::max);
+    assert!(
+        close(f(&s["peak_tau"]), peak),
+        "{} vs {peak}",
+        s["peak_tau"]
+    );
+
+    let n = records.len() as f64;
+    let samples = |m: Mode| {
+        want.cycles
+            .iter()
+            .map(|c| c.mode_samples[m as usize])
+            .sum::<u64>() as f64
+    };
+    let share = &s["mode_share"];
+    assert!(close(
+        f(&share["safety_stop"]),
+        samples(Mode::SafetyStop) / n
+    ));
+    assert!(close(
+        f(&share["robot_dominant"]),
+        samples(Mode::RobotDominant) / n
+    ));
+    assert!(close(
+        f(&share["patient_dominant"]),
+        samples(Mode::PatientDominant) / n
+    ));
+    assert_eq!(f(&share["other"]), 0.0);
+    assert!(close(
+        f(&s["safety_stop_s"]),
+        samples(Mode::SafetyStop) * 1e-3
+    ));
+
+    // README: safety-stop until 4.436 s, ..., the push stops the robot at 273.4 s.
+    assert!(
+        close(f(&s["initial_stop_s"]), 4.436),
+        "{}",
+        s["initial_stop_s"]
+    );
+    assert_eq!(s["safety_stop_count"], 1);
+    let first = f(&s["first_stop_t"]);
+    assert!((first - 273.4).abs() < 0.05, "{first}");
+    assert_eq!(
+        s["mode_switches"].as_u64().unwrap(),
+        want.switches.len() as u64
+    );
+    assert_eq!(s["supervisor_stop_count"], 0);
+    assert_eq!(s["csv"], Value::Null);
+}
+
+#[test]
+fn the_csv_holds_every_nth_step_with_the_contract_outputs() {
+    let dir = scratch("csv");
+    let csv = dir.join("run.csv");
+    let s = summary(&[
+        "--stop",
+        "12",
+        "--out",
+        csv.to_str().unwrap(),
+        "--every",
+        "7",
+    ]);
+    assert_eq!(s["csv"], csv.to_str().unwrap());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[0], "time");
+    for name in report::COLUMNS {
+        if name == "resume" {
+            continue; // an input of the controller, not an output
+        }
+        assert!(header.contains(&name), "{name} missing from {header:?}");
+    }
+    assert!(header.contains(&"supervisor_stop"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 12000usize.div_ceil(7));
+    let records = simulate(
+        Params::default(),
+        Scenario::built_in("paper").unwrap(),
+        1e-3,
+        12.0,
+    )
+    .unwrap();
+    for (i, row) in rows.iter().enumerate() {
+        assert_eq!(row.len(), header.len());
+        let want = records[7 * i].row();
+        for (j, name) in report::COLUMNS.iter().enumerate() {
+            if *name == "resume" {
+                continue;
+            }
+            let got: f64 = row[header.iter().position(|h| h == name).unwrap()]
+                .parse()
+                .unwrap();
+            assert!(close(got, want[j]), "row {i} {name}: {got} vs {}", want[j]);
+        }
+    }
+    let mode = header.iter().position(|h| *h == "mode").unwrap();
+    assert_eq!(rows[0][mode], "0", "integers are written as integers");
+}
+
+/// `summary` of a run of `stop` seconds with `--set` for each of `sets`, then `extra`.
+fn with_sets(stop: &str, sets: &[&str], extra: &[&str]) -> Value {
+    let mut args = vec!["--stop", stop];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    args.extend_from_slice(extra);
+    summary(&args)
+}
+
+#[test]
+fn parameters_reach_the_fmu_they_name() {
+    let weak = with_sets("30", &["leg.scenario=weak"], &[]);
+    // c (and d < c) below the weak patient's r_par (−3 N): patient-dominant from cycle 2.
+    let lenient = with_sets("30", &["leg.scenario=weak", "c=-5", "d=-6"], &[]);
+    let qualified = with_sets(
+        "30",
+        &["scenario=weak", "controller.c=-5", "controller.d=-6"],
+        &[],
+    );
+    assert!(f(&weak["mode_share"]["patient_dominant"]) < 0.01, "{weak}");
+    assert!(
+        f(&lenient["mode_share"]["patient_dominant"]) > 0.3,
+        "{lenient}"
+    );
+    // The same assignment, bare or qualified, is the same run.
+    for k in ["rms_e_per_cycle", "mode_share", "peak_tau", "safety_stop_s"] {
+        assert_eq!(lenient[k], qualified[k], "{k}");
+    }
+    assert_eq!(lenient["set"]["controller"]["c"], "-5");
+    assert_eq!(lenient["set"]["leg"]["scenario"], "weak");
+    // A later --set wins.
+    let last = with_sets("30", &["scenario=weak", "d=-6", "c=9", "c=-5"], &[]);
+    assert_eq!(last["rms_e_per_cycle"], lenient["rms_e_per_cycle"]);
+}
+
+#[test]
+fn a_scenario_file_drives_the_virtual_patient() {
+    let dir = scratch("scenario");
+    let file = dir.join("lagging.toml");
+    std::fs::write(
+        &file,
+        "name = \"lagging\"\nperiod = 10.0\nduration = 30.0\npatient = { k_h = 0.0, d_h = 0.0, f_par = -3.0, f_ort = 0.3 }\n",
+    )
+    .unwrap();
+    let set = format!("leg.scenario={}", file.display());
+    let from_file = with_sets("30", &[&set], &[]);
+    let built_in = with_sets("30", &["leg.scenario=weak"], &[]);
+    assert_eq!(from_file["rms_e_per_cycle"], built_in["rms_e_per_cycle"]);
+    assert_eq!(from_file["peak_tau"], built_in["peak_tau"]);
+}
+
+#[test]
+fn params_files_in_toml_and_json_equal_the_same_sets() {
+    let dir = scratch("params");
+    let toml = dir.join("p.toml");
+    let json = dir.join("p.json");
+    std::fs::write(
+        &toml,
+        "[controller]\na = 0.3\nc = -5\nd = -6\n[leg]\nscenario = \"weak\"\n",
+    )
+    .unwrap();
+    std::fs::write(
+        &json,
+        r#"{"controller": {"a": 0.3, "d": -6}, "c": -5, "leg.scenario": "weak"}"#,
+    )
+    .unwrap();
+    let by_set = with_sets("20", &["a=0.3", "c=-5", "d=-6", "scenario=weak"], &[]);
+    let by_toml = summary(&["--stop", "20", "--params", toml.to_str().unwrap()]);
+    let by_json = summary(&["--stop", "20", "--params", json.to_str().unwrap()]);
+    for s in [&by_toml, &by_json] {
+        assert_eq!(s["rms_e_per_cycle"], by_set["rms_e_per_cycle"]);
+        assert_eq!(s["mode_share"], by_set["mode_share"]);
+        assert_eq!(s["set"], by_set["set"]);
+    }
+    // --set wins over the file, whatever the order on the line.
+    let over = with_sets("20", &["c=9"], &["--params", toml.to_str().unwrap()]);
+    assert_eq!(over["set"]["controller"]["c"], "9");
+    // a = 0.3 is still below ‖e(0)‖ = 0.360, so the run starts in a stop, but leaves it
+    // earlier than with a = π/12: a reached the controller.
+    let default_a = with_sets("20", &["c=-5", "d=-6", "scenario=weak"], &[]);
+    assert!(f(&by_set["initial_stop_s"]) < f(&default_a["initial_stop_s"]));
+}
+
+#[test]
+fn bad_parameters_are_refused_with_a_clear_message() {
+    let (c, l) = (fmu("RehabController"), fmu("Leg2Dof"));
+    let (c, l) = (c.to_str().unwrap(), l.to_str().unwrap());
+    let run = |extra: &[&str]| {
+        let mut a = vec!["--controller", c, "--leg", l, "--stop", "1"];
+        a.extend_from_slice(extra);
+        failure(&a)
+    };
+    let (code, e) = run(&["--set", "m1=4"]);
+    assert_eq!(code, 2);
+    assert!(
+        e.contains("both RehabController and Leg2Dof") && e.contains("controller.m1"),
+        "{e}"
+    );
+    let (_, e) = run(&["--set", "no_such=1"]);
+    assert!(
+        e.contains("neither RehabController nor Leg2Dof has a variable no_such"),
+        "{e}"
+    );
+    let (_, e) = run(&["--set", "leg.a=0.3"]);
+    assert!(e.contains("leg (Leg2Dof) has no variable a"), "{e}");
+    let (code, e) = run(&["--set", "a=steep"]);
+    assert_eq!(code, 2);
+    assert!(
+        e.contains("RehabController.a") && e.contains("`steep` is not a valid Real"),
+        "{e}"
+    );
+    let (_, e) = run(&["--set", "controller.tau1=3"]);
+    assert!(e.contains("tau1 is an output and cannot be set"), "{e}");
+    let (_, e) = run(&["--set", "D_learning_consistent=maybe"]);
+    assert!(e.contains("Boolean"), "{e}");
+    // Accepted by type, refused by the FMU: its own reason comes through.
+    let (code, e) = run(&["--set", "leg.scenario=no-such-patient"]);
+    assert_eq!(code, 2);
+    assert!(e.contains("no-such-patient") && e.contains("paper"), "{e}");
+    let (_, e) = run(&["--set", "a=-1"]);
+    assert!(
+        e.contains("parameter a: must be a finite number > 0"),
+        "{e}"
+    );
+    let dir = scratch("badparams");
+    let p = dir.join("p.toml");
+    std::fs::write(&p, "[plant]\nx = 1\n").unwrap();
+    let (_, e) = run(&["--params", p.to_str().unwrap()]);
+    assert!(e.contains("unknown table [plant]"), "{e}");
+    let (_, e) = run(&["--params", dir.join("missing.toml").to_str().unwrap()]);
+    assert!(e.contains("missing.toml"), "{e}");
+}
+
+/// A copy of `src` with its modelDescription.xml passed through `edit`.
+fn edited_fmu(src: &Path, dst: &Path, edit: impl Fn(&str) -> String) {
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
+    let mut out = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
+    for i in 0..archive.len() {
+        let mut entry = archive.by_index(i).unwrap();
+        let name = entry.name().to_string();
+        let mut bytes = Vec::new();
+        entry.read_to_end(&mut bytes).unwrap();
+        if name == "modelDescription.xml" {
+            bytes = edit(std::str::from_utf8(&bytes).unwrap()).into_bytes();
+        }
+        if entry.is_dir() {
+            out.add_directory(name, zip::write::SimpleFileOptions::default())
+                .unwrap();
+        } else {
+            out.start_file(name, zip::write::SimpleFileOptions::default())
+                .unwrap();
+            out.write_all(&bytes).unwrap();
+        }
+    }
+    out.finish().unwrap();
+}
+
+#[test]
+fn a_wrong_fmu_is_refused_with_what_it_lacks() {
+    let (c, l) = (fmu("RehabController"), fmu("Leg2Dof"));
+    let (cs, ls) = (c.to_str().unwrap(), l.to_str().unwrap());
+    let (code, e) = failure(&["--controller", ls, "--leg", cs]);
+    assert_eq!(code, 2);
+    assert!(e.contains("swapped"), "{e}");
+    assert!(
+        e.contains("tau1 is an input; the contract needs an output"),
+        "{e}"
+    );
+    let (_, e) = failure(&["--controller", cs, "--leg", cs]);
+    assert!(
+        e.contains("--leg") && e.contains("looks like a controller FMU"),
+        "{e}"
+    );
+
+    let dir = scratch("wrong");
+    let junk = dir.join("junk.fmu");
+    std::fs::write(&junk, b"not a zip archive").unwrap();
+    let (code, e) = failure(&["--controller", junk.to_str().unwrap(), "--leg", ls]);
+    assert_eq!(code, 2);
+    assert!(e.contains("junk.fmu: not a usable FMU"), "{e}");
+    let (_, e) = failure(&["--controller", "nowhere.fmu", "--leg", ls]);
+    assert!(e.contains("nowhere.fmu: no such file"), "{e}");
+
+    // A controller without the outputs the summary needs.
+    let lacking = dir.join("Lacking.fmu");
+    edited_fmu(&c, &lacking, |xml| {
+        xml.replace("name=\"mode\"", "name=\"op_mode\"")
+            .replace("name=\"e_norm\"", "name=\"err\"")
+    });
+    let (code, e) = failure(&["--controller", lacking.to_str().unwrap(), "--leg", ls]);
+    assert_eq!(code, 2);
+    assert!(
+        e.contains("mode is missing") && e.contains("e_norm is missing"),
+        "{e}"
+    );
+    // A leg whose coupling output is declared as an Integer.
+    let odd = dir.join("Odd.fmu");
+    edited_fmu(&l, &odd, |xml| {
+        let at = xml.find("name=\"Fh_x\"").unwrap();
+        let real = at + xml[at..].find("<Real").unwrap();
+        let end = real + xml[real..].find("/>").unwrap() + 2;
+        format!("{}<Integer/>{}", &xml[..real], &xml[end..])
+    });
+    let (_, e) = failure(&["--controller", cs, "--leg", odd.to_str().unwrap()]);
+    assert!(
+        e.contains("Fh_x is Integer; the contract needs Real"),
+        "{e}"
+    );
+}
+
+#[test]
+fn list_and_help() {
+    let (c, l) = (fmu("RehabController"), fmu("Leg2Dof"));
+    let out = cosim(&[
+        "--controller",
+        c.to_str().unwrap(),
+        "--leg",
+        l.to_str().unwrap(),
+        "--list",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("controller.a "), "{text}");
+    assert!(text.contains("leg.scenario "), "{text}");
+    assert!(text.contains("[in both: qualify it]"), "{text}");
+    let out = cosim(&["--help"]);
+    assert!(out.status.success());
+    assert!(String::from_utf8(out.stdout)
+        .unwrap()
+        .contains("--set NAME=VALUE"));
+    let (code, e) = failure(&["--controller", "c.fmu"]);
+    assert_eq!(code, 2);
+    assert!(e.contains("--leg is required"), "{e}");
+}

@@ -1,0 +1,106 @@
+//! rehab-cosim against the importer's own Master loop: the same numbers, about the same speed,
+//! and no per-call trace logging left on (which once made a 280 s run four times slower).
+
+use fmi_import::master::{Master, Options};
+use fmi_import::Fmu;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn fmu_path(name: &str) -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .join("target/fmu")
+        .join(format!("{name}.fmu"));
+    assert!(
+        p.is_file(),
+        "{} is missing: build the FMUs with `cargo run --release -p fmu-build -- --no-cosim`",
+        p.display()
+    );
+    p
+}
+
+/// The bare harness: the Master stepping the paper run, recording what the CLI records.
+fn harness(stop: f64) -> (Duration, f64, Vec<fmi_import::LogLine>) {
+    let t0 = Instant::now();
+    let c = Fmu::unpack(fmu_path("RehabController")).unwrap();
+    let l = Fmu::unpack(fmu_path("Leg2Dof")).unwrap();
+    let cols = rehab_cosim::run::columns(c.model_description(), l.model_description());
+    let names: Vec<&str> = cols.iter().map(String::as_str).collect();
+    let options = Options {
+        stop,
+        ..Options::default()
+    };
+    let mut m = Master::new(&c, &l, options, &names).unwrap();
+    let i_e = cols.iter().position(|c| c == "e_norm").unwrap();
+    let mut row = vec![0.0; cols.len()];
+    let (mut sum, mut n) = (0.0, 0u64);
+    let mut log = Vec::new();
+    while !m.done() {
+        assert!(m.step(&mut row).unwrap().is_success());
+        sum += row[i_e] * row[i_e];
+        n += 1;
+        log.extend(m.controller.take_log());
+        log.extend(m.plant.take_log());
+    }
+    m.terminate().unwrap();
+    (t0.elapsed(), (sum / n as f64).sqrt(), log)
+}
+
+fn cli(stop: f64) -> (Duration, serde_json::Value) {
+    let t0 = Instant::now();
+    let out = Command::new(env!("CARGO_BIN_EXE_rehab-cosim"))
+        .args([
+            "--controller",
+            fmu_path("RehabController").to_str().unwrap(),
+        ])
+        .args(["--leg", fmu_path("Leg2Dof").to_str().unwrap()])
+        .args(["--stop", &stop.to_string()])
+        .output()
+        .unwrap();
+    let elapsed = t0.elapsed();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (elapsed, serde_json::from_slice(&out.stdout).unwrap())
+}
+
+#[test]
+fn the_master_logs_only_what_it_asked_for() {
+    let (_, _, log) = harness(10.0);
+    let traces: Vec<_> = log.iter().filter(|l| l.category == "logAll").collect();
+    assert!(
+        traces.is_empty(),
+        "{} call traces, e.g. {:?}",
+        traces.len(),
+        traces.first()
+    );
+    // The events it did ask for still arrive: the exit from the initial stop at 4.435 s.
+    assert!(
+        log.iter()
+            .any(|l| l.category == "logEvents" && l.message.starts_with("t = 4.43")),
+        "{log:?}"
+    );
+}
+
+#[test]
+fn a_280_s_run_is_as_fast_as_the_bare_harness_and_agrees_with_it() {
+    // Best of two, so a busy moment on a shared machine does not decide.
+    let (h1, rms, _) = harness(280.0);
+    let (h2, _, _) = harness(280.0);
+    let (c1, s) = cli(280.0);
+    let (c2, _) = cli(280.0);
+    let (h, c) = (h1.min(h2), c1.min(c2));
+    println!(
+        "280 s run: harness {h:?}, rehab-cosim {c:?} (process, unpacking and summary included)"
+    );
+    assert_eq!(s["rms_e"].as_f64().unwrap(), rms);
+    // The CLI adds a process, two unpacks and the summary to the same loop.
+    assert!(
+        c.as_secs_f64() <= 1.5 * h.as_secs_f64() + 0.2,
+        "rehab-cosim {c:?} vs harness {h:?}"
+    );
+}
