@@ -141,7 +141,7 @@ impl<M: FmuModel> Instance<M> {
 
     /// The state check every call starts with.
     pub(super) fn enter(&mut self, call: Call) -> bool {
-        self.log.trace(|| call.name().to_string());
+        self.log.trace(|| call.name());
         if call.allowed_in(self.state) {
             return true;
         }

@@ -100,7 +100,7 @@ impl Logger {
     /// Passes the line to the importer if the filtering rule lets it through.
     pub(crate) fn line(&self, status: Fmi2Status, category: LogCategory, message: &str) {
         if status >= Fmi2Status::Error || self.is_enabled(category) {
-            self.emit(status, category, message);
+            self.emit(status, category, format_args!("{message}"));
         }
     }
 
@@ -117,14 +117,22 @@ impl Logger {
     }
 
     /// A call trace under `logAll`; formatted only when someone listens.
-    pub(crate) fn trace(&self, message: impl FnOnce() -> String) {
+    pub(crate) fn trace<D: fmt::Display>(&self, message: impl FnOnce() -> D) {
         if self.enabled[index(LogCategory::All)] {
-            self.emit(Fmi2Status::Ok, LogCategory::All, &message());
+            self.emit(
+                Fmi2Status::Ok,
+                LogCategory::All,
+                format_args!("{}", message()),
+            );
         }
     }
 
-    fn emit(&self, status: Fmi2Status, category: LogCategory, message: &str) {
-        let text = lossless_cstring(message);
+    fn emit(&self, status: Fmi2Status, category: LogCategory, message: fmt::Arguments<'_>) {
+        let mut text = LineBuffer::new();
+        // Writing to a LineBuffer cannot fail; a Display impl that errs leaves a partial line,
+        // which is still worth passing on.
+        let _ = fmt::Write::write_fmt(&mut text, message);
+        let text = text.as_c_str();
         // SAFETY: the callback is the non-NULL logger the importer gave to fmi2Instantiate,
         // which must stay callable until fmi2FreeInstance. The message goes in as the
         // argument of a constant "%s" format, so a '%' in it is never interpreted; every
@@ -139,6 +147,67 @@ impl Logger {
                 text.as_ptr(),
             );
         }
+    }
+}
+
+/// Bytes of a log line kept on the stack, the NUL included; every line the models log is far
+/// shorter, so logging with events on allocates nothing either. Longer lines move to the heap
+/// whole rather than being cut.
+const STACK_LINE: usize = 512;
+
+/// A log line being formatted, as the C string the callback receives: interior NULs become
+/// U+FFFD, as in [`lossless_cstring`].
+struct LineBuffer {
+    stack: [u8; STACK_LINE],
+    len: usize,
+    heap: Option<Vec<u8>>,
+}
+
+impl LineBuffer {
+    fn new() -> Self {
+        LineBuffer {
+            stack: [0; STACK_LINE],
+            len: 0,
+            heap: None,
+        }
+    }
+
+    fn push(&mut self, bytes: &[u8]) {
+        if let Some(heap) = &mut self.heap {
+            heap.extend_from_slice(bytes);
+        } else if self.len + bytes.len() < STACK_LINE {
+            self.stack[self.len..self.len + bytes.len()].copy_from_slice(bytes);
+            self.len += bytes.len();
+        } else {
+            let mut heap = Vec::with_capacity(2 * (self.len + bytes.len()) + 1);
+            heap.extend_from_slice(&self.stack[..self.len]);
+            heap.extend_from_slice(bytes);
+            self.heap = Some(heap);
+        }
+    }
+
+    fn as_c_str(&mut self) -> &CStr {
+        self.push(&[0]);
+        let bytes = match &self.heap {
+            Some(heap) => &heap[..],
+            None => &self.stack[..self.len],
+        };
+        // Exactly one NUL, at the end: `write_str` replaced every other.
+        CStr::from_bytes_with_nul(bytes).unwrap_or_default()
+    }
+}
+
+impl fmt::Write for LineBuffer {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        let mut parts = s.split('\0');
+        if let Some(first) = parts.next() {
+            self.push(first.as_bytes());
+        }
+        for part in parts {
+            self.push("\u{FFFD}".as_bytes());
+            self.push(part.as_bytes());
+        }
+        Ok(())
     }
 }
 
@@ -158,7 +227,43 @@ impl EventSink for Logger {
 
     fn log(&mut self, category: LogCategory, message: fmt::Arguments<'_>) {
         if self.is_enabled(category) {
-            self.line(status_of(category), category, &message.to_string());
+            self.emit(status_of(category), category, message);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(args: fmt::Arguments<'_>) -> Vec<u8> {
+        let mut b = LineBuffer::new();
+        fmt::Write::write_fmt(&mut b, args).unwrap();
+        b.as_c_str().to_bytes_with_nul().to_vec()
+    }
+
+    #[test]
+    fn a_line_is_the_lossless_c_string_of_its_text_at_any_length() {
+        for len in [0, 1, 510, 511, 512, 513, 5000] {
+            for text in ["m".repeat(len), format!("a\0{}\0", "b".repeat(len))] {
+                let expected = lossless_cstring(&text);
+                assert_eq!(
+                    line(format_args!("{text}")),
+                    expected.as_bytes_with_nul(),
+                    "{len}"
+                );
+                // Pieces that cross the stack's end one at a time.
+                assert_eq!(
+                    line(format_args!(
+                        "{}{}{}",
+                        &text[..text.len() / 2],
+                        "",
+                        &text[text.len() / 2..]
+                    )),
+                    expected.as_bytes_with_nul(),
+                    "{len}, in pieces"
+                );
+            }
         }
     }
 }

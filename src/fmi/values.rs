@@ -78,6 +78,48 @@ impl<M> Write<M> {
     }
 }
 
+/// How many old values a tunable change keeps on the stack; calls naming more variables spill
+/// the rest to the heap.
+const UNDO_INLINE: usize = 16;
+
+/// The values a tunable change overwrites, to put back if the model refuses the change.
+/// Kept on the stack so that a clinician's change during a run does not allocate either.
+struct Undo<M> {
+    inline: [Option<Write<M>>; UNDO_INLINE],
+    len: usize,
+    spill: Vec<Write<M>>,
+}
+
+impl<M> Undo<M> {
+    fn new() -> Self {
+        Undo {
+            inline: [const { None }; UNDO_INLINE],
+            len: 0,
+            spill: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, w: Write<M>) {
+        match self.inline.get_mut(self.len) {
+            Some(slot) => {
+                *slot = Some(w);
+                self.len += 1;
+            }
+            None => self.spill.push(w),
+        }
+    }
+
+    /// In reverse order, so a variable named twice in the call ends at its old value.
+    fn put_back(&self, model: &mut M) {
+        for w in self.spill.iter().rev() {
+            w.apply(model);
+        }
+        for w in self.inline[..self.len].iter().rev().flatten() {
+            w.apply(model);
+        }
+    }
+}
+
 fn who<M>(var: &Variable<M>, vr: u32) -> String {
     format!("\"{}\" (vr {vr})", var.name)
 }
@@ -212,31 +254,35 @@ impl<M: FmuModel> Instance<M> {
         if vr.is_empty() {
             return Fmi2Status::Ok;
         }
-        let mut vars = Vec::with_capacity(vr.len());
+        // Everything is checked before the first value is written. The second walk indexes the
+        // static table again rather than keeping the rows of the first: a lookup costs less
+        // than collecting them, and collecting would allocate on every call.
+        let var_type = out.var_type();
         for &r in vr {
-            match lookup::<M>(r, out.var_type()) {
-                Ok(var) => vars.push(var),
-                Err(message) => return self.fail(call, message),
+            if let Err(message) = lookup::<M>(r, var_type) {
+                return self.fail(call, message);
             }
         }
+        let table = M::variables();
+        let vars = vr.iter().map(|&r| &table[r as usize]);
         let model = &self.model;
         match &mut out {
             GetValues::Real(dst) => {
-                for (slot, var) in dst.iter_mut().zip(&vars) {
+                for (slot, var) in dst.iter_mut().zip(vars) {
                     if let Access::Real(get, _) = var.access {
                         *slot = get(model);
                     }
                 }
             }
             GetValues::Integer(dst) => {
-                for (slot, var) in dst.iter_mut().zip(&vars) {
+                for (slot, var) in dst.iter_mut().zip(vars) {
                     if let Access::Integer(get, _) = var.access {
                         *slot = get(model);
                     }
                 }
             }
             GetValues::Boolean(dst) => {
-                for (slot, var) in dst.iter_mut().zip(&vars) {
+                for (slot, var) in dst.iter_mut().zip(vars) {
                     if let Access::Boolean(get, _) = var.access {
                         *slot = if get(model) { fmi2True } else { fmi2False };
                     }
@@ -244,7 +290,7 @@ impl<M: FmuModel> Instance<M> {
             }
             GetValues::String(dst) => {
                 self.strings.clear();
-                for (i, (slot, var)) in dst.iter_mut().zip(&vars).enumerate() {
+                for (i, (slot, var)) in dst.iter_mut().zip(vars).enumerate() {
                     if let Access::String(get, _) = var.access {
                         let Ok(text) = CString::new(get(model)) else {
                             let message = format!("{} contains a NUL character", who(var, vr[i]));
@@ -277,42 +323,47 @@ impl<M: FmuModel> Instance<M> {
         if vr.is_empty() {
             return Fmi2Status::Ok;
         }
-        let mut writes = Vec::with_capacity(vr.len());
-        let mut vars = Vec::with_capacity(vr.len());
+        // As in `get_values`: check every row, then walk the call again to write, so that no
+        // list of rows or writes is allocated per call.
+        let var_type = values.var_type();
         for (i, &r) in vr.iter().enumerate() {
-            let checked = lookup::<M>(r, values.var_type()).and_then(|var| {
+            let checked = lookup::<M>(r, var_type).and_then(|var| {
                 self.may_set(var, r)?;
-                Ok((var, plan(var, r, &values, i)?))
+                plan(var, r, &values, i).map(drop)
             });
-            match checked {
-                Ok((var, write)) => {
-                    vars.push(var);
-                    writes.push(write);
-                }
-                Err(message) => return self.fail(call, message),
+            if let Err(message) = checked {
+                return self.fail(call, message);
             }
         }
+        let table = M::variables();
+        let vars = || vr.iter().map(|&r| &table[r as usize]);
+        // Every row passed `plan` above, so none is dropped here.
+        let writes = || {
+            vars()
+                .zip(vr)
+                .enumerate()
+                .filter_map(|(i, (var, &r))| plan(var, r, &values, i).ok())
+        };
         let tunable_change = self.state == FmiState::StepComplete
-            && vars.iter().any(|v| {
+            && vars().any(|v| {
                 v.causality == Causality::Parameter && v.variability == Variability::Tunable
             });
         if tunable_change {
-            let previous: Vec<Write<M>> = vars
-                .iter()
-                .filter_map(|v| Write::current(v, &self.model))
-                .collect();
-            for w in &writes {
+            let mut previous = Undo::new();
+            for v in vars() {
+                if let Some(w) = Write::current(v, &self.model) {
+                    previous.push(w);
+                }
+            }
+            for w in writes() {
                 w.apply(&mut self.model);
             }
             if let Err(message) = self.model.validate_tunable() {
-                // Reverse order, so a variable named twice in the call ends at its old value.
-                for w in previous.iter().rev() {
-                    w.apply(&mut self.model);
-                }
+                previous.put_back(&mut self.model);
                 return self.fail(call, message);
             }
         } else {
-            for w in &writes {
+            for w in writes() {
                 w.apply(&mut self.model);
             }
         }
