@@ -12,22 +12,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicU32, Ordering};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
-fn fmu(name: &str) -> PathBuf {
-    let p = root().join("target/fmu").join(format!("{name}.fmu"));
-    assert!(
-        p.is_file(),
-        "{} is missing: build the FMUs with `cargo run --release -p fmu-build -- --no-cosim`",
-        p.display()
-    );
-    p
-}
+mod common;
+use common::fmu;
 
 /// A fresh scratch directory for one test.
 fn scratch(tag: &str) -> PathBuf {

@@ -3,29 +3,17 @@
 
 use fmi_import::master::{Master, Options};
 use fmi_import::Fmu;
-use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-fn fmu_path(name: &str) -> PathBuf {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .join("target/fmu")
-        .join(format!("{name}.fmu"));
-    assert!(
-        p.is_file(),
-        "{} is missing: build the FMUs with `cargo run --release -p fmu-build -- --no-cosim`",
-        p.display()
-    );
-    p
-}
+mod common;
+use common::fmu;
 
 /// The bare harness: the Master stepping the paper run, recording what the CLI records.
 fn harness(stop: f64) -> (Duration, f64, Vec<fmi_import::LogLine>) {
     let t0 = Instant::now();
-    let c = Fmu::unpack(fmu_path("RehabController")).unwrap();
-    let l = Fmu::unpack(fmu_path("Leg2Dof")).unwrap();
+    let c = Fmu::unpack(fmu("RehabController")).unwrap();
+    let l = Fmu::unpack(fmu("Leg2Dof")).unwrap();
     let cols = rehab_cosim::run::columns(c.model_description(), l.model_description());
     let names: Vec<&str> = cols.iter().map(String::as_str).collect();
     let options = Options {
@@ -51,11 +39,8 @@ fn harness(stop: f64) -> (Duration, f64, Vec<fmi_import::LogLine>) {
 fn cli(stop: f64) -> (Duration, serde_json::Value) {
     let t0 = Instant::now();
     let out = Command::new(env!("CARGO_BIN_EXE_rehab-cosim"))
-        .args([
-            "--controller",
-            fmu_path("RehabController").to_str().unwrap(),
-        ])
-        .args(["--leg", fmu_path("Leg2Dof").to_str().unwrap()])
+        .args(["--controller", fmu("RehabController").to_str().unwrap()])
+        .args(["--leg", fmu("Leg2Dof").to_str().unwrap()])
         .args(["--stop", &stop.to_string()])
         .output()
         .unwrap();
