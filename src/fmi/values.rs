@@ -48,7 +48,7 @@ impl GetValues<'_> {
     }
 }
 
-/// One checked assignment, ready to run.
+/// A saved assignment: the old value of a variable, to put back when a change is refused.
 enum Write<M> {
     Real(fn(&mut M, f64), f64),
     Integer(fn(&mut M, i32), i32),
@@ -124,115 +124,155 @@ fn who<M>(var: &Variable<M>, vr: u32) -> String {
     format!("\"{}\" (vr {vr})", var.name)
 }
 
+// The checks below run for every value of every call, so they are inlined into the call's
+// loop and everything that builds a message is kept out of line: the refusal is the rare
+// path.
+
+#[inline]
 fn lookup<M: FmuModel>(vr: u32, expected: VarType) -> Result<&'static Variable<M>, String> {
     let table = M::variables();
-    let var = table.get(vr as usize).ok_or_else(|| {
-        format!(
+    match table.get(vr as usize) {
+        Some(var) if var.var_type() == expected => Ok(var),
+        found => Err(lookup_error(table, found, vr, expected)),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn lookup_error<M>(
+    table: &[Variable<M>],
+    found: Option<&Variable<M>>,
+    vr: u32,
+    expected: VarType,
+) -> String {
+    match found {
+        None => format!(
             "unknown value reference {vr} (this model has value references 0 to {})",
             table.len().saturating_sub(1)
-        )
-    })?;
-    if var.var_type() != expected {
-        return Err(format!(
+        ),
+        Some(var) => format!(
             "{} is a {} variable, not {}",
             who(var, vr),
             var.var_type().xml_name(),
             expected.xml_name()
-        ));
+        ),
     }
-    Ok(var)
 }
 
-/// Builds the assignment for `values[i]` to `var`, refusing values the variable cannot take.
-fn plan<M>(
+/// Refuses a value `values[i]` that `var` cannot take.
+#[inline]
+fn check_value<M>(
     var: &Variable<M>,
     vr: u32,
     values: &SetValues<'_>,
     i: usize,
-) -> Result<Write<M>, String> {
-    let no_setter = || {
-        format!(
+) -> Result<(), String> {
+    let ok = match (&var.access, values) {
+        // Non-finite inputs go through: the model's supervisor is the one that knows what a
+        // NaN measurement means. A non-finite parameter is never meaningful.
+        (Access::Real(_, Some(_)), SetValues::Real(v)) => {
+            v[i].is_finite() || var.causality == Causality::Input
+        }
+        (Access::Integer(_, Some(_)), SetValues::Integer(_)) => true,
+        (Access::Boolean(_, Some(_)), SetValues::Boolean(v)) => {
+            v[i] == fmi2False || v[i] == fmi2True
+        }
+        (Access::String(_, Some(_)), SetValues::String(v)) => {
+            matches!(v[i].map(CStr::to_str), Some(Ok(_)))
+        }
+        _ => false,
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(value_error(var, vr, values, i))
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn value_error<M>(var: &Variable<M>, vr: u32, values: &SetValues<'_>, i: usize) -> String {
+    if var.var_type() != values.var_type() {
+        return format!("{} has an unexpected type", who(var, vr));
+    }
+    if !var.settable() {
+        return format!(
             "{} cannot be set (the model has no setter for it)",
             who(var, vr)
-        )
-    };
+        );
+    }
+    match values {
+        SetValues::Real(v) => format!("{}: value {} is not finite", who(var, vr), v[i]),
+        SetValues::Boolean(v) => format!(
+            "{}: {} is not an fmi2Boolean (fmi2False = 0, fmi2True = 1)",
+            who(var, vr),
+            v[i]
+        ),
+        SetValues::String(v) if v[i].is_none() => format!("{}: value is NULL", who(var, vr)),
+        SetValues::String(_) => format!("{}: value is not UTF-8", who(var, vr)),
+        // Every Integer a variable with a setter is given is accepted.
+        SetValues::Integer(_) => format!("{} refused the value", who(var, vr)),
+    }
+}
+
+/// Writes `values[i]` to `var`, which `check_value` accepted: nothing is checked again.
+fn write<M>(var: &Variable<M>, values: &SetValues<'_>, i: usize, model: &mut M) {
     match (&var.access, values) {
-        (Access::Real(_, set), SetValues::Real(v)) => {
-            let set = set.ok_or_else(no_setter)?;
-            let x = v[i];
-            // Non-finite inputs go through: the model's supervisor is the one that knows what
-            // a NaN measurement means. A non-finite parameter is never meaningful.
-            if !x.is_finite() && var.causality != Causality::Input {
-                return Err(format!("{}: value {x} is not finite", who(var, vr)));
+        (Access::Real(_, Some(set)), SetValues::Real(v)) => set(model, v[i]),
+        (Access::Integer(_, Some(set)), SetValues::Integer(v)) => set(model, v[i]),
+        (Access::Boolean(_, Some(set)), SetValues::Boolean(v)) => set(model, v[i] == fmi2True),
+        (Access::String(_, Some(set)), SetValues::String(v)) => {
+            if let Some(Ok(text)) = v[i].map(CStr::to_str) {
+                set(model, text);
             }
-            Ok(Write::Real(set, x))
         }
-        (Access::Integer(_, set), SetValues::Integer(v)) => {
-            Ok(Write::Integer(set.ok_or_else(no_setter)?, v[i]))
-        }
-        (Access::Boolean(_, set), SetValues::Boolean(v)) => {
-            let set = set.ok_or_else(no_setter)?;
-            let b = match v[i] {
-                b if b == fmi2False => false,
-                b if b == fmi2True => true,
-                other => {
-                    return Err(format!(
-                        "{}: {other} is not an fmi2Boolean (fmi2False = 0, fmi2True = 1)",
-                        who(var, vr)
-                    ))
-                }
-            };
-            Ok(Write::Boolean(set, b))
-        }
-        (Access::String(_, set), SetValues::String(v)) => {
-            let set = set.ok_or_else(no_setter)?;
-            let text = v[i]
-                .ok_or_else(|| format!("{}: value is NULL", who(var, vr)))?
-                .to_str()
-                .map_err(|_| format!("{}: value is not UTF-8", who(var, vr)))?;
-            Ok(Write::String(set, text.to_string()))
-        }
-        _ => Err(format!("{} has an unexpected type", who(var, vr))),
+        _ => {}
     }
 }
 
 impl<M: FmuModel> Instance<M> {
     /// Whether the current state lets the master set `var` (FMI 2.0 §4.2.4 and the
     /// causality/variability tables).
+    #[inline]
     fn may_set(&self, var: &Variable<M>, vr: u32) -> Result<(), String> {
+        let ok = var.variability != Variability::Constant
+            && match self.state {
+                FmiState::Instantiated | FmiState::InitializationMode => var.has_start(),
+                _ => {
+                    var.causality == Causality::Input
+                        || (var.causality == Causality::Parameter
+                            && var.variability == Variability::Tunable)
+                }
+            };
+        if ok {
+            Ok(())
+        } else {
+            Err(self.refusal(var, vr))
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refusal(&self, var: &Variable<M>, vr: u32) -> String {
         if var.variability == Variability::Constant {
-            return Err(format!("{} is a constant and cannot be set", who(var, vr)));
+            return format!("{} is a constant and cannot be set", who(var, vr));
         }
         match self.state {
-            FmiState::Instantiated | FmiState::InitializationMode => {
-                if var.has_start() {
-                    Ok(())
-                } else {
-                    Err(format!(
-                        "{} (causality=\"{}\", initial=\"{}\") has no start value; before \
-                         initialization only parameters, inputs and variables with initial \
-                         exact or approx can be set",
-                        who(var, vr),
-                        var.causality.xml_name(),
-                        var.effective_initial().map_or("none", |i| i.xml_name())
-                    ))
-                }
-            }
-            _ => {
-                let tunable = var.causality == Causality::Parameter
-                    && var.variability == Variability::Tunable;
-                if var.causality == Causality::Input || tunable {
-                    Ok(())
-                } else {
-                    Err(format!(
-                        "{} is a {} {}; after initialization only inputs and tunable \
-                         parameters can be set",
-                        who(var, vr),
-                        var.variability.xml_name(),
-                        var.causality.xml_name()
-                    ))
-                }
-            }
+            FmiState::Instantiated | FmiState::InitializationMode => format!(
+                "{} (causality=\"{}\", initial=\"{}\") has no start value; before \
+                 initialization only parameters, inputs and variables with initial \
+                 exact or approx can be set",
+                who(var, vr),
+                var.causality.xml_name(),
+                var.effective_initial().map_or("none", |i| i.xml_name())
+            ),
+            _ => format!(
+                "{} is a {} {}; after initialization only inputs and tunable \
+                 parameters can be set",
+                who(var, vr),
+                var.variability.xml_name(),
+                var.causality.xml_name()
+            ),
         }
     }
 
@@ -329,7 +369,7 @@ impl<M: FmuModel> Instance<M> {
         for (i, &r) in vr.iter().enumerate() {
             let checked = lookup::<M>(r, var_type).and_then(|var| {
                 self.may_set(var, r)?;
-                plan(var, r, &values, i).map(drop)
+                check_value(var, r, &values, i)
             });
             if let Err(message) = checked {
                 return self.fail(call, message);
@@ -337,12 +377,10 @@ impl<M: FmuModel> Instance<M> {
         }
         let table = M::variables();
         let vars = || vr.iter().map(|&r| &table[r as usize]);
-        // Every row passed `plan` above, so none is dropped here.
-        let writes = || {
-            vars()
-                .zip(vr)
-                .enumerate()
-                .filter_map(|(i, (var, &r))| plan(var, r, &values, i).ok())
+        let write_all = |model: &mut M| {
+            for (i, var) in vars().enumerate() {
+                write(var, &values, i, model);
+            }
         };
         let tunable_change = self.state == FmiState::StepComplete
             && vars().any(|v| {
@@ -355,17 +393,13 @@ impl<M: FmuModel> Instance<M> {
                     previous.push(w);
                 }
             }
-            for w in writes() {
-                w.apply(&mut self.model);
-            }
+            write_all(&mut self.model);
             if let Err(message) = self.model.validate_tunable() {
                 previous.put_back(&mut self.model);
                 return self.fail(call, message);
             }
         } else {
-            for w in writes() {
-                w.apply(&mut self.model);
-            }
+            write_all(&mut self.model);
         }
         if matches!(
             self.state,
