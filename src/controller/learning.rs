@@ -100,6 +100,16 @@ impl LearningBuffer {
         }
     }
 
+    /// `LearningBuffer::new(p)` in this buffer's allocation, grown or shrunk to fit.
+    pub fn reset(mut self, p: &Params) -> LearningBuffer {
+        let n = p.samples_per_period();
+        self.slots.clear();
+        self.slots.resize(n, Learned::default());
+        self.slots.shrink_to(n);
+        self.sample_time = p.sample_time;
+        self
+    }
+
     /// Slot of a phase in [0, T).
     pub fn index(&self, phase: f64) -> Option<usize> {
         if self.slots.is_empty() {
@@ -170,6 +180,30 @@ mod tests {
         let lhs = next.k - prev.k;
         let rhs = p.q_k * (s * e.transpose() - next.k);
         assert!((lhs - rhs).norm() < 1e-14);
+    }
+
+    #[test]
+    fn a_reset_buffer_is_a_new_one_in_the_old_allocation() {
+        let mut p = Params::default();
+        let mut b = LearningBuffer::new(&p);
+        b.set(
+            Some(7),
+            Learned {
+                k: Matrix2::identity(),
+                ..Learned::default()
+            },
+        );
+        let at = b.slots.as_ptr();
+        let b = b.reset(&p);
+        assert_eq!(b, LearningBuffer::new(&p));
+        assert_eq!(b.slots.as_ptr(), at, "same allocation");
+        for period in [20.0, 5.0, 13.0] {
+            p.period = period;
+            let b = b.clone().reset(&p);
+            assert_eq!(b, LearningBuffer::new(&p));
+            assert_eq!(b.bytes(), LearningBuffer::new(&p).bytes(), "T = {period}");
+        }
+        assert_eq!(LearningBuffer::default().reset(&p), LearningBuffer::new(&p));
     }
 
     #[test]

@@ -166,6 +166,11 @@ impl MultiModeController {
     /// A controller whose parameters are not checked yet (an FMU in its instantiated state);
     /// `initialize` checks them and sizes the buffers.
     pub fn new_unchecked(params: Params, t0: f64) -> Self {
+        Self::with_buffer(params, t0, LearningBuffer::default())
+    }
+
+    /// `new_unchecked`, with the learning buffers made from the allocation of `buffer`.
+    fn with_buffer(params: Params, t0: f64, buffer: LearningBuffer) -> Self {
         let q0 = Vector2::new(7.0 * PI / 36.0, -13.0 * PI / 36.0);
         let mut c = MultiModeController {
             rates: Rates::new(0.0, &params),
@@ -198,15 +203,18 @@ impl MultiModeController {
         };
         c.start_first_cycle();
         if c.params.validate().is_ok() {
-            c.buffer = LearningBuffer::new(&c.params);
+            c.buffer = buffer.reset(&c.params);
         }
         c
     }
 
-    /// Check the parameters, size the learning buffers and start cycle 1 at `t0`.
+    /// Check the parameters, size the learning buffers and start cycle 1 at `t0`. The buffers
+    /// of the instantiated state are cleared and reused rather than replaced, so an instance
+    /// never holds two sets of them (800 kB each at T = 10 s, 1 ms).
     pub fn initialize(&mut self, t0: f64) -> Result<(), params::ParamError> {
         self.params.validate()?;
-        *self = Self::new_unchecked(self.params, t0);
+        let buffer = std::mem::take(&mut self.buffer);
+        *self = Self::with_buffer(self.params, t0, buffer);
         Ok(())
     }
 
