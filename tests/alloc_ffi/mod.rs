@@ -24,11 +24,15 @@ thread_local! {
     // allocator.
     static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
     static LIVE_BYTES: Cell<i64> = const { Cell::new(0) };
+    static PEAK_BYTES: Cell<i64> = const { Cell::new(0) };
 }
 
 fn on_alloc(bytes: usize) {
     let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-    let _ = LIVE_BYTES.try_with(|c| c.set(c.get() + bytes as i64));
+    let _ = LIVE_BYTES.try_with(|c| {
+        c.set(c.get() + bytes as i64);
+        let _ = PEAK_BYTES.try_with(|p| p.set(p.get().max(c.get())));
+    });
 }
 
 fn on_free(bytes: usize) {
@@ -79,6 +83,12 @@ pub fn allocations() -> u64 {
 /// Heap bytes this thread holds (allocated minus freed).
 pub fn live_bytes() -> i64 {
     LIVE_BYTES.with(Cell::get)
+}
+
+/// The most `live_bytes` reached since the last call (which resets it to the current value).
+pub fn take_peak_bytes() -> i64 {
+    let live = live_bytes();
+    PEAK_BYTES.with(|p| p.replace(live))
 }
 
 /// What the logger saw. `#[repr(C)]` with the sink first: fmi-import's C logger (the variadic
@@ -137,6 +147,9 @@ impl Log {
 pub struct Fmu {
     pub c: fmi2Component,
     pub md: ModelDescription,
+    /// heap bytes fmi2Instantiate took and still holds, and the most it held during the call
+    pub instantiate_bytes: i64,
+    pub instantiate_peak: i64,
     // Boxed: the instance keeps pointers to both.
     pub log: Box<Log>,
     _callbacks: Box<fmi2CallbackFunctions>,
@@ -178,6 +191,8 @@ impl Fmu {
         callbacks.componentEnvironment = (&*log as *const Log).cast_mut().cast();
         let name = CString::new(identifier).unwrap();
         let guid = CString::new(md.guid.clone()).unwrap();
+        let before = live_bytes();
+        take_peak_bytes();
         // SAFETY: valid NUL-terminated strings and a callback struct that outlives the instance.
         let c = unsafe {
             f::fmi2Instantiate(
@@ -190,10 +205,14 @@ impl Fmu {
                 if logging_on { fmi2True } else { fmi2False },
             )
         };
+        let (instantiate_bytes, instantiate_peak) =
+            (live_bytes() - before, take_peak_bytes() - before);
         assert!(!c.is_null(), "fmi2Instantiate: {}", log.last_message());
         Fmu {
             c,
             md,
+            instantiate_bytes,
+            instantiate_peak,
             log,
             _callbacks: callbacks,
         }
