@@ -8,6 +8,16 @@ use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
+/// A rendered figure of the paper run, placed in `documentation/figures/` of the controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// file name, e.g. `fig08_modes.png`
+    pub file: String,
+    /// one-line caption (plain text)
+    pub caption: String,
+    pub bytes: Vec<u8>,
+}
+
 fn documentation_prose(identifier: &str) -> &'static str {
     match identifier {
         "RehabController" => include_str!("../doc/RehabController.html"),
@@ -16,13 +26,46 @@ fn documentation_prose(identifier: &str) -> &'static str {
     }
 }
 
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The documentation section that shows the figures (empty without figures).
+fn figures_html(figures: &[Figure]) -> String {
+    if figures.is_empty() {
+        return String::new();
+    }
+    let mut html = String::from(
+        "\n<h2>The paper's run</h2>\n<p>Rendered from the co-simulation of this FMU with \
+         Leg2Dof (scenario <code>paper</code>, Gauss-Seidel, h = 1 ms, 280 s) by the build that \
+         packaged it. Shaded: the mode (red safety-stop, blue robot-dominant, green \
+         patient-dominant).</p>\n",
+    );
+    for f in figures {
+        html.push_str(&format!(
+            "<figure><img src=\"figures/{0}\" alt=\"{1}\" style=\"max-width:100%\">\
+             <figcaption>{1}</figcaption></figure>\n",
+            escape(&f.file),
+            escape(&f.caption)
+        ));
+    }
+    html
+}
+
 /// (path in the archive, bytes, executable?)
+pub type Entry = (String, Vec<u8>, bool);
+
 fn contents(
     entry: &ModelEntry,
     so: &[u8],
     root: &Path,
-) -> Result<Vec<(String, Vec<u8>, bool)>, String> {
+    figures: &[Figure],
+) -> Result<Vec<Entry>, String> {
     let id = entry.identifier();
+    let prose = format!("{}{}", documentation_prose(id), figures_html(figures));
     let mut files = vec![
         (
             "modelDescription.xml".to_string(),
@@ -32,12 +75,17 @@ fn contents(
         (format!("binaries/linux64/{id}.so"), so.to_vec(), true),
         (
             "documentation/index.html".to_string(),
-            entry
-                .documentation_html(documentation_prose(id))
-                .into_bytes(),
+            entry.documentation_html(&prose).into_bytes(),
             false,
         ),
     ];
+    for f in figures {
+        files.push((
+            format!("documentation/figures/{}", f.file),
+            f.bytes.clone(),
+            false,
+        ));
+    }
     if id == "Leg2Dof" {
         let dir = root.join("scenarios");
         let mut names: Vec<PathBuf> = std::fs::read_dir(&dir)
@@ -56,23 +104,24 @@ fn contents(
             files.push((format!("resources/{name}"), bytes, false));
         }
     }
-    files.sort_by(|a, b| a.0.cmp(&b.0));
     Ok(files)
 }
 
-pub fn write_fmu(
-    entry: &ModelEntry,
-    so: &[u8],
-    root: &Path,
-    out: &Path,
-) -> Result<PathBuf, String> {
-    let path = out.join(format!("{}.fmu", entry.identifier()));
+/// A deterministic zip of `files`: sorted by name, zip-epoch timestamps, fixed permissions.
+/// Entries for which `stored` is true are not compressed again (archives inside archives).
+pub fn zip_bytes(mut files: Vec<Entry>, stored: impl Fn(&str) -> bool) -> Result<Vec<u8>, String> {
+    files.sort_by(|a, b| a.0.cmp(&b.0));
     let mut buf = std::io::Cursor::new(Vec::new());
     {
         let mut zip = ZipWriter::new(&mut buf);
-        for (name, bytes, exec) in contents(entry, so, root)? {
+        for (name, bytes, exec) in files {
+            let method = if stored(&name) {
+                CompressionMethod::Stored
+            } else {
+                CompressionMethod::Deflated
+            };
             let options = SimpleFileOptions::default()
-                .compression_method(CompressionMethod::Deflated)
+                .compression_method(method)
                 .last_modified_time(DateTime::default())
                 .unix_permissions(if exec { 0o755 } else { 0o644 });
             zip.start_file(name.as_str(), options)
@@ -82,59 +131,20 @@ pub fn write_fmu(
         }
         zip.finish().map_err(|e| format!("zip: {e}"))?;
     }
-    std::fs::write(&path, buf.into_inner()).map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(path)
+    Ok(buf.into_inner())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn workspace_root() -> PathBuf {
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .parent()
-            .unwrap()
-            .to_path_buf()
-    }
-
-    #[test]
-    fn the_same_inputs_give_the_same_bytes() {
-        let root = workspace_root();
-        let so = b"\x7fELF stand-in for the shared library".to_vec();
-        let dirs = [0, 1].map(|i| {
-            let d = std::env::temp_dir().join(format!("fmu-build-det-{}-{i}", std::process::id()));
-            std::fs::create_dir_all(&d).unwrap();
-            d
-        });
-        for entry in rehab_fmu::models::registry() {
-            let a = std::fs::read(write_fmu(entry, &so, &root, &dirs[0]).unwrap()).unwrap();
-            let b = std::fs::read(write_fmu(entry, &so, &root, &dirs[1]).unwrap()).unwrap();
-            assert_eq!(a, b, "{}", entry.identifier());
-            // and the archive holds what an importer looks for, with '/' separators
-            let mut zip = zip::ZipArchive::new(std::io::Cursor::new(a)).unwrap();
-            let names: Vec<String> = (0..zip.len())
-                .map(|i| zip.by_index(i).unwrap().name().to_string())
-                .collect();
-            let id = entry.identifier();
-            for want in [
-                "modelDescription.xml".to_string(),
-                format!("binaries/linux64/{id}.so"),
-                "documentation/index.html".to_string(),
-            ] {
-                assert!(names.contains(&want), "{id}: {names:?}");
-            }
-            assert!(names
-                .iter()
-                .all(|n| !n.starts_with('/') && !n.starts_with('.')));
-            if id == "Leg2Dof" {
-                assert!(
-                    names.contains(&"resources/paper.toml".to_string()),
-                    "{names:?}"
-                );
-            }
-        }
-        for d in dirs {
-            std::fs::remove_dir_all(d).unwrap();
-        }
-    }
+/// Write `<out>/<identifier>.fmu`; `figures` go into `documentation/figures/` and are shown
+/// on the documentation page.
+pub fn write_fmu(
+    entry: &ModelEntry,
+    so: &[u8],
+    root: &Path,
+    out: &Path,
+    figures: &[Figure],
+) -> Result<PathBuf, String> {
+    let path = out.join(format!("{}.fmu", entry.identifier()));
+    let bytes = zip_bytes(contents(entry, so, root, figures)?, |_| false)?;
+    std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(path)
 }

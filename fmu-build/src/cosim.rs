@@ -4,26 +4,108 @@
 use fmi_import::master::{Master, Options};
 use fmi_import::{Fmu, Status};
 use rehab_fmu::report::{CsvWriter, Row, Summary, COLUMNS};
+use std::io::Write;
 use std::path::Path;
 
-/// Couple the two FMUs as SPEC §2 says and return every row plus the controller's event lines.
+/// Parameters of the run that the figures draw (bounds and thresholds), read back from the
+/// controller after initialization and written next to the CSV as `<stem>_params.csv`.
+const FIGURE_PARAMS: [&str; 9] = [
+    "a",
+    "b",
+    "c",
+    "d",
+    "r_par_min",
+    "r_par_max",
+    "r_ort_min",
+    "r_ort_max",
+    "T",
+];
+
+/// (name, value) pairs.
+type Pairs = Vec<(String, String)>;
+
+/// `[FMU.]NAME=VALUE` settings, split into (controller, leg) parameters. Without a prefix a
+/// name belongs to the controller when it has such a variable, else to the leg.
+fn split_params(settings: &[String], c: &Fmu, l: &Fmu) -> Result<(Pairs, Pairs), String> {
+    let (cmd, lmd) = (c.model_description(), l.model_description());
+    let (mut cp, mut lp) = (Vec::new(), Vec::new());
+    for s in settings {
+        let (name, value) = s
+            .split_once('=')
+            .ok_or_else(|| format!("--set {s}: expected [FMU.]NAME=VALUE"))?;
+        let (fmu, var) = match name.split_once('.') {
+            Some((f, v)) if f == cmd.model_name || f == lmd.model_name => (Some(f), v),
+            _ => (None, name),
+        };
+        let to_controller = match fmu {
+            Some(f) => f == cmd.model_name,
+            None => cmd.variable(var).is_some(),
+        };
+        let md = if to_controller { cmd } else { lmd };
+        if md.variable(var).is_none() {
+            return Err(format!(
+                "--set {s}: {} has no variable {var}",
+                md.model_name
+            ));
+        }
+        let pair = (var.to_string(), value.to_string());
+        if to_controller {
+            cp.push(pair);
+        } else {
+            lp.push(pair);
+        }
+    }
+    Ok((cp, lp))
+}
+
+/// The values of [`FIGURE_PARAMS`] in the controller, and the leg's scenario.
+fn read_params(m: &Master, c: &Fmu, l: &Fmu) -> Result<Pairs, String> {
+    let mut out = Vec::new();
+    for name in FIGURE_PARAMS {
+        let (vr, _) = c
+            .model_description()
+            .vr(name)
+            .ok_or_else(|| format!("the controller has no parameter {name}"))?;
+        let mut v = [0.0];
+        if !m.controller.get_real(&[vr], &mut v).is_success() {
+            return Err(format!("fmi2GetReal({name}) failed on the controller"));
+        }
+        out.push((name.to_string(), format!("{}", v[0])));
+    }
+    if let Some((vr, _)) = l.model_description().vr("scenario") {
+        let mut v = [None];
+        if m.plant.get_string(&[vr], &mut v).is_success() {
+            let s = v[0].take().unwrap_or_default();
+            out.push(("scenario".to_string(), s));
+        }
+    }
+    Ok(out)
+}
+
+/// Couple the two FMUs as SPEC §2 says and return every row plus the controller's event lines
+/// and the run's parameters (see [`FIGURE_PARAMS`]). `settings` are `[FMU.]NAME=VALUE`.
 pub fn run(
     controller: &Path,
     leg: &Path,
     stop: Option<f64>,
+    settings: &[String],
     mut each: impl FnMut(&Row),
-) -> Result<Vec<String>, String> {
+) -> Result<(Vec<String>, Pairs), String> {
     let c = Fmu::unpack(controller).map_err(|e| e.to_string())?;
     let l = Fmu::unpack(leg).map_err(|e| e.to_string())?;
     let exp = c.model_description().default_experiment.unwrap_or_default();
+    let (controller_params, plant_params) = split_params(settings, &c, &l)?;
     let options = Options {
         start: exp.start_time.unwrap_or(0.0),
         stop: stop.or(exp.stop_time).unwrap_or(280.0),
         step: exp.step_size.unwrap_or(1e-3),
+        controller_params,
+        plant_params,
         ..Options::default()
     };
     let stop = options.stop;
     let mut m = Master::new(&c, &l, options, &COLUMNS[1..]).map_err(|e| e.to_string())?;
+    let params = read_params(&m, &c, &l)?;
     let mut row: Row = [0.0; 32];
     let mut lines = Vec::new();
     let mut next_progress = 0.0;
@@ -46,7 +128,7 @@ pub fn run(
     }
     eprintln!("\r  co-simulating: t = {stop:>6.1} s of {stop} s");
     m.terminate().map_err(|e| e.to_string())?;
-    Ok(lines)
+    Ok((lines, params))
 }
 
 pub fn paper(
@@ -55,6 +137,7 @@ pub fn paper(
     out: &Path,
     stop: Option<f64>,
     every: u64,
+    settings: &[String],
 ) -> Result<(), String> {
     let csv_path = out.join("paper.csv");
     let file =
@@ -63,7 +146,7 @@ pub fn paper(
         CsvWriter::new(std::io::BufWriter::new(file), every).map_err(|e| e.to_string())?;
     let mut summary = Summary::default();
     let mut io_err = None;
-    let lines = run(controller, leg, stop, |row| {
+    let (lines, params) = run(controller, leg, stop, settings, |row| {
         summary.add(row);
         if let Err(e) = csv.write(row) {
             io_err.get_or_insert(e);
@@ -73,6 +156,14 @@ pub fn paper(
         return Err(format!("{}: {e}", csv_path.display()));
     }
     csv.finish().map_err(|e| e.to_string())?;
+    let params_path = out.join("paper_params.csv");
+    let mut text = String::from("name,value\n");
+    for (name, value) in &params {
+        text.push_str(&format!("{name},{value}\n"));
+    }
+    std::fs::File::create(&params_path)
+        .and_then(|mut f| f.write_all(text.as_bytes()))
+        .map_err(|e| format!("{}: {e}", params_path.display()))?;
     summary.attach_reasons(lines.iter().map(String::as_str));
     let mut stdout = std::io::stdout().lock();
     summary.print(&mut stdout).map_err(|e| e.to_string())?;

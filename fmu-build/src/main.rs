@@ -1,13 +1,20 @@
-//! `cargo run --release -p fmu-build [-- --no-cosim] [--stop S] [--every N]`
+//! `cargo run --release -p fmu-build [-- --no-cosim] [--stop S] [--every N]
+//! [--set [FMU.]NAME=VALUE]... [--out DIR]`
 //!
 //! 1. builds the release shared library of `rehab-fmu`,
 //! 2. writes `target/fmu/RehabController.fmu` and `target/fmu/Leg2Dof.fmu` (byte-identical on
 //!    every rebuild),
-//! 3. co-simulates the `paper` scenario through the two packaged FMUs, prints the mode timeline
-//!    and the per-cycle table, and writes `target/fmu/paper.csv`.
+//! 3. writes the FMI cross-check files of the controller's open-loop run
+//!    (`target/fmu/cross-check/fmus/2.0/cs/linux64/rehab-fmu/<version>/RehabController/`),
+//! 4. co-simulates the `paper` scenario through the two packaged FMUs, prints the mode timeline
+//!    and the per-cycle table, and writes `target/fmu/paper.csv` (and `paper_params.csv`, the
+//!    bounds the figures draw); `--set` changes a parameter of either FMU for this run,
+//! 5. writes `target/fmu/RehabSystem.ssp`, the closed loop as an SSP 1.0 package.
 
 mod archive;
 mod cosim;
+mod crosscheck;
+mod ssp;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -16,13 +23,20 @@ struct Args {
     cosim: bool,
     stop: Option<f64>,
     every: u64,
+    settings: Vec<String>,
+    out: Option<PathBuf>,
 }
+
+const USAGE: &str =
+    "usage: fmu-build [--no-cosim] [--stop S] [--every N] [--set [FMU.]NAME=VALUE]... [--out DIR]";
 
 fn parse_args() -> Result<Args, String> {
     let mut a = Args {
         cosim: true,
         stop: None,
         every: 10,
+        settings: Vec::new(),
+        out: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -36,11 +50,14 @@ fn parse_args() -> Result<Args, String> {
                 let v = it.next().ok_or("--every needs a value")?;
                 a.every = v.parse().map_err(|e| format!("--every {v}: {e}"))?;
             }
-            "-h" | "--help" => {
-                return Err("usage: fmu-build [--no-cosim] [--stop S] [--every N]".into())
-            }
+            "--set" => a.settings.push(it.next().ok_or("--set needs NAME=VALUE")?),
+            "--out" => a.out = Some(PathBuf::from(it.next().ok_or("--out needs a directory")?)),
+            "-h" | "--help" => return Err(USAGE.into()),
             other => return Err(format!("unknown argument {other} (try --help)")),
         }
+    }
+    if !a.cosim && !a.settings.is_empty() {
+        return Err("--set changes the co-simulation: it cannot go with --no-cosim".into());
     }
     Ok(a)
 }
@@ -81,18 +98,33 @@ fn run() -> Result<(), String> {
     let args = parse_args()?;
     let root = workspace_root();
     let lib = build_library(&root)?;
-    let out = target_dir(&root).join("fmu");
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| target_dir(&root).join("fmu"));
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let so = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+    let registry = rehab_fmu::models::registry();
     let mut fmus = Vec::new();
-    for entry in rehab_fmu::models::registry() {
-        let path = archive::write_fmu(entry, &so, &root, &out)?;
+    for entry in registry {
+        let path = archive::write_fmu(entry, &so, &root, &out, &[])?;
         eprintln!("fmu-build: wrote {}", path.display());
         fmus.push(path);
     }
     if args.cosim {
-        cosim::paper(&fmus[0], &fmus[1], &out, args.stop, args.every)?;
+        cosim::paper(
+            &fmus[0],
+            &fmus[1],
+            &out,
+            args.stop,
+            args.every,
+            &args.settings,
+        )?;
     }
+    let xc = crosscheck::write(&fmus[0], &out)?;
+    eprintln!("fmu-build: wrote the cross-check files in {}", xc.display());
+    let system = ssp::write(&out)?;
+    eprintln!("fmu-build: wrote {}", system.display());
     Ok(())
 }
 
