@@ -1,4 +1,4 @@
-//! `cargo run --release -p fmu-build [-- --no-cosim] [--stop S] [--every N]
+//! `cargo run --release -p fmu-build [-- --no-cosim] [--stop S] [--every N] [--figures]
 //! [--set [FMU.]NAME=VALUE]... [--out DIR]`
 //!
 //! 1. builds the release shared library of `rehab-fmu`,
@@ -9,11 +9,15 @@
 //! 4. co-simulates the `paper` scenario through the two packaged FMUs, prints the mode timeline
 //!    and the per-cycle table, and writes `target/fmu/paper.csv` (and `paper_params.csv`, the
 //!    bounds the figures draw); `--set` changes a parameter of either FMU for this run,
-//! 5. writes `target/fmu/RehabSystem.ssp`, the closed loop as an SSP 1.0 package.
+//! 5. with `--figures`, renders the paper's figures from that CSV into `target/fmu/figures/`
+//!    and packs them into `documentation/figures/` of RehabController.fmu (without the flag
+//!    the archive has no figures; both ways a rebuild gives the same bytes),
+//! 6. writes `target/fmu/RehabSystem.ssp`, the closed loop as an SSP 1.0 package.
 
 mod archive;
 mod cosim;
 mod crosscheck;
+mod figures;
 mod ssp;
 
 use std::path::{Path, PathBuf};
@@ -23,18 +27,20 @@ struct Args {
     cosim: bool,
     stop: Option<f64>,
     every: u64,
+    figures: bool,
     settings: Vec<String>,
     out: Option<PathBuf>,
 }
 
-const USAGE: &str =
-    "usage: fmu-build [--no-cosim] [--stop S] [--every N] [--set [FMU.]NAME=VALUE]... [--out DIR]";
+const USAGE: &str = "usage: fmu-build [--no-cosim] [--stop S] [--every N] [--figures] \
+                     [--set [FMU.]NAME=VALUE]... [--out DIR]";
 
 fn parse_args() -> Result<Args, String> {
     let mut a = Args {
         cosim: true,
         stop: None,
         every: 10,
+        figures: false,
         settings: Vec::new(),
         out: None,
     };
@@ -50,11 +56,15 @@ fn parse_args() -> Result<Args, String> {
                 let v = it.next().ok_or("--every needs a value")?;
                 a.every = v.parse().map_err(|e| format!("--every {v}: {e}"))?;
             }
+            "--figures" => a.figures = true,
             "--set" => a.settings.push(it.next().ok_or("--set needs NAME=VALUE")?),
             "--out" => a.out = Some(PathBuf::from(it.next().ok_or("--out needs a directory")?)),
             "-h" | "--help" => return Err(USAGE.into()),
             other => return Err(format!("unknown argument {other} (try --help)")),
         }
+    }
+    if a.figures && !a.cosim {
+        return Err("--figures draws the co-simulation: it cannot go with --no-cosim".into());
     }
     if !a.cosim && !a.settings.is_empty() {
         return Err("--set changes the co-simulation: it cannot go with --no-cosim".into());
@@ -97,6 +107,12 @@ fn build_library(root: &Path) -> Result<PathBuf, String> {
 fn run() -> Result<(), String> {
     let args = parse_args()?;
     let root = workspace_root();
+    // Fail before the long steps when the figures cannot be rendered.
+    let python = if args.figures {
+        Some(figures::python(&root)?)
+    } else {
+        None
+    };
     let lib = build_library(&root)?;
     let out = args
         .out
@@ -120,6 +136,15 @@ fn run() -> Result<(), String> {
             args.every,
             &args.settings,
         )?;
+    }
+    if let Some(py) = python {
+        let figs = figures::render(&py, &root, &out.join("paper.csv"), &out.join("figures"))?;
+        archive::write_fmu(&registry[0], &so, &root, &out, &figs)?;
+        eprintln!(
+            "fmu-build: wrote {} figures into {}",
+            figs.len(),
+            fmus[0].display()
+        );
     }
     let xc = crosscheck::write(&fmus[0], &out)?;
     eprintln!("fmu-build: wrote the cross-check files in {}", xc.display());
