@@ -33,3 +33,8 @@ step "fmpy validate"
 
 step "pytest"
 .venv/bin/python -m pytest -q tests/python
+
+step "rehab-sweep: population sweeps on Dask (sweep/, installed into .venv)"
+cargo build --release --quiet -p rehab-cosim
+.venv/bin/python -m pip install --quiet --disable-pip-version-check -e sweep
+.venv/bin/python -m pytest -q sweep/tests
