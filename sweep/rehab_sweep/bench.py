@@ -90,13 +90,15 @@ def fmpy_run(run: spec.Run, controller: str, leg: str) -> dict[str, Any]:
     """One run through fmpy, summarised as rehab-cosim summarises it (the fields compared)."""
     ctrl, plant = _Slave(controller, "controller"), _Slave(leg, "leg")
     with tempfile.TemporaryDirectory() as tmp:
-        scenario_file = Path(tmp) / f"patient-{run.key}.toml"
-        scenario_file.write_text(spec.scenario_toml(run))
         for name, v in run.controller.items():
             ctrl.set(name, v)
         for name, v in run.leg.items():
             plant.set(name, v)
-        plant.set("scenario", str(scenario_file))
+        if "scenario" in plant.var and "scenario" not in run.leg:
+            # The run's patient; a leg without a scenario parameter brings its own.
+            scenario_file = Path(tmp) / f"patient-{run.key}.toml"
+            scenario_file.write_text(spec.scenario_toml(run))
+            plant.set("scenario", str(scenario_file))
         # fmpy keeps the DefaultExperiment's attributes as text.
         step = float(run.step or ctrl.md.defaultExperiment.stepSize or 1e-3)
         for s in (ctrl, plant):
