@@ -258,6 +258,14 @@ impl MultiModeController {
         self.cycle
     }
 
+    /// How far t lies into the current task cycle, in periods. A step spans at most one
+    /// period, so every t a master can reach from the last sample gives a value in [0, 2);
+    /// anything else is a state that was not saved at t (a crafted FMU state, say), where
+    /// closing the cycles in between would take as many iterations as there are periods.
+    pub fn periods_into_cycle(&self, t: f64) -> f64 {
+        (t - self.t0) / self.params.period - (f64::from(self.cycle) - 1.0)
+    }
+
     /// Heap bytes held by the learning buffers.
     pub fn buffer_bytes(&self) -> usize {
         self.buffer.bytes()

@@ -69,4 +69,11 @@ pub trait FmuModel: Sized + Send + 'static {
 
     /// Restore what `snapshot` wrote; on `Err` the instance is unchanged.
     fn restore(&mut self, bytes: &[u8]) -> Result<(), String>;
+
+    /// Restore a state saved before initialization ended. There the master may have left the
+    /// parameters half-set (exit_initialization checks them), so a model that checks its
+    /// parameters in `restore` must not refuse such a state here.
+    fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), String> {
+        self.restore(bytes)
+    }
 }

@@ -20,6 +20,10 @@ fn key(state: fmi2FMUstate) -> usize {
     state as usize
 }
 
+fn before_initialization(state: FmiState) -> bool {
+    matches!(state, FmiState::Instantiated | FmiState::InitializationMode)
+}
+
 impl<M: FmuModel> Instance<M> {
     fn layer_state(&self) -> LayerState {
         LayerState {
@@ -96,8 +100,16 @@ impl<M: FmuModel> Instance<M> {
         }
         let restored = match self.saved.get(&key(state)) {
             None => Err("FMUstate is not a state of this instance (or was freed)".to_string()),
-            Some(saved) => fmu_state::decode(guid::<M>(), &saved.bytes)
-                .and_then(|(layer, model)| self.model.restore(model).map(|()| layer)),
+            Some(saved) => {
+                fmu_state::decode(guid::<M>(), &saved.bytes).and_then(|(layer, model)| {
+                    let restored = if before_initialization(layer.fmi_state) {
+                        self.model.restore_before_initialization(model)
+                    } else {
+                        self.model.restore(model)
+                    };
+                    restored.map(|()| layer)
+                })
+            }
         };
         let layer = match restored {
             Ok(layer) => layer,
@@ -108,10 +120,7 @@ impl<M: FmuModel> Instance<M> {
         self.time = layer.time;
         self.stop_time = layer.stop_time;
         self.step_size = layer.step_size;
-        if matches!(
-            self.state,
-            FmiState::Instantiated | FmiState::InitializationMode
-        ) {
+        if before_initialization(self.state) {
             self.model.refresh_outputs();
         }
         Fmi2Status::Ok

@@ -23,6 +23,11 @@ pub struct RehabController {
 }
 
 impl RehabController {
+    fn decode(bytes: &[u8]) -> Result<RehabController, String> {
+        postcard::from_bytes(bytes)
+            .map_err(|e| format!("RehabController state does not decode: {e}"))
+    }
+
     fn p(&self) -> &Params {
         self.ctrl.params()
     }
@@ -499,6 +504,22 @@ impl FmuModel for RehabController {
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn EventSink) -> StepOutcome {
+        let period = self.p().period;
+        if h > period {
+            return StepOutcome::Error(format!(
+                "communicationStepSize = {h} s exceeds the task period T = {period} s: the \
+                 controller samples once per step, and a longer step would skip whole cycles \
+                 of evaluation and learning"
+            ));
+        }
+        let into_cycle = self.ctrl.periods_into_cycle(t);
+        if !(into_cycle > -1e-6 && into_cycle < 2.0) {
+            return StepOutcome::Error(format!(
+                "the communication point t = {t} s lies {into_cycle} task periods into cycle \
+                 {} of the controller's state; a restored FMU state must be one this FMU saved",
+                self.ctrl.cycle()
+            ));
+        }
         let cmd = self.ctrl.step(t, h, &self.input);
         let mut outcome = StepOutcome::Ok;
         for e in cmd.events.iter() {
@@ -528,12 +549,16 @@ impl FmuModel for RehabController {
     }
 
     fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let m: RehabController = postcard::from_bytes(bytes)
-            .map_err(|e| format!("RehabController state does not decode: {e}"))?;
+        let m = Self::decode(bytes)?;
         m.p()
             .validate()
             .map_err(|e| format!("RehabController state holds invalid parameters: {e}"))?;
         *self = m;
+        Ok(())
+    }
+
+    fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), String> {
+        *self = Self::decode(bytes)?;
         Ok(())
     }
 }

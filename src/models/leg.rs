@@ -149,6 +149,14 @@ impl Leg2Dof {
         Ok(())
     }
 
+    /// A snapshot's leg, with this instance's resources folder (which is not part of a state).
+    fn decode(&self, bytes: &[u8]) -> Result<Leg2Dof, String> {
+        let mut m: Leg2Dof = postcard::from_bytes(bytes)
+            .map_err(|e| format!("Leg2Dof state does not decode: {e}"))?;
+        m.resources = self.resources.clone();
+        Ok(m)
+    }
+
     /// The leg at rest at q0 at time t, with F_h sampled there.
     fn place(&mut self, t: f64) {
         self.leg.q = Vector2::new(self.q0[0], self.q0[1]);
@@ -222,12 +230,15 @@ impl FmuModel for Leg2Dof {
     }
 
     fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let mut m: Leg2Dof = postcard::from_bytes(bytes)
-            .map_err(|e| format!("Leg2Dof state does not decode: {e}"))?;
+        let m = self.decode(bytes)?;
         m.check()
             .map_err(|e| format!("Leg2Dof state holds invalid parameters: {e}"))?;
-        m.resources = self.resources.clone();
         *self = m;
+        Ok(())
+    }
+
+    fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), String> {
+        *self = self.decode(bytes)?;
         Ok(())
     }
 }
