@@ -95,6 +95,12 @@ pub struct Params {
     pub resume_speed: f64,
 }
 
+/// The most samples one task period may hold. The learning buffers keep 80 bytes per sample
+/// and every FMU state copies them, so this bounds both at 80 MB (the paper's T = 10 s at
+/// 1 ms is 10 000); beyond it a mistyped T or ts would ask for more memory than any machine
+/// has, and a failed allocation aborts the whole process instead of answering an error.
+pub const MAX_SAMPLES_PER_PERIOD: usize = 1_000_000;
+
 fn diag(a: f64, b: f64) -> Matrix2<f64> {
     Matrix2::new(a, 0.0, 0.0, b)
 }
@@ -297,6 +303,17 @@ impl Params {
             )?;
         }
 
+        if n.round() > MAX_SAMPLES_PER_PERIOD as f64 {
+            fail(
+                "T",
+                format!(
+                    "must be at most {MAX_SAMPLES_PER_PERIOD} samples ts = {} (the learning \
+                     buffers hold one entry per sample), is {} ({} samples)",
+                    self.sample_time, self.period, n
+                ),
+            )?;
+        }
+
         spd("M_im", &self.m_im)?;
         spd("B_im", &self.b_im)?;
         positive("s_min", self.s_min)?;
@@ -389,6 +406,8 @@ mod tests {
             ("r_ort_min", Box::new(|p| p.r_ort_min = 0.9)),
             ("T", Box::new(|p| p.period = 0.0)),
             ("T", Box::new(|p| p.period = 10.0005)),
+            ("T", Box::new(|p| p.period = 1e7)),
+            ("T", Box::new(|p| p.sample_time = 1e-300)),
             ("ts", Box::new(|p| p.sample_time = -1e-3)),
             ("L0", Box::new(|p| p.l0[(0, 0)] = -1.0)),
             ("L0", Box::new(|p| p.l0[(0, 1)] = 1.0)),

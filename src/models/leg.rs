@@ -21,6 +21,10 @@ pub struct Leg2Dof {
     resources: Option<PathBuf>,
 }
 
+/// Sub-steps per communication step: 250 s of simulated time at the default max_substep,
+/// about a fifth of a second of computing.
+const MAX_SUBSTEPS: f64 = 1e6;
+
 static INFO: ModelInfo = ModelInfo {
     model_name: "Leg2Dof",
     model_identifier: "Leg2Dof",
@@ -218,6 +222,17 @@ impl FmuModel for Leg2Dof {
             return StepOutcome::Error(format!(
                 "input {} is not a finite number ({})",
                 NAMES[i], inputs[i]
+            ));
+        }
+        // The sub-step count the integrator will use, checked first: a huge step (or a tiny
+        // max_substep) would otherwise keep fmi2DoStep busy for hours.
+        let substeps = (h / self.leg.max_substep).ceil();
+        if substeps > MAX_SUBSTEPS {
+            return StepOutcome::Error(format!(
+                "communicationStepSize = {h} s needs {substeps} RK4 sub-steps of at most \
+                 max_substep = {} s; at most {MAX_SUBSTEPS} are taken per step (take shorter \
+                 steps)",
+                self.leg.max_substep
             ));
         }
         self.leg.t = t;
