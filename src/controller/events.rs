@@ -60,6 +60,8 @@ pub enum EventKind {
     },
     /// a supervisor stop ended: inputs sane again and ‖e‖ ≤ b
     FaultCleared { e_norm: f64 },
+    /// the supervisor took hold (or found another fault) while the robot was stopped already
+    SupervisorFault { fault: Fault },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,6 +89,9 @@ impl fmt::Display for Event {
                 f,
                 "supervisor stop cleared: inputs sane and |e| = {e_norm:.4} rad <= b"
             ),
+            EventKind::SupervisorFault { fault } => {
+                write!(f, "safety-stop held by the supervisor: {fault}")
+            }
         }
     }
 }

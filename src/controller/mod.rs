@@ -284,6 +284,7 @@ impl MultiModeController {
     pub fn step(&mut self, t: f64, h: f64, input: &Sample) -> Command {
         let mut events = Events::default();
         let p = self.params;
+        let fault_before = self.fault;
 
         // Supervisor, before anything uses the inputs.
         let input_fault = supervisor::check_inputs(input, &p);
@@ -425,6 +426,18 @@ impl MultiModeController {
             });
         }
 
+        // A fault that arrives while the robot is stopped already (Eq 8, or another fault)
+        // switches no mode, but the master must still learn that the supervisor holds it now.
+        if let Some(f) = self.fault {
+            let new_fault = fault_before.is_none_or(|before| !before.same_kind(&f));
+            if new_fault && mode == self.mode {
+                events.push(Event {
+                    t,
+                    kind: EventKind::SupervisorFault { fault: f },
+                });
+            }
+        }
+
         // Commit.
         self.alpha = alpha_state;
         self.beta = beta_state;
@@ -518,8 +531,14 @@ impl MultiModeController {
         } else {
             let dq_ref =
                 (f.dq_d + p.a_gain * f.e * f.alpha + self.dq_h * (1.0 - f.alpha)) * (1.0 - f.beta);
+            // The difference is taken between samples of this law only: the sample before a
+            // stop's end followed the brake, and a stop left mid-brake (a supervisor stop
+            // after a one-sample glitch) would turn that jump of reference into hundreds of
+            // N·m of M·q̈_ref, and so into a torque fault, sample after sample.
             let ddq_ref = match self.prev {
-                Some((tp, vp)) if f.t > tp => (dq_ref - vp) / (f.t - tp),
+                Some((tp, vp)) if f.t > tp && self.mode != Mode::SafetyStop => {
+                    (dq_ref - vp) / (f.t - tp)
+                }
                 _ => Vector2::zeros(),
             };
             (dq_ref, ddq_ref, None)

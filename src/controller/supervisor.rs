@@ -38,12 +38,29 @@ pub enum Fault {
     },
 }
 
+impl Fault {
+    /// The same check on the same joint or input, whatever the values.
+    pub fn same_kind(&self, other: &Fault) -> bool {
+        match (self, other) {
+            (Fault::NonFinite { input: a }, Fault::NonFinite { input: b }) => a == b,
+            (Fault::JointRange { joint: a, .. }, Fault::JointRange { joint: b, .. })
+            | (Fault::Speed { joint: a, .. }, Fault::Speed { joint: b, .. })
+            | (Fault::Torque { joint: a, .. }, Fault::Torque { joint: b, .. }) => a == b,
+            (Fault::Force { .. }, Fault::Force { .. }) => true,
+            _ => false,
+        }
+    }
+}
+
 impl fmt::Display for Fault {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Fault::NonFinite { input } => {
-                write!(f, "input {} is not a finite number", INPUT_NAMES[input])
-            }
+            // A fault read back from an FMU state is as good as its bytes: an index out of
+            // range must not turn the formatting of a log line into a panic.
+            Fault::NonFinite { input } => match INPUT_NAMES.get(input) {
+                Some(name) => write!(f, "input {name} is not a finite number"),
+                None => write!(f, "input {input} is not a finite number"),
+            },
             Fault::JointRange {
                 joint,
                 value,
@@ -201,6 +218,12 @@ mod tests {
             Some(Fault::Torque { joint: 1, .. })
         ));
         assert_eq!(check_torque(&Vector2::new(199.0, -199.0), &p), None);
+    }
+
+    #[test]
+    fn a_fault_with_an_index_out_of_range_still_formats() {
+        let text = Fault::NonFinite { input: 99 }.to_string();
+        assert!(text.contains("input 99"), "{text}");
     }
 
     #[test]

@@ -528,7 +528,7 @@ impl FmuModel for RehabController {
                 EventKind::ModeSwitch {
                     reason: Reason::Supervisor(_),
                     ..
-                }
+                } | EventKind::SupervisorFault { .. }
             );
             if supervisor {
                 outcome = StepOutcome::Warning;
