@@ -133,11 +133,24 @@ def cosimulate(controller, leg, stop, step=1e-3, record=RECORD, every=1, jacobi=
     return ["time"] + list(record), rows
 
 
+INTEGERS = {
+    "mode",
+    "cycle",
+    "resume",
+    "supervisor_stop",
+}  # written without a decimal point
+
+
 def write_csv(path, names, rows):
+    ints = [i for i, n in enumerate(names) if n in INTEGERS]
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(names)
-        w.writerows(rows)
+        for row in rows:
+            row = list(row)
+            for i in ints:
+                row[i] = int(row[i])
+            w.writerow(row)
 
 
 def plot(path, names, rows):
@@ -155,6 +168,7 @@ def plot(path, names, rows):
         ax[0].plot(t, col["q_des" + j], "--", label="q_des" + j)
         ax[1].plot(t, col["tau" + j], label="tau" + j)
     ax[2].step(t, col["mode"], where="post")
+    ax[2].set_yticks([0, 1, 2])
     ax[0].set_ylabel("angle [rad]")
     ax[1].set_ylabel("torque [N.m]")
     ax[2].set_ylabel("mode\n0 stop, 1 robot, 2 patient")

@@ -13,8 +13,10 @@ What that changes against the contract's Gauss-Seidel run (test_fmpy_cosim.py):
   over [t + h, t + 2h]): two samples of loop delay instead of one. In the initial stop the
   controller's neutralisation of the patient's force lags the force by a step, the leg drifts
   by 0.6 mrad and the exit comes 7 ms earlier (4.429 s); over the run the joint angles differ
-  by a few mrad and the mode switches by a few ms. (The sampled velocity loop's oscillation
-  limit halves, t_s λ(L)/m < 1/4 instead of 1; the run's λ(L) ≤ 5.8 N.m.s/rad stays far below.)
+  by a few mrad and the mode switches by a few ms. The sampled velocity loop loses margin: per
+  sample the speed error follows z^2 - z + g = 0 (g = t_s λ(L)/m) instead of z - 1 + g = 0, so
+  it oscillates beyond g = 1/4 instead of 1 and diverges beyond 1 instead of 2; the run's
+  λ(L) ≤ 5.8 N.m.s/rad keeps g ≤ 0.05 even on the smallest inertia (m = 0.11 kg.m²).
   Measured here with our own Jacobi master, which starts from the FMUs' initial outputs.
 - Zero start (fmpy only): on the first step the controller sees q = (0, 0) and the leg τ = 0.
   q2 = 0 lies outside the joint range (q2_max = -5°), so the supervisor stops at t = 0, and a
