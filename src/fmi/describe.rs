@@ -3,6 +3,7 @@
 //! (no timestamp, fixed attribute order) so that rebuilding gives byte-identical archives.
 
 use super::hash::Fnv1a;
+use super::lasting::Lasting;
 use super::model::FmuModel;
 use super::variables::{Access, Causality, Initial, LogCategory, VarType, Variability, Variable};
 use quick_xml::events::attributes::Attribute;
@@ -12,7 +13,7 @@ use quick_xml::Writer;
 use std::any::TypeId;
 use std::borrow::Cow;
 use std::collections::{HashMap, HashSet};
-use std::sync::{Mutex, OnceLock};
+use std::sync::Mutex;
 
 pub use super::documentation::documentation_html;
 
@@ -26,13 +27,18 @@ pub use super::documentation::documentation_html;
 pub fn guid<M: FmuModel>() -> &'static str {
     // A `static` inside a generic function is shared by all instantiations, so the cache is
     // keyed by type.
-    static CACHE: OnceLock<Mutex<HashMap<TypeId, &'static str>>> = OnceLock::new();
+    static CACHE: Lasting<Mutex<HashMap<TypeId, Box<str>>>> = Lasting::new();
     let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
     let mut map = cache
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());
-    map.entry(TypeId::of::<M>())
-        .or_insert_with(|| Box::leak(compute_guid::<M>().into_boxed_str()))
+    let text: &str = map
+        .entry(TypeId::of::<M>())
+        .or_insert_with(|| compute_guid::<M>().into_boxed_str());
+    // SAFETY: entries are never removed or replaced, and the bytes of a Box<str> stay where
+    // they are when the map grows; the map lives until the library is unloaded, when no FMI
+    // call, and so no caller of this function, is running any more.
+    unsafe { &*(text as *const str) }
 }
 
 fn compute_guid<M: FmuModel>() -> String {

@@ -125,6 +125,7 @@ impl<M: FmuModel> Instance<M> {
                     .map_or("none".to_string(), |p| p.display().to_string())
             )
         });
+        super::lasting::instance_created();
         Ok(Instance {
             log,
             resources,
@@ -170,6 +171,12 @@ impl<M: FmuModel> Instance<M> {
 
     fn null(&mut self, call: Call, argument: &str) -> Fmi2Status {
         self.fail(call, format_args!("{argument} is NULL"))
+    }
+}
+
+impl<M: FmuModel> Drop for Instance<M> {
+    fn drop(&mut self) {
+        super::lasting::instance_dropped();
     }
 }
 

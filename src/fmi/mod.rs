@@ -18,6 +18,7 @@ pub mod functions;
 mod hash;
 mod instance;
 mod instantiate;
+pub(crate) mod lasting;
 mod log;
 pub mod model;
 mod registry;

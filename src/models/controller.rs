@@ -7,13 +7,13 @@ use crate::controller::events::{EventKind, Reason};
 use crate::controller::params::Params;
 use crate::controller::supervisor::Sample;
 use crate::controller::{Command, MultiModeController};
+use crate::fmi::lasting::Lasting;
 use crate::fmi::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
 use crate::fmi::variables::{Access, Causality, Initial, LogCategory, Variability, Variable};
 use crate::plant::leg::Q0;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-use std::sync::OnceLock;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct RehabController {
@@ -468,7 +468,7 @@ impl FmuModel for RehabController {
     }
 
     fn variables() -> &'static [Variable<Self>] {
-        static VARS: OnceLock<Vec<Variable<RehabController>>> = OnceLock::new();
+        static VARS: Lasting<Vec<Variable<RehabController>>> = Lasting::new();
         VARS.get_or_init(table)
     }
 

@@ -3,6 +3,7 @@
 
 use super::table::{self, continuous, out_real, real_input};
 use crate::dynamics::Robot;
+use crate::fmi::lasting::Lasting;
 use crate::fmi::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
 use crate::fmi::variables::{Access, Causality, Variability, Variable};
 use crate::plant::leg::{Leg, Q0};
@@ -10,7 +11,6 @@ use crate::plant::scenario::Scenario;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Leg2Dof {
@@ -176,7 +176,7 @@ impl FmuModel for Leg2Dof {
     }
 
     fn variables() -> &'static [Variable<Self>] {
-        static VARS: OnceLock<Vec<Variable<Leg2Dof>>> = OnceLock::new();
+        static VARS: Lasting<Vec<Variable<Leg2Dof>>> = Lasting::new();
         VARS.get_or_init(table)
     }
 
