@@ -9,13 +9,19 @@ tasks again elsewhere: a lost worker loses no run.
 
 from __future__ import annotations
 
+import logging
 import os
 import shutil
+import signal
 import sys
+import threading
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from distributed.diagnostics.plugin import WorkerPlugin
 
 from . import task
 from .spec import Run, Sweep
@@ -109,8 +115,25 @@ def make_client(scheduler: str | None = None, workers: int | None = None):
         # free port, so two sweeps never collide), on the loopback interface.
         dashboard_address="127.0.0.1:0",
         host="127.0.0.1",
+        # Workers' errors, not their warnings (a cancelled run after Ctrl-C is no news).
+        silence_logs=logging.ERROR,
     )
-    return Client(cluster), cluster
+    client = Client(cluster)
+    client.register_plugin(IgnoreInterrupt())
+    return client, cluster
+
+
+class IgnoreInterrupt(WorkerPlugin):
+    """Ctrl-C in a terminal interrupts every process of its group, a LocalCluster's workers
+    (and their rehab-cosim runs) too. Only the client should handle it, by cancelling what is
+    left and closing the cluster; so the workers ignore it (restarted ones included: the
+    scheduler hands its plugins to every worker that joins)."""
+
+    name = "rehab-sweep-ignore-interrupt"
+
+    def setup(self, worker: Any) -> None:
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def run_sweep(
@@ -179,26 +202,39 @@ def run_sweep(
 
         bar = tqdm(total=len(todo), desc=sweep.name, unit="run", file=sys.stderr)
     by_future = {}
+    # Ctrl-C only sets a flag, checked between rows: a KeyboardInterrupt raised inside one of
+    # Dask's blocking calls can leave its event loop half-way through a callback.
+    interrupted = threading.Event()
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGINT, lambda *_: interrupted.set())
     try:
         for r in todo:
             fut = client.submit(task.run_one, r, tools, key=f"rehab-run-{r.key}", pure=False)
             by_future[fut] = r
-        for fut in as_completed(by_future):
-            run = by_future[fut]
-            try:
-                row = fut.result()
-            except Exception as e:  # the task itself failed: KilledWorker, lost data, ...
-                row = task.error_row(run, f"{type(e).__name__}: {e}")
-            table.append(row)
-            outcome.ran += 1
-            if row.get("status") != "ok":
-                outcome.failed += 1
-            if bar is not None:
-                bar.update(1)
-                if outcome.failed:
-                    bar.set_postfix(failed=outcome.failed)
-            if on_row is not None:
-                on_row(row, client)
+        pending = as_completed(by_future)
+        while not pending.is_empty():
+            if interrupted.is_set():
+                raise KeyboardInterrupt
+            if not pending.has_ready():
+                time.sleep(0.02)
+                continue
+            for fut in pending.next_batch(block=False):
+                run = by_future[fut]
+                try:
+                    row = fut.result()
+                except Exception as e:  # the task itself failed: KilledWorker, lost data, ...
+                    row = task.error_row(run, f"{type(e).__name__}: {e}")
+                table.append(row)
+                outcome.ran += 1
+                if row.get("status") != "ok":
+                    outcome.failed += 1
+                if bar is not None:
+                    bar.update(1)
+                    if outcome.failed:
+                        bar.set_postfix(failed=outcome.failed)
+                if on_row is not None:
+                    on_row(row, client)
         table.close(order)
     except BaseException:
         # Interrupted: what finished is in the table already; the rest is cancelled.
@@ -211,5 +247,7 @@ def run_sweep(
         if own is not None:
             client.close()
             own.close()
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
     outcome.rows = {k: table.rows[k] for k in order if k in table.rows}
     return outcome

@@ -4,6 +4,7 @@ builds them first), an independent one-by-one reference, and a two-worker LocalC
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -15,15 +16,19 @@ HERE = Path(__file__).resolve().parent
 
 
 @pytest.fixture(scope="session")
-def tools() -> dict[str, str]:
+def tools(tmp_path_factory) -> dict[str, str]:
+    """Copies of the binary and the FMUs, taken once: every test, and every reference run,
+    uses the same build even if target/ is rebuilt while the tests run."""
     try:
-        return {
+        found = {
             "cosim": runner.find_cosim(),
             "controller": runner.find_fmu("RehabController"),
             "leg": runner.find_fmu("Leg2Dof"),
         }
     except FileNotFoundError as e:
         pytest.fail(f"{e} (the test command builds them before the Python tests)")
+    snapshot = tmp_path_factory.mktemp("tools")
+    return {k: str(shutil.copy2(p, snapshot / Path(p).name)) for k, p in found.items()}
 
 
 def _toml_float(x: float) -> str:

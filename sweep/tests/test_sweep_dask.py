@@ -222,17 +222,21 @@ def test_an_interrupted_sweep_resumes_with_only_the_missing_runs(tools, tmp_path
         tools["leg"],
     ]
     csv = out_dir / "runs.csv"
-    first = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
+    # In a session of its own, so the Ctrl-C below goes to its whole process group (the
+    # LocalCluster's workers and their runs too), as a terminal's does.
+    first = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, start_new_session=True)
     stderr: list[str] = []
     reader = threading.Thread(target=lambda: stderr.extend(first.stderr), daemon=True)
     reader.start()
     deadline = time.time() + 120
     while _data_rows(csv) < 12 and time.time() < deadline and first.poll() is None:
         time.sleep(0.02)
-    first.send_signal(signal.SIGINT)  # Ctrl-C
+    os.killpg(first.pid, signal.SIGINT)  # Ctrl-C
     assert first.wait(timeout=120) == 130, "".join(stderr)
     reader.join(timeout=10)
     assert "interrupted" in "".join(stderr)
+    # The client alone handled it: no worker died of it.
+    assert "Traceback" not in "".join(stderr), "".join(stderr)
 
     _, partial = table.read(csv)
     done = {r["key"]: r for r in partial if r["status"] == "ok"}
