@@ -36,9 +36,12 @@ def pyleg(tmp_path_factory) -> Path:
 def python_host_env() -> dict[str, str]:
     """A pythonfmu binary runs Python inside its host: outside a Python process it needs the
     interpreter's library preloaded and this environment's packages on the path."""
-    lib = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("LDLIBRARY")
-    if not lib.is_file():
-        pytest.skip(f"no shared libpython ({lib}) to host a pythonfmu FMU outside Python")
+    libdir = Path(sysconfig.get_config_var("LIBDIR") or "")
+    names = [sysconfig.get_config_var(v) for v in ("LDLIBRARY", "INSTSONAME")]
+    found = [libdir / n for n in names if n and n.endswith((".so", ".so.1.0"))]
+    lib = next((p for p in found if p.is_file()), None)
+    if lib is None:
+        pytest.skip(f"this Python has no shared libpython in {libdir} to host a pythonfmu FMU")
     paths = [p for p in sys.path if p and "site-packages" in p]
     return {**os.environ, "LD_PRELOAD": str(lib), "PYTHONPATH": os.pathsep.join(paths)}
 
