@@ -283,17 +283,18 @@ impl MultiModeController {
     /// One sample at time t; the command is held over [t, t + h].
     pub fn step(&mut self, t: f64, h: f64, input: &Sample) -> Command {
         let mut events = Events::default();
-        let p = self.params;
         let fault_before = self.fault;
 
         // Supervisor, before anything uses the inputs.
-        let input_fault = supervisor::check_inputs(input, &p);
+        let input_fault = supervisor::check_inputs(input, &self.params);
         let x = supervisor::sanitize(input, &self.last_trusted);
         if input_fault.is_none() {
             self.last_trusted = x;
         }
 
         self.advance_cycles(t, &mut events);
+        // Borrowed, not copied: the parameters are 576 bytes, and nothing below changes them.
+        let p = &self.params;
 
         // Resume (SPEC §5 #8): a rising edge in a stop, with sane inputs.
         let resume_edge = input.resume && !self.resume_before;
@@ -377,18 +378,18 @@ impl MultiModeController {
             alpha_state.update(t, target, p.t_smo)
         };
         let mut mode = Mode::from_factors(frame.alpha, frame.beta);
-        let mut law = self.law(&frame, mode, &p);
+        let mut law = self.law(&frame, mode, p);
 
         // Saturation: a demand beyond the limit stops the robot at once, this very sample.
         if self.fault.is_none() {
-            if let Some(f) = supervisor::check_torque(&law.tau, &p) {
+            if let Some(f) = supervisor::check_torque(&law.tau, p) {
                 self.fault = Some(f);
                 beta_state = self.beta;
                 frame.beta = beta_state.update(t, 1.0, p.t_beta);
                 alpha_state.reset_to_zero();
                 frame.alpha = 0.0;
                 mode = Mode::SafetyStop;
-                law = self.law(&frame, mode, &p);
+                law = self.law(&frame, mode, p);
             }
         }
         let tau = law.tau.map(|v| {
