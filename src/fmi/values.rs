@@ -129,8 +129,11 @@ fn who<M>(var: &Variable<M>, vr: u32) -> String {
 // path.
 
 #[inline]
-fn lookup<M: FmuModel>(vr: u32, expected: VarType) -> Result<&'static Variable<M>, String> {
-    let table = M::variables();
+fn lookup<M>(
+    table: &'static [Variable<M>],
+    vr: u32,
+    expected: VarType,
+) -> Result<&'static Variable<M>, String> {
     match table.get(vr as usize) {
         Some(var) if var.var_type() == expected => Ok(var),
         found => Err(lookup_error(table, found, vr, expected)),
@@ -296,14 +299,15 @@ impl<M: FmuModel> Instance<M> {
         }
         // Everything is checked before the first value is written. The second walk indexes the
         // static table again rather than keeping the rows of the first: a lookup costs less
-        // than collecting them, and collecting would allocate on every call.
+        // than collecting them, and collecting would allocate on every call. The table is
+        // fetched once per call, since it sits behind an atomic pointer.
+        let table = M::variables();
         let var_type = out.var_type();
         for &r in vr {
-            if let Err(message) = lookup::<M>(r, var_type) {
+            if let Err(message) = lookup(table, r, var_type) {
                 return self.fail(call, message);
             }
         }
-        let table = M::variables();
         let vars = vr.iter().map(|&r| &table[r as usize]);
         let model = &self.model;
         match &mut out {
@@ -365,28 +369,29 @@ impl<M: FmuModel> Instance<M> {
         }
         // As in `get_values`: check every row, then walk the call again to write, so that no
         // list of rows or writes is allocated per call.
+        let table = M::variables();
         let var_type = values.var_type();
+        let mut tunable = false;
         for (i, &r) in vr.iter().enumerate() {
-            let checked = lookup::<M>(r, var_type).and_then(|var| {
-                self.may_set(var, r)?;
-                check_value(var, r, &values, i)
-            });
-            if let Err(message) = checked {
-                return self.fail(call, message);
+            let checked =
+                lookup(table, r, var_type).and_then(|var| {
+                    self.may_set(var, r)?;
+                    check_value(var, r, &values, i)?;
+                    Ok(var.causality == Causality::Parameter
+                        && var.variability == Variability::Tunable)
+                });
+            match checked {
+                Ok(t) => tunable |= t,
+                Err(message) => return self.fail(call, message),
             }
         }
-        let table = M::variables();
         let vars = || vr.iter().map(|&r| &table[r as usize]);
         let write_all = |model: &mut M| {
             for (i, var) in vars().enumerate() {
                 write(var, &values, i, model);
             }
         };
-        let tunable_change = self.state == FmiState::StepComplete
-            && vars().any(|v| {
-                v.causality == Causality::Parameter && v.variability == Variability::Tunable
-            });
-        if tunable_change {
+        if tunable && self.state == FmiState::StepComplete {
             let mut previous = Undo::new();
             for v in vars() {
                 if let Some(w) = Write::current(v, &self.model) {
