@@ -40,21 +40,25 @@ const WINDOWS: [(&str, Mode, u64, usize); 3] = [
     ("patient_dominant", Mode::PatientDominant, 120_000, 4000),
 ];
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+/// Where cargo builds: `CARGO_TARGET_DIR` when the caller set one (relative to the package,
+/// which is where cargo runs benchmarks), else the package's `target/`.
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"))
 }
 
 /// The packaged FMU, refusing one whose binary is not the library `cargo bench` just built:
 /// timing yesterday's code would be worse than no figure.
 fn packaged(name: &str) -> Fmu {
-    let path = root().join("target/fmu").join(format!("{name}.fmu"));
+    let path = target_dir().join("fmu").join(format!("{name}.fmu"));
     assert!(
         path.is_file(),
         "{} is missing: run `cargo run --release -p fmu-build -- --no-cosim` first",
         path.display()
     );
     let fmu = Fmu::unpack(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let built = root().join("target/release").join(format!(
+    let built = target_dir().join("release").join(format!(
         "{}rehab_fmu.{}",
         std::env::consts::DLL_PREFIX,
         std::env::consts::DLL_EXTENSION
