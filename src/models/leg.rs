@@ -1,7 +1,7 @@
 //! Leg2Dof: the leg of Eq 55 with its virtual patient, as an FMU. The scenario that drives the
 //! patient is a parameter: a built-in name, or a file `<name>.toml` in the FMU's resources.
 
-use super::table::{self, continuous, out_real, real_input};
+use super::table::{self, continuous, fixed_real, out_real, real_input};
 use crate::dynamics::Robot;
 use crate::fmi::lasting::Lasting;
 use crate::fmi::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
@@ -39,43 +39,14 @@ static INFO: ModelInfo = ModelInfo {
 
 macro_rules! robot_par {
     ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Variable {
-            name: $name,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: None,
-            unit: Some($unit),
-            description: $desc,
-            min: None,
-            max: None,
-            depends_on: None,
-            access: Access::Real(
-                |m: &Leg2Dof| m.leg.robot.$field,
-                Some(|m: &mut Leg2Dof, v: f64| m.leg.robot.$field = v),
-            ),
-        }
+        fixed_real(
+            $name,
+            $unit,
+            $desc,
+            |m: &Leg2Dof| m.leg.robot.$field,
+            |m: &mut Leg2Dof, v: f64| m.leg.robot.$field = v,
+        )
     };
-}
-
-fn fixed_real(
-    name: &'static str,
-    unit: &'static str,
-    description: &'static str,
-    get: fn(&Leg2Dof) -> f64,
-    set: fn(&mut Leg2Dof, f64),
-) -> Variable<Leg2Dof> {
-    Variable {
-        name,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: None,
-        unit: Some(unit),
-        description,
-        min: None,
-        max: None,
-        depends_on: None,
-        access: Access::Real(get, Some(set)),
-    }
 }
 
 fn table() -> Vec<Variable<Leg2Dof>> {

@@ -197,3 +197,25 @@ pub fn continuous<M>(mut v: Variable<M>) -> Variable<M> {
     v.variability = Variability::Continuous;
     v
 }
+
+/// A fixed Real parameter.
+pub fn fixed_real<M>(
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    get: fn(&M) -> f64,
+    set: fn(&mut M, f64),
+) -> Variable<M> {
+    Variable {
+        name,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: None,
+        unit: Some(unit),
+        description,
+        min: None,
+        max: None,
+        depends_on: None,
+        access: Access::Real(get, Some(set)),
+    }
+}
