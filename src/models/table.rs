@@ -126,6 +126,23 @@ pub const UNITS: &[Unit] = &[
     },
 ];
 
+/// A fixed parameter row with no unit, bounds or dependencies; the constructors below change
+/// what differs.
+fn row<M>(name: &'static str, description: &'static str, access: Access<M>) -> Variable<M> {
+    Variable {
+        name,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: None,
+        unit: None,
+        description,
+        min: None,
+        max: None,
+        depends_on: None,
+        access,
+    }
+}
+
 /// A continuous Real input; its start value is what the getter reads from a new instance.
 pub fn real_input<M>(
     name: &'static str,
@@ -135,21 +152,31 @@ pub fn real_input<M>(
     set: fn(&mut M, f64),
 ) -> Variable<M> {
     Variable {
-        name,
         causality: Causality::Input,
         variability: Variability::Continuous,
-        initial: None,
         unit: Some(unit),
-        description,
-        min: None,
-        max: None,
-        depends_on: None,
-        access: Access::Real(get, Some(set)),
+        ..row(name, description, Access::Real(get, Some(set)))
     }
 }
 
-/// A Real output, calculated from the inputs in initialization mode. `variability` is
-/// discrete for the sampled controller (its outputs change only at communication points).
+/// An output calculated from the inputs in initialization mode; discrete, as the sampled
+/// controller's outputs change only at communication points.
+fn output<M>(
+    name: &'static str,
+    description: &'static str,
+    access: Access<M>,
+    depends_on: Option<&'static [&'static str]>,
+) -> Variable<M> {
+    Variable {
+        causality: Causality::Output,
+        variability: Variability::Discrete,
+        initial: Some(Initial::Calculated),
+        depends_on,
+        ..row(name, description, access)
+    }
+}
+
+/// A Real output (see [`output`]).
 pub fn out_real<M>(
     name: &'static str,
     unit: &'static str,
@@ -158,38 +185,19 @@ pub fn out_real<M>(
     depends_on: Option<&'static [&'static str]>,
 ) -> Variable<M> {
     Variable {
-        name,
-        causality: Causality::Output,
-        variability: Variability::Discrete,
-        initial: Some(Initial::Calculated),
         unit: Some(unit),
-        description,
-        min: None,
-        max: None,
-        depends_on,
-        access: Access::Real(get, None),
+        ..output(name, description, Access::Real(get, None), depends_on)
     }
 }
 
-/// An Integer output.
+/// An Integer output (see [`output`]).
 pub fn out_int<M>(
     name: &'static str,
     description: &'static str,
     get: fn(&M) -> i32,
     depends_on: Option<&'static [&'static str]>,
 ) -> Variable<M> {
-    Variable {
-        name,
-        causality: Causality::Output,
-        variability: Variability::Discrete,
-        initial: Some(Initial::Calculated),
-        unit: None,
-        description,
-        min: None,
-        max: None,
-        depends_on,
-        access: Access::Integer(get, None),
-    }
+    output(name, description, Access::Integer(get, None), depends_on)
 }
 
 /// The same row, declared continuous (a plant's state outputs).
@@ -207,15 +215,7 @@ pub fn fixed_real<M>(
     set: fn(&mut M, f64),
 ) -> Variable<M> {
     Variable {
-        name,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: None,
         unit: Some(unit),
-        description,
-        min: None,
-        max: None,
-        depends_on: None,
-        access: Access::Real(get, Some(set)),
+        ..row(name, description, Access::Real(get, Some(set)))
     }
 }
