@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RehabController" guid="{02ee8c44-01b0-8658-88fc-161deb2807e4}" description="Multi-mode adaptive controller for a lower-limb rehabilitation robot (Liang et al. 2024): robot-dominant, patient-dominant and safety-stop modes. Samples its inputs at the start of each step and holds tau over the step." generationTool="rehab-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RehabController" guid="{3bbe407e-feac-8f32-aa8c-c42aa091ab86}" description="Multi-mode adaptive controller for a lower-limb rehabilitation robot (Liang et al. 2024): robot-dominant, patient-dominant and safety-stop modes. Samples its inputs at the start of each step and holds tau over the step." generationTool="rehab-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RehabController" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -49,6 +49,12 @@
     </Unit>
     <Unit name="N.m.s/rad3">
       <BaseUnit kg="1" m="2" s="-1" rad="-3"/>
+    </Unit>
+    <Unit name="N.m/rad3">
+      <BaseUnit kg="1" m="2" s="-2" rad="-3"/>
+    </Unit>
+    <Unit name="N.m.s4/rad3">
+      <BaseUnit kg="1" m="2" s="2" rad="-3"/>
     </Unit>
     <Unit name="N.m.s2/rad3">
       <BaseUnit kg="1" m="2" rad="-3"/>
@@ -288,91 +294,184 @@
     <ScalarVariable name="resume_speed" valueReference="74" description="speed of the return to the path after resume" causality="parameter" variability="fixed">
       <Real unit="rad/s" start="0.3"/>
     </ScalarVariable>
-    <ScalarVariable name="L0_11" valueReference="75" description="L0, initial sliding gain (Table 1), symmetric positive definite" causality="parameter" variability="tunable">
+    <ScalarVariable name="I1c" valueReference="75" description="thigh inertia about its centre of mass (reference term model; Eq 55: 0)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="I2c" valueReference="76" description="calf inertia about its centre of mass (reference term model; Eq 55: 0)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="Gamma_inertia" valueReference="77" description="adaptation gain of the inertial estimates theta_hat1-3 (0: not adapted)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s4/rad3" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="Gamma_gravity" valueReference="78" description="adaptation gain of the gravity estimates theta_hat4-5" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="800"/>
+    </ScalarVariable>
+    <ScalarVariable name="Gamma_friction" valueReference="79" description="adaptation gain of the viscous friction estimates theta_hat6-7" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad3" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="Gamma_stiffness" valueReference="80" description="adaptation gain of the joint stiffness estimates theta_hat8-9" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad3" start="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="Gamma_offset" valueReference="81" description="adaptation gain of the constant joint torque estimates theta_hat10-11" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_ratio_min" valueReference="82" description="theta_hat1-5 stay at or above this ratio of their nominal values, in (0, 1]" causality="parameter" variability="fixed">
+      <Real unit="1" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_ratio_max" valueReference="83" description="theta_hat1-5 stay at or below this ratio of their nominal values, &gt;= 1" causality="parameter" variability="fixed">
+      <Real unit="1" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction_max" valueReference="84" description="upper bound of the viscous friction estimates (lower bound 0)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="stiffness_max" valueReference="85" description="upper bound of the joint stiffness estimates (lower bound 0)" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="offset_max" valueReference="86" description="bound on the magnitude of the constant joint torque estimates" causality="parameter" variability="fixed">
+      <Real unit="N.m" start="30"/>
+    </ScalarVariable>
+    <ScalarVariable name="hold_lambda" valueReference="87" description="position gain of the stop&apos;s hold: q_dot_ref = q_dot_brake + hold_lambda (q_hold - q)" causality="parameter" variability="fixed">
+      <Real unit="1/s" start="40"/>
+    </ScalarVariable>
+    <ScalarVariable name="hold_bandwidth" valueReference="88" description="speed-loop bandwidth of the hold: L = hold_bandwidth * M_hat(q) in a stop; &gt; hold_lambda, &lt;= 1/(4 ts)" causality="parameter" variability="fixed">
+      <Real unit="1/s" start="100"/>
+    </ScalarVariable>
+    <ScalarVariable name="observer_gain" valueReference="89" description="bandwidth of the momentum observer of the torque the estimated model does not explain (cancelled in patient-dominant mode), &lt;= 1/(2 ts)" causality="parameter" variability="fixed">
+      <Real unit="1/s" start="30"/>
+    </ScalarVariable>
+    <ScalarVariable name="release_force" valueReference="90" description="with adapt, no safety-stop is left while |Fh| exceeds this (a push that caused it goes on)" causality="parameter" variability="tunable">
+      <Real unit="N" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="stop_hysteresis" valueReference="91" description="with adapt, a stop of Eq 8 begins at |e| &gt;= a + stop_hysteresis (and ends at |e| &lt; a), so that sensor noise cannot flicker it" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="L0_11" valueReference="92" description="L0, initial sliding gain (Table 1), symmetric positive definite" causality="parameter" variability="tunable">
       <Real unit="N.m.s/rad" start="4"/>
     </ScalarVariable>
-    <ScalarVariable name="L0_12" valueReference="76" description="L0, initial sliding gain (Table 1), symmetric positive definite" causality="parameter" variability="tunable">
+    <ScalarVariable name="L0_12" valueReference="93" description="L0, initial sliding gain (Table 1), symmetric positive definite" causality="parameter" variability="tunable">
       <Real unit="N.m.s/rad" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="L0_21" valueReference="77" description="L0, initial sliding gain (Table 1), symmetric positive definite" causality="parameter" variability="tunable">
+    <ScalarVariable name="L0_21" valueReference="94" description="L0, initial sliding gain (Table 1), symmetric positive definite" causality="parameter" variability="tunable">
       <Real unit="N.m.s/rad" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="L0_22" valueReference="78" description="L0, initial sliding gain (Table 1), symmetric positive definite" causality="parameter" variability="tunable">
+    <ScalarVariable name="L0_22" valueReference="95" description="L0, initial sliding gain (Table 1), symmetric positive definite" causality="parameter" variability="tunable">
       <Real unit="N.m.s/rad" start="4"/>
     </ScalarVariable>
-    <ScalarVariable name="Q_K_11" valueReference="79" description="Q_K, stiffness learning rate (Eq 16)" causality="parameter" variability="fixed">
+    <ScalarVariable name="Q_K_11" valueReference="96" description="Q_K, stiffness learning rate (Eq 16)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad3" start="50"/>
     </ScalarVariable>
-    <ScalarVariable name="Q_K_12" valueReference="80" description="Q_K, stiffness learning rate (Eq 16)" causality="parameter" variability="fixed">
+    <ScalarVariable name="Q_K_12" valueReference="97" description="Q_K, stiffness learning rate (Eq 16)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad3" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="Q_K_21" valueReference="81" description="Q_K, stiffness learning rate (Eq 16)" causality="parameter" variability="fixed">
+    <ScalarVariable name="Q_K_21" valueReference="98" description="Q_K, stiffness learning rate (Eq 16)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad3" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="Q_K_22" valueReference="82" description="Q_K, stiffness learning rate (Eq 16)" causality="parameter" variability="fixed">
+    <ScalarVariable name="Q_K_22" valueReference="99" description="Q_K, stiffness learning rate (Eq 16)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad3" start="50"/>
     </ScalarVariable>
-    <ScalarVariable name="Q_D_11" valueReference="83" description="Q_D, damping learning rate (Eq 16)" causality="parameter" variability="fixed">
+    <ScalarVariable name="Q_D_11" valueReference="100" description="Q_D, damping learning rate (Eq 16)" causality="parameter" variability="fixed">
       <Real unit="N.m.s2/rad3" start="10"/>
     </ScalarVariable>
-    <ScalarVariable name="Q_D_12" valueReference="84" description="Q_D, damping learning rate (Eq 16)" causality="parameter" variability="fixed">
+    <ScalarVariable name="Q_D_12" valueReference="101" description="Q_D, damping learning rate (Eq 16)" causality="parameter" variability="fixed">
       <Real unit="N.m.s2/rad3" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="Q_D_21" valueReference="85" description="Q_D, damping learning rate (Eq 16)" causality="parameter" variability="fixed">
+    <ScalarVariable name="Q_D_21" valueReference="102" description="Q_D, damping learning rate (Eq 16)" causality="parameter" variability="fixed">
       <Real unit="N.m.s2/rad3" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="Q_D_22" valueReference="86" description="Q_D, damping learning rate (Eq 16)" causality="parameter" variability="fixed">
+    <ScalarVariable name="Q_D_22" valueReference="103" description="Q_D, damping learning rate (Eq 16)" causality="parameter" variability="fixed">
       <Real unit="N.m.s2/rad3" start="10"/>
     </ScalarVariable>
-    <ScalarVariable name="Q_tauc_11" valueReference="87" description="Q_tauc, compensation learning rate (Eq 16), applied to s in N.m per rad/s" causality="parameter" variability="fixed">
+    <ScalarVariable name="Q_tauc_11" valueReference="104" description="Q_tauc, compensation learning rate (Eq 16), applied to s in N.m per rad/s" causality="parameter" variability="fixed">
       <Real unit="1" start="30"/>
     </ScalarVariable>
-    <ScalarVariable name="Q_tauc_12" valueReference="88" description="Q_tauc, compensation learning rate (Eq 16), applied to s in N.m per rad/s" causality="parameter" variability="fixed">
+    <ScalarVariable name="Q_tauc_12" valueReference="105" description="Q_tauc, compensation learning rate (Eq 16), applied to s in N.m per rad/s" causality="parameter" variability="fixed">
       <Real unit="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="Q_tauc_21" valueReference="89" description="Q_tauc, compensation learning rate (Eq 16), applied to s in N.m per rad/s" causality="parameter" variability="fixed">
+    <ScalarVariable name="Q_tauc_21" valueReference="106" description="Q_tauc, compensation learning rate (Eq 16), applied to s in N.m per rad/s" causality="parameter" variability="fixed">
       <Real unit="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="Q_tauc_22" valueReference="90" description="Q_tauc, compensation learning rate (Eq 16), applied to s in N.m per rad/s" causality="parameter" variability="fixed">
+    <ScalarVariable name="Q_tauc_22" valueReference="107" description="Q_tauc, compensation learning rate (Eq 16), applied to s in N.m per rad/s" causality="parameter" variability="fixed">
       <Real unit="1" start="30"/>
     </ScalarVariable>
-    <ScalarVariable name="M_im_11" valueReference="91" description="M_im, admittance inertia (Eq 20)" causality="parameter" variability="fixed">
+    <ScalarVariable name="M_im_11" valueReference="108" description="M_im, admittance inertia (Eq 20)" causality="parameter" variability="fixed">
       <Real unit="kg.m2" start="120"/>
     </ScalarVariable>
-    <ScalarVariable name="M_im_12" valueReference="92" description="M_im, admittance inertia (Eq 20)" causality="parameter" variability="fixed">
+    <ScalarVariable name="M_im_12" valueReference="109" description="M_im, admittance inertia (Eq 20)" causality="parameter" variability="fixed">
       <Real unit="kg.m2" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="M_im_21" valueReference="93" description="M_im, admittance inertia (Eq 20)" causality="parameter" variability="fixed">
+    <ScalarVariable name="M_im_21" valueReference="110" description="M_im, admittance inertia (Eq 20)" causality="parameter" variability="fixed">
       <Real unit="kg.m2" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="M_im_22" valueReference="94" description="M_im, admittance inertia (Eq 20)" causality="parameter" variability="fixed">
+    <ScalarVariable name="M_im_22" valueReference="111" description="M_im, admittance inertia (Eq 20)" causality="parameter" variability="fixed">
       <Real unit="kg.m2" start="60"/>
     </ScalarVariable>
-    <ScalarVariable name="B_im_11" valueReference="95" description="B_im, admittance damping (Eq 20)" causality="parameter" variability="fixed">
+    <ScalarVariable name="B_im_11" valueReference="112" description="B_im, admittance damping (Eq 20)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" start="60"/>
     </ScalarVariable>
-    <ScalarVariable name="B_im_12" valueReference="96" description="B_im, admittance damping (Eq 20)" causality="parameter" variability="fixed">
+    <ScalarVariable name="B_im_12" valueReference="113" description="B_im, admittance damping (Eq 20)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="B_im_21" valueReference="97" description="B_im, admittance damping (Eq 20)" causality="parameter" variability="fixed">
+    <ScalarVariable name="B_im_21" valueReference="114" description="B_im, admittance damping (Eq 20)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="B_im_22" valueReference="98" description="B_im, admittance damping (Eq 20)" causality="parameter" variability="fixed">
+    <ScalarVariable name="B_im_22" valueReference="115" description="B_im, admittance damping (Eq 20)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" start="30"/>
     </ScalarVariable>
-    <ScalarVariable name="A_11" valueReference="99" description="A, error gain of q_dot_ref (Eq 3)" causality="parameter" variability="fixed">
+    <ScalarVariable name="A_11" valueReference="116" description="A, error gain of q_dot_ref (Eq 3)" causality="parameter" variability="fixed">
       <Real unit="1/s" start="10"/>
     </ScalarVariable>
-    <ScalarVariable name="A_12" valueReference="100" description="A, error gain of q_dot_ref (Eq 3)" causality="parameter" variability="fixed">
+    <ScalarVariable name="A_12" valueReference="117" description="A, error gain of q_dot_ref (Eq 3)" causality="parameter" variability="fixed">
       <Real unit="1/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="A_21" valueReference="101" description="A, error gain of q_dot_ref (Eq 3)" causality="parameter" variability="fixed">
+    <ScalarVariable name="A_21" valueReference="118" description="A, error gain of q_dot_ref (Eq 3)" causality="parameter" variability="fixed">
       <Real unit="1/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="A_22" valueReference="102" description="A, error gain of q_dot_ref (Eq 3)" causality="parameter" variability="fixed">
+    <ScalarVariable name="A_22" valueReference="119" description="A, error gain of q_dot_ref (Eq 3)" causality="parameter" variability="fixed">
       <Real unit="1/s" start="10"/>
     </ScalarVariable>
-    <ScalarVariable name="D_learning_consistent" valueReference="103" description="learn D from s*edot^T (consistent with D multiplying edot in Eq 3) instead of Eq 16&apos;s s*e^T (default false: the paper)" causality="parameter" variability="fixed">
+    <ScalarVariable name="tau_dist1" valueReference="120" description="torque on the hip that the estimated model does not explain (momentum observer); cancelled in patient-dominant mode" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_dist2" valueReference="121" description="torque on the knee that the estimated model does not explain (momentum observer); cancelled in patient-dominant mode" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_hat1" valueReference="122" description="I1c + m1 lc1^2 + I2c + m2 (l1^2 + lc2^2)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="kg.m2"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_hat2" valueReference="123" description="m2 l1 lc2 (inertial coupling)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="kg.m2"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_hat3" valueReference="124" description="I2c + m2 lc2^2" causality="output" variability="discrete" initial="calculated">
+      <Real unit="kg.m2"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_hat4" valueReference="125" description="(m1 lc1 + m2 l1) g (gravity, hip)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_hat5" valueReference="126" description="m2 lc2 g (gravity, knee)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_hat6" valueReference="127" description="viscous friction b1, hip" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m.s/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_hat7" valueReference="128" description="viscous friction b2, knee" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m.s/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_hat8" valueReference="129" description="passive joint stiffness k1, hip" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_hat9" valueReference="130" description="passive joint stiffness k2, knee" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_hat10" valueReference="131" description="constant joint torque o1, hip" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_hat11" valueReference="132" description="constant joint torque o2, knee" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="adapt" valueReference="133" description="estimate the leg&apos;s model online, hold the posture in every stop and cancel the torque the model misses in patient-dominant mode (true); false: the paper&apos;s law, whose stop only damps" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="D_learning_consistent" valueReference="134" description="learn D from s*edot^T (consistent with D multiplying edot in Eq 3) instead of Eq 16&apos;s s*e^T (default false: the paper)" causality="parameter" variability="fixed">
       <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
@@ -403,6 +502,19 @@
       <Unknown index="30" dependencies=""/>
       <Unknown index="31" dependencies=""/>
       <Unknown index="32" dependencies=""/>
+      <Unknown index="121" dependencies=""/>
+      <Unknown index="122" dependencies=""/>
+      <Unknown index="123" dependencies=""/>
+      <Unknown index="124" dependencies=""/>
+      <Unknown index="125" dependencies=""/>
+      <Unknown index="126" dependencies=""/>
+      <Unknown index="127" dependencies=""/>
+      <Unknown index="128" dependencies=""/>
+      <Unknown index="129" dependencies=""/>
+      <Unknown index="130" dependencies=""/>
+      <Unknown index="131" dependencies=""/>
+      <Unknown index="132" dependencies=""/>
+      <Unknown index="133" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="8"/>
@@ -430,6 +542,19 @@
       <Unknown index="30"/>
       <Unknown index="31"/>
       <Unknown index="32"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

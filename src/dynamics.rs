@@ -25,6 +25,10 @@ pub struct Robot {
     pub lc2: f64,
     /// gravity, m/s²
     pub g: f64,
+    /// thigh inertia about its centre of mass, kg·m² (Eq 55 takes point masses: 0)
+    pub i1c: f64,
+    /// calf inertia about its centre of mass, kg·m² (Eq 55: 0)
+    pub i2c: f64,
 }
 
 impl Default for Robot {
@@ -37,14 +41,20 @@ impl Default for Robot {
             lc1: 0.3,
             lc2: 0.4,
             g: 9.81,
+            i1c: 0.0,
+            i2c: 0.0,
         }
     }
 }
 
 impl Robot {
-    /// I1 = m1·lc1², I2 = m2·lc2² (Eq 55: point masses at the centres of mass).
+    /// I1 = m1·lc1² + I1c, I2 = m2·lc2² + I2c: each segment's inertia about its joint (Eq 55
+    /// has point masses, I_c = 0; a real segment adds its inertia about the centre of mass).
     fn inertias(&self) -> (f64, f64) {
-        (self.m1 * self.lc1 * self.lc1, self.m2 * self.lc2 * self.lc2)
+        (
+            self.m1 * self.lc1 * self.lc1 + self.i1c,
+            self.m2 * self.lc2 * self.lc2 + self.i2c,
+        )
     }
 
     /// M(q), Eq 55.

@@ -33,8 +33,13 @@ pub struct ClosedLoop {
 
 impl ClosedLoop {
     pub fn new(params: Params, scenario: Scenario, h: f64) -> Result<ClosedLoop, String> {
-        let controller = MultiModeController::new(params, 0.0).map_err(|e| e.to_string())?;
         let leg = Leg::new(params.robot, scenario, 0.0);
+        Self::with_leg(params, leg, h)
+    }
+
+    /// The controller with `params` on a leg of its own (another robot, joints, sensors).
+    pub fn with_leg(params: Params, leg: Leg, h: f64) -> Result<ClosedLoop, String> {
+        let controller = MultiModeController::new(params, 0.0).map_err(|e| e.to_string())?;
         Ok(ClosedLoop {
             controller,
             leg,
@@ -52,18 +57,19 @@ impl ClosedLoop {
     /// One communication step.
     pub fn step(&mut self) -> Record {
         let t = self.time();
+        let read = self.leg.reading();
         let sample = Sample {
-            q: self.leg.q,
-            dq: self.leg.dq,
-            fh: self.leg.fh,
+            q: read.q,
+            dq: read.dq,
+            fh: read.fh,
             resume: self.resume,
         };
         let cmd = self.controller.step(t, self.h, &sample);
         let rec = Record {
             t,
-            q: self.leg.q,
-            dq: self.leg.dq,
-            fh: self.leg.fh,
+            q: read.q,
+            dq: read.dq,
+            fh: read.fh,
             x: self.leg.end_point(),
             cmd,
         };

@@ -126,9 +126,9 @@ fn nothing_grows_with_the_length_of_a_run() {
         );
         assert_eq!(grown, 0, "heap grown by t = {stop} s");
         // A state's size varies by a few bytes (varint counters, optional fields set once
-        // the run is under way), never with the length of the run.
+        // the run is under way, such as a stop's hold), never with the length of the run.
         assert!(
-            now.0.abs_diff(sizes.0) <= 64 && now.1.abs_diff(sizes.1) <= 64,
+            now.0.abs_diff(sizes.0) <= 128 && now.1.abs_diff(sizes.1) <= 64,
             "FMU state sizes at t = {stop} s: {now:?}, at the start {sizes:?}"
         );
     }

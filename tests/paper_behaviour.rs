@@ -250,6 +250,11 @@ fn gamma_stays_in_its_range_and_l_under_its_bound() {
             "γ = {}",
             r.cmd.gamma
         );
+        // The bound is on the paper's L; a stop's hold has its own gain, κ·M̂ (and hands it
+        // over along β), so the bound applies where β = 0.
+        if r.cmd.beta > 0.0 {
+            continue;
+        }
         assert!(
             r.cmd.lambda_max_l <= p.l_max * (1.0 + 1e-12),
             "λ = {}",
@@ -326,15 +331,25 @@ fn the_literal_exit_jolts() {
 /// faded by μ(s) below s_min (Eq 21–23): a torque pushing s beyond s_min is passed in full
 /// and opposed by L·s and by the change of q̇_h it causes, so s settles inside the band where μ
 /// fades it, ‖s‖ < s_min (0.008 rad/s).
+///
+/// With `adapt` the reference also pulls the leg onto the path the patient leads,
+/// q̇_ref = q̇_d + q̇_h + λ_f·(q_f − q), and the leg converges to that reference; the paper's law
+/// (`adapt = false`) converges to q̇_d + q̇_h itself.
 #[test]
 fn patient_dominant_speed_converges_to_the_modified_reference() {
     let p = Params::default();
     let bound = p.s_min;
-    for name in ["paper", "strong"] {
-        let run = if name == "paper" {
+    for (name, adapt) in [
+        ("paper", true),
+        ("strong", true),
+        ("paper", false),
+        ("strong", false),
+    ] {
+        let params = Params { adapt, ..p };
+        let run = if name == "paper" && adapt {
             paper().to_vec()
         } else {
-            run(name)
+            simulate(params, Scenario::built_in(name).unwrap(), H, 280.0).unwrap()
         };
         let segs = segments(&run);
         let mut checked = 0;
@@ -346,11 +361,16 @@ fn patient_dominant_speed_converges_to_the_modified_reference() {
             for r in run.iter().filter(|r| {
                 r.t > start + 3.0 && r.t < end && r.cmd.alpha == 0.0 && r.cmd.beta == 0.0
             }) {
-                let err = (r.dq - (r.cmd.dq_des + r.cmd.dq_h)).norm();
+                let reference = if adapt {
+                    r.cmd.dq_ref
+                } else {
+                    r.cmd.dq_des + r.cmd.dq_h
+                };
+                let err = (r.dq - reference).norm();
                 worst = worst.max(err);
                 checked += 1;
             }
-            println!("{name}: patient-dominant {start:.1}–{end:.1} s, worst speed error {worst:.5} rad/s");
+            println!("{name}, adapt = {adapt}: patient-dominant {start:.1}–{end:.1} s, worst speed error {worst:.5} rad/s");
             assert!(worst < bound, "{name}: {worst} ≥ {bound}");
         }
         assert!(checked > 10_000, "{name}: {checked}");

@@ -887,6 +887,7 @@ fn fixed_parameters_after_initialization_and_outputs_at_any_time_are_refused() {
             let s = match v.var_type {
                 VarType::Real => inst.set_real(&vr, &[1.0]),
                 VarType::Boolean => inst.set_boolean(&vr, &[true]),
+                VarType::Integer => inst.set_integer(&vr, &[1]),
                 VarType::String => inst.set_string(&vr, &["paper"]).unwrap(),
                 other => panic!("{other:?}"),
             };

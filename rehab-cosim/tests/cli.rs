@@ -143,7 +143,7 @@ fn the_paper_run_summary_equals_the_in_process_simulators_table() {
     );
     assert_eq!(s["safety_stop_count"], 1);
     let first = f(&s["first_stop_t"]);
-    assert!((first - 273.4).abs() < 0.05, "{first}");
+    assert!((first - 273.44).abs() < 0.05, "{first}");
     assert_eq!(
         s["mode_switches"].as_u64().unwrap(),
         want.switches.len() as u64
@@ -436,4 +436,38 @@ fn list_and_help() {
     let (code, e) = failure(&["--controller", "c.fmu"]);
     assert_eq!(code, 2);
     assert!(e.contains("--leg is required"), "{e}");
+}
+
+/// The first table, through the packaged FMUs: a leg 5 % heavier or lighter than the
+/// controller's model, or with its thigh's centre of mass 1 cm off, runs the paper's course
+/// with `adapt = true` (the default), and falls out of it with the paper's law.
+#[test]
+fn a_leg_that_is_not_the_model_runs_the_paper_course() {
+    for sets in [
+        &["leg.m1=8.4", "leg.m2=8.4"][..],
+        &["leg.m1=7.6", "leg.m2=7.6"][..],
+        &["leg.lc1=0.31"][..],
+    ] {
+        let s = with_sets("280", sets, &[]);
+        let exit = f(&s["initial_stop_s"]);
+        assert!((exit - 4.436).abs() <= 0.002, "{sets:?}: {s}");
+        // one stop after the initial one: the push's, at about 273.4 s
+        assert_eq!(s["safety_stop_count"], 1, "{sets:?}: {s}");
+        assert!((f(&s["first_stop_t"]) - 273.4).abs() < 0.5, "{sets:?}: {s}");
+        assert_eq!(s["supervisor_stop_count"], 0, "{sets:?}: {s}");
+        assert!(
+            f(&s["mode_share"]["patient_dominant"]) > 0.4,
+            "{sets:?}: {s}"
+        );
+
+        let mut paper_law: Vec<&str> = sets.to_vec();
+        paper_law.push("controller.adapt=false");
+        let off = with_sets("20", &paper_law, &[]);
+        // the heavier and the lighter leg leave the joint range during the initial stop, the
+        // other one stops again at once: the paper's stop only damps
+        assert!(
+            f(&off["mode_share"]["safety_stop"]) > 0.5,
+            "{paper_law:?}: {off}"
+        );
+    }
 }

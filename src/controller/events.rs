@@ -62,6 +62,13 @@ pub enum EventKind {
     FaultCleared { e_norm: f64 },
     /// the supervisor took hold (or found another fault) while the robot was stopped already
     SupervisorFault { fault: Fault },
+    /// an estimated model parameter (θ̂, 0-based index) arrived at a bound of its projection
+    EstimateAtBound {
+        index: usize,
+        value: f64,
+        lo: f64,
+        hi: f64,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,6 +99,15 @@ impl fmt::Display for Event {
             EventKind::SupervisorFault { fault } => {
                 write!(f, "safety-stop held by the supervisor: {fault}")
             }
+            EventKind::EstimateAtBound { index, value, lo, hi } => {
+                let meaning = super::adaptation::PARAMETERS.get(*index).map_or("", |p| p.2);
+                let side = if value <= lo { "lower" } else { "upper" };
+                write!(
+                    f,
+                    "estimate theta_hat{} ({meaning}) = {value:.4} reached its {side} bound of [{lo:.4}, {hi:.4}]: the leg lies outside what the estimation allows",
+                    index + 1
+                )
+            }
         }
     }
 }
@@ -103,9 +119,14 @@ pub struct Events {
 }
 
 impl Events {
-    pub fn push(&mut self, e: Event) {
-        if let Some(slot) = self.items.iter_mut().find(|s| s.is_none()) {
-            *slot = Some(e);
+    /// Add an event; false when the list is full (the event is dropped).
+    pub fn push(&mut self, e: Event) -> bool {
+        match self.items.iter_mut().find(|s| s.is_none()) {
+            Some(slot) => {
+                *slot = Some(e);
+                true
+            }
+            None => false,
         }
     }
 

@@ -9,6 +9,7 @@
 //! with q̈_ref the backward difference of q̇_ref over the last step (the paper does not say how
 //! q̈_ref is formed; a difference needs no derivative of the measured speed).
 
+pub mod adaptation;
 pub mod admittance;
 pub mod assistance;
 pub mod compensation;
@@ -16,16 +17,19 @@ pub mod evaluation;
 pub mod events;
 pub mod learning;
 pub mod modes;
+pub mod observer;
 pub mod params;
 pub mod recovery;
 pub mod supervisor;
 
 use crate::dynamics::{max_eigenvalue, min_eigenvalue};
+use adaptation::{Regressor, Theta};
 use evaluation::CycleIntegral;
 use events::{Event, EventKind, Events, Reason};
 use learning::{Learned, LearningBuffer, Rates};
 use modes::{AlphaSmoother, BetaExit, Mode};
 use nalgebra::{Matrix2, Vector2};
+use observer::Observer;
 use params::Params;
 use recovery::Homing;
 use serde::{Deserialize, Serialize};
@@ -91,6 +95,44 @@ impl Brake {
         let rho_dot = -(2.0 * u).sin() * PI / (2.0 * t_brake);
         (self.dq_stop * rho, self.dq_stop * rho_dot)
     }
+
+    /// ∫ q̇_ref dt from t_stop to t: how far the brake lets the leg travel by then.
+    fn displacement(&self, t: f64, t_brake: f64) -> Vector2<f64> {
+        if t_brake <= 0.0 {
+            return Vector2::zeros();
+        }
+        let x = ((t - self.t_stop) / t_brake).clamp(0.0, 1.0);
+        self.dq_stop * (t_brake * (x / 2.0 + (PI * x).sin() / (2.0 * PI)))
+    }
+}
+
+/// The position hold of a stop (docs/paper-flaws.md, the stop that holds): the posture the
+/// brake comes to rest in, q_hold(t) = q_anchor + ∫ q̇_brake, held by
+/// q̇_ref = q̇_brake + Λ·(q_hold − q). Eq 24–25 only damp, so any model error moves the leg at
+/// ΔG/L; with the hold it stays within ΔG/(L·Λ), and the estimated model (whose constant
+/// torques act as the integral action) takes that to zero.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Hold {
+    brake: Brake,
+    /// (t, q) of the first trusted posture of the stop; None while the stop was caused by an
+    /// untrusted reading and no trusted one has come since
+    anchor: Option<(f64, Vector2<f64>)>,
+}
+
+impl Hold {
+    /// (q̇_ref, q̈_ref) of the hold at the sample x, once anchored.
+    fn reference(&self, t: f64, x: &Sample, p: &Params) -> Option<(Vector2<f64>, Vector2<f64>)> {
+        let (t_a, q_a) = self.anchor?;
+        let (v, a) = self.brake.reference(t, p.t_brake);
+        let q_hold =
+            q_a + self.brake.displacement(t, p.t_brake) - self.brake.displacement(t_a, p.t_brake);
+        // q̈_ref from the measured speed, not a difference of q: Λ/t_s amplifies sensor noise
+        // on q a thousandfold, Λ alone amplifies noise on q̇.
+        Some((
+            v + (q_hold - x.q) * p.hold_lambda,
+            a + (v - x.dq) * p.hold_lambda,
+        ))
+    }
 }
 
 /// The controller's learned and running state. Everything the next step depends on is here,
@@ -122,6 +164,16 @@ pub struct MultiModeController {
     phase_offset: f64,
     homing: Option<Homing>,
     resume_before: bool,
+    /// θ̂, the estimated model of the leg (adaptation.rs); starts at the nominal robot
+    theta: Theta,
+    /// the parameters that sat on a bound after the last update (bit i: θ̂ i+1), so that each
+    /// arrival at a bound is logged once
+    at_bound: u16,
+    /// the stop's position hold (adapt only)
+    hold: Option<Hold>,
+    /// the torque the estimated model does not explain, cancelled in patient-dominant mode
+    /// (adapt only)
+    observer: Observer,
 }
 
 /// The values the law needs at one sample, computed once.
@@ -138,6 +190,8 @@ struct Frame {
     /// the speed a stop brakes from: the measured one when it can be trusted, else the last
     /// trusted one, within ±dq_max (a glitch must not become a braking reference)
     brake_from: Vector2<f64>,
+    /// the measured posture can be trusted this sample
+    posture_trusted: bool,
 }
 
 /// The law's result at one sample, before it is committed to the state.
@@ -149,6 +203,13 @@ struct Law {
     tau_c: Vector2<f64>,
     store: bool,
     brake: Option<Brake>,
+    hold: Option<Hold>,
+    /// the mode's own L (Eq 14, 19, 25), before the hold's share in a stop's exit
+    l_mode: Matrix2<f64>,
+    /// Y and s of the reference term, when the law used the estimated model
+    regressor: Option<(Regressor, Vector2<f64>)>,
+    /// (1 − β)·(q̇_d + α·A·e + (1 − α)·q̇_h …): the part of q̇_ref differenced for q̈_ref
+    dq_ref_path: Vector2<f64>,
 }
 
 /// Tolerance for deciding that t has reached a cycle boundary: far below any sample time,
@@ -173,6 +234,10 @@ impl MultiModeController {
     fn with_buffer(params: Params, t0: f64, buffer: LearningBuffer) -> Self {
         let q0 = Vector2::new(7.0 * PI / 36.0, -13.0 * PI / 36.0);
         let mut c = MultiModeController {
+            theta: adaptation::parameters(&params.robot),
+            at_bound: 0,
+            hold: None,
+            observer: Observer::default(),
             rates: Rates::new(0.0, &params),
             l_last: params.l0,
             buffer: LearningBuffer::default(),
@@ -250,6 +315,16 @@ impl MultiModeController {
         &mut self.params
     }
 
+    /// θ̂, the estimated model of the leg (adaptation.rs).
+    pub fn theta(&self) -> &Theta {
+        &self.theta
+    }
+
+    /// The torque on the leg that the estimated model does not explain, N·m (observer.rs).
+    pub fn unexplained_torque(&self) -> Vector2<f64> {
+        self.observer.residual()
+    }
+
     pub fn mode(&self) -> Mode {
         self.mode
     }
@@ -287,9 +362,24 @@ impl MultiModeController {
 
         // Supervisor, before anything uses the inputs.
         let input_fault = supervisor::check_inputs(input, &self.params);
-        let x = supervisor::sanitize(input, &self.last_trusted);
+        let posture_trusted = input_fault.is_none_or(|f| !f.posture_untrusted());
+        let mut x = supervisor::sanitize(input, &self.last_trusted);
+        if self.params.adapt && !posture_trusted {
+            // Nothing is known of where the leg is: the law computes with the last trusted
+            // posture, at rest, until a trusted reading comes (docs/paper-flaws.md).
+            x.q = self.last_trusted.q;
+            x.dq = Vector2::zeros();
+        }
         if input_fault.is_none() {
             self.last_trusted = x;
+        }
+        if self.params.adapt {
+            if posture_trusted {
+                let gain = self.params.observer_gain;
+                self.observer.sample(&self.theta, &x.q, &x.dq, gain);
+            } else {
+                self.observer.restart();
+            }
         }
 
         self.advance_cycles(t, &mut events);
@@ -355,12 +445,23 @@ impl MultiModeController {
                 x.dq
             }
             .map(|v| v.clamp(-p.dq_max, p.dq_max)),
+            posture_trusted,
         };
 
         let mut alpha_state = self.alpha;
         let mut beta_state = self.beta;
-        let beta_eq8 = if self.fault.is_some() {
+        // Eq 8. With adapt, no stop is left while the patient pushes harder than
+        // release_force (the hold keeps the leg where the push stopped it, and q_d coming
+        // round must not hand the leg back to that push), and a stop begins only at
+        // ‖e‖ ≥ a + stop_hysteresis, so that sensor noise on ‖e‖ ≈ a cannot flicker it on
+        // and off; below that β stays just under 1, where q̇_ref ≈ 0 as in a stop.
+        let holding = p.adapt && self.mode == Mode::SafetyStop && x.fh.norm() > p.release_force;
+        let band = p.adapt && self.mode != Mode::SafetyStop && e_norm < p.a + p.stop_hysteresis;
+        let beta_eq8 = if self.fault.is_some() || holding {
             1.0
+        } else if band {
+            // β of Eq 8 is flat to rounding near a: held just under 1 explicitly
+            modes::beta(e_norm, p.a, p.b).min(1.0 - 1e-12)
         } else {
             modes::beta(e_norm, p.a, p.b)
         };
@@ -392,6 +493,10 @@ impl MultiModeController {
                 law = self.law(&frame, mode, p);
             }
         }
+        let saturated = law
+            .tau
+            .iter()
+            .any(|v| !v.is_finite() || v.abs() > p.tau_max);
         let tau = law.tau.map(|v| {
             if v.is_finite() {
                 v.clamp(-p.tau_max, p.tau_max)
@@ -444,13 +549,46 @@ impl MultiModeController {
         self.beta = beta_state;
         self.mode = mode;
         self.brake = law.brake;
+        self.hold = law.hold;
         if law.store {
             self.buffer.set(slot, law.learned);
         }
         if mode == Mode::RobotDominant {
-            self.l_last = law.l;
+            self.l_last = law.l_mode;
         }
-        self.prev = Some((t, law.dq_ref));
+        self.prev = Some((t, law.dq_ref_path));
+        if let Some((y, s)) = law.regressor {
+            // Adaptation runs in robot-dominant mode and in a stop that holds a trusted
+            // posture, never on untrusted inputs or a saturated command; it is frozen in
+            // patient-dominant mode, where the patient's own effort would be learned as a
+            // model error (docs/silent-choices.md).
+            let runs = match mode {
+                Mode::RobotDominant => true,
+                Mode::SafetyStop => law.hold.is_some_and(|hold| hold.anchor.is_some()),
+                Mode::PatientDominant => false,
+            };
+            if runs && posture_trusted && !saturated && h > 0.0 && h.is_finite() {
+                let nominal = adaptation::parameters(&p.robot);
+                let mask = adaptation::update(&mut self.theta, &y, &s, h, &p.adaptation, &nominal);
+                let mut logged = mask;
+                for i in 0..adaptation::N {
+                    if mask & !self.at_bound & (1 << i) == 0 {
+                        continue;
+                    }
+                    let (lo, hi) = p.adaptation.bounds(i, &nominal);
+                    let kind = EventKind::EstimateAtBound {
+                        index: i,
+                        value: self.theta[i],
+                        lo,
+                        hi,
+                    };
+                    if !events.push(Event { t, kind }) {
+                        logged &= !(1 << i); // logged at the next sample instead
+                    }
+                }
+                self.at_bound = logged;
+            }
+        }
         // Eq 20 over [t, t+h]. In a stop the patient's torque is neutralised (τ_c + τ_h = 0),
         // so it is not remembered as a speed demand: q̇_h relaxes to zero.
         let drive = if mode == Mode::SafetyStop {
@@ -458,6 +596,9 @@ impl MultiModeController {
         } else {
             tau_h
         };
+        if p.adapt && h > 0.0 && h.is_finite() {
+            self.observer.apply(&(tau + tau_h), h);
+        }
         if h > 0.0 && h.is_finite() {
             self.dq_h = admittance::advance(&self.dq_h, &drive, &p.m_im, &p.b_im, h);
             let xd_dot = p.robot.jacobian(&d.q) * d.dq;
@@ -519,7 +660,9 @@ impl MultiModeController {
         let robot = &p.robot;
         let x = &f.x;
 
-        let (dq_ref, ddq_ref, brake) = if mode == Mode::SafetyStop {
+        let zero = Vector2::zeros();
+        let mut hold = None;
+        let (dq_ref, ddq_ref, dq_ref_path, brake) = if mode == Mode::SafetyStop {
             let brake = match (self.mode, self.brake) {
                 (Mode::SafetyStop, Some(b)) => b,
                 _ => Brake {
@@ -527,27 +670,54 @@ impl MultiModeController {
                     dq_stop: f.brake_from,
                 },
             };
-            let (v, a) = brake.reference(f.t, p.t_brake);
-            (v, a, Some(brake))
+            if p.adapt {
+                let mut h = match (self.mode, self.hold) {
+                    (Mode::SafetyStop, Some(h)) => h,
+                    _ => Hold {
+                        brake,
+                        anchor: None,
+                    },
+                };
+                if h.anchor.is_none() && f.posture_trusted {
+                    h.anchor = Some((f.t, x.q));
+                }
+                hold = Some(h);
+                // not anchored yet: hold the torque of the last trusted posture at rest
+                let (v, a) = h.reference(f.t, x, p).unwrap_or((zero, zero));
+                (v, a, zero, Some(brake))
+            } else {
+                let (v, a) = brake.reference(f.t, p.t_brake);
+                (v, a, v, Some(brake))
+            }
         } else {
-            let dq_ref =
+            let path =
                 (f.dq_d + p.a_gain * f.e * f.alpha + self.dq_h * (1.0 - f.alpha)) * (1.0 - f.beta);
             // The difference is taken between samples of this law only: the sample before a
             // stop's end followed the brake, and a stop left mid-brake (a supervisor stop
             // after a one-sample glitch) would turn that jump of reference into hundreds of
             // N·m of M·q̈_ref, and so into a torque fault, sample after sample.
-            let ddq_ref = match self.prev {
+            let ddq_path = match self.prev {
                 Some((tp, vp)) if f.t > tp && self.mode != Mode::SafetyStop => {
-                    (dq_ref - vp) / (f.t - tp)
+                    (path - vp) / (f.t - tp)
                 }
-                _ => Vector2::zeros(),
+                _ => zero,
             };
-            (dq_ref, ddq_ref, None)
+            // Leaving a stop, the hold lets go at once: the path may lead away from the held
+            // posture (homing after `resume` does), and the leg is at rest there, so s ≈ 0 and
+            // the change of L is no jolt; β's cos² exit (§5 #3) makes q̇_ref gentle.
+            (path, ddq_path, path, None)
         };
         let s = dq_ref - x.dq;
 
-        let reference =
-            robot.mass(&x.q) * ddq_ref + robot.coriolis(&x.q, &x.dq) * dq_ref + robot.gravity(&x.q);
+        let (reference, regressor) = if p.adapt {
+            let y = Regressor::new(&x.q, &x.dq, &dq_ref, &ddq_ref);
+            (y.torque(&self.theta), Some((y, s)))
+        } else {
+            let r = robot.mass(&x.q) * ddq_ref
+                + robot.coriolis(&x.q, &x.dq) * dq_ref
+                + robot.gravity(&x.q);
+            (r, None)
+        };
 
         let before = self.buffer.get(f.slot);
         let (learned, store) = if mode == Mode::RobotDominant && self.homing.is_none() {
@@ -570,9 +740,14 @@ impl MultiModeController {
             (learned.k * f.e + learned.d * f.de) * f.alpha
         };
 
-        let l = match mode {
+        let l_mode = match mode {
             Mode::RobotDominant => assistance::robot_dominant_gain(self.eta, p),
             _ => assistance::held_gain(self.cycle, &self.l_last, p),
+        };
+        // the hold's own gain in a stop (it holds position, Eq 25's L only damps)
+        let l = match hold {
+            Some(_) => adaptation::mass(&self.theta, &x.q) * p.hold_bandwidth,
+            None => l_mode,
         };
 
         let tau_c = match mode {
@@ -583,14 +758,27 @@ impl MultiModeController {
             Mode::SafetyStop => -f.tau_h,
         };
 
+        // Patient-dominant mode has no position feedback (α = 0), so any torque the model
+        // misses drifts the leg; the observer's estimate of it is cancelled there, faded in
+        // and out with α and β (docs/paper-flaws.md).
+        let unexplained = if p.adapt {
+            self.observer.residual() * -((1.0 - f.alpha) * (1.0 - f.beta))
+        } else {
+            zero
+        };
+
         Law {
-            tau: reference + impedance + l * s + tau_c,
+            tau: reference + impedance + l * s + tau_c + unexplained,
             dq_ref,
             l,
             learned,
             tau_c,
             store,
             brake,
+            hold,
+            l_mode,
+            regressor,
+            dq_ref_path,
         }
     }
 }

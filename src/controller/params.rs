@@ -2,6 +2,7 @@
 //! product adds where the paper is unsafe or silent (SPEC §4–5). `validate` is run before a
 //! run starts and names the parameter and the rule it breaks.
 
+use super::adaptation::AdaptParams;
 use crate::dynamics::{max_eigenvalue, min_eigenvalue, Robot};
 use crate::trajectory::Trajectory;
 use nalgebra::Matrix2;
@@ -93,6 +94,24 @@ pub struct Params {
     pub fh_max: f64,
     /// speed of the return to the path after `resume`, rad/s
     pub resume_speed: f64,
+
+    // --- any leg: the model estimated online, the stop that holds (docs/paper-flaws.md) ---
+    /// estimate the leg's model online, hold the posture in a stop and keep patient-dominant
+    /// mode on the patient's path; false gives the paper's law (a stop that only damps)
+    pub adapt: bool,
+    /// gains and bounds of the estimation
+    pub adaptation: AdaptParams,
+    /// Λ of the position hold in a stop: q̇_ref = q̇_brake + Λ·(q_hold − q), 1/s
+    pub hold_lambda: f64,
+    /// κ of the hold's sliding gain L = κ·M̂(q) (L of Eq 25 in a stop), 1/s
+    pub hold_bandwidth: f64,
+    /// bandwidth K_o of the observer of unexplained torque, cancelled in patient-dominant mode, 1/s
+    pub observer_gain: f64,
+    /// with adapt, a stop of Eq 8 begins at ‖e‖ ≥ a + this (it still ends at ‖e‖ < a), so
+    /// that noise on ‖e‖ ≈ a cannot flicker it, rad
+    pub stop_hysteresis: f64,
+    /// with adapt, no stop is left while ‖F_h‖ exceeds this, N
+    pub release_force: f64,
 }
 
 /// The most samples one task period may hold. The learning buffers keep 80 bytes per sample
@@ -149,6 +168,13 @@ impl Default for Params {
             dq_max: 3.0,
             fh_max: 150.0,
             resume_speed: 0.3,
+            adapt: true,
+            adaptation: AdaptParams::default(),
+            hold_lambda: 40.0,
+            hold_bandwidth: 100.0,
+            observer_gain: 30.0,
+            stop_hysteresis: 1e-3,
+            release_force: 20.0,
         }
     }
 }
@@ -330,6 +356,8 @@ impl Params {
         positive("lc1", r.lc1)?;
         positive("lc2", r.lc2)?;
         non_negative("g", r.g)?;
+        non_negative("I1c", r.i1c)?;
+        non_negative("I2c", r.i2c)?;
 
         let tr = &self.trajectory;
         finite("qd_offset1", tr.offset[0])?;
@@ -367,6 +395,67 @@ impl Params {
         positive("dq_max", self.dq_max)?;
         positive("Fh_max", self.fh_max)?;
         positive("resume_speed", self.resume_speed)?;
+
+        let ad = &self.adaptation;
+        non_negative("Gamma_inertia", ad.gain_inertia)?;
+        non_negative("Gamma_gravity", ad.gain_gravity)?;
+        non_negative("Gamma_friction", ad.gain_friction)?;
+        non_negative("Gamma_stiffness", ad.gain_stiffness)?;
+        non_negative("Gamma_offset", ad.gain_offset)?;
+        if !(ad.ratio_min > 0.0 && ad.ratio_min <= 1.0) {
+            fail(
+                "theta_ratio_min",
+                format!("must lie in (0, 1], is {}", ad.ratio_min),
+            )?;
+        }
+        if !(ad.ratio_max >= 1.0 && ad.ratio_max.is_finite()) {
+            fail(
+                "theta_ratio_max",
+                format!("must be a finite number >= 1, is {}", ad.ratio_max),
+            )?;
+        }
+        non_negative("friction_max", ad.friction_max)?;
+        non_negative("stiffness_max", ad.stiffness_max)?;
+        non_negative("offset_max", ad.offset_max)?;
+        positive("hold_lambda", self.hold_lambda)?;
+        positive("hold_bandwidth", self.hold_bandwidth)?;
+        // L = κ·M̂ shrinks the speed error by (1 − κ·ts) per sample in every direction;
+        // a quarter of the oscillation limit leaves room for a few samples of delay.
+        if self.hold_bandwidth * self.sample_time > 0.25 {
+            fail(
+                "hold_bandwidth",
+                format!(
+                    "must be <= 1/(4 ts) = {} 1/s, is {}",
+                    0.25 / self.sample_time,
+                    self.hold_bandwidth
+                ),
+            )?;
+        }
+        // The estimate's integral action is stable in the hold when the speed loop is faster
+        // than the position loop it serves (κ > Λ).
+        if self.hold_bandwidth <= self.hold_lambda {
+            fail(
+                "hold_bandwidth",
+                format!(
+                    "must be > hold_lambda = {}, is {}",
+                    self.hold_lambda, self.hold_bandwidth
+                ),
+            )?;
+        }
+        non_negative("observer_gain", self.observer_gain)?;
+        // r follows the torque by (1 − K_o·ts) per sample; a quarter of the limit of 2
+        if self.observer_gain * self.sample_time > 0.5 {
+            fail(
+                "observer_gain",
+                format!(
+                    "must be <= 1/(2 ts) = {} 1/s, is {}",
+                    0.5 / self.sample_time,
+                    self.observer_gain
+                ),
+            )?;
+        }
+        non_negative("stop_hysteresis", self.stop_hysteresis)?;
+        positive("release_force", self.release_force)?;
         Ok(())
     }
 }
@@ -440,6 +529,59 @@ mod tests {
             ("q1_min", Box::new(|p| p.q_min[0] = p.q_max[0])),
             ("dq_max", Box::new(|p| p.dq_max = 0.0)),
             ("Fh_max", Box::new(|p| p.fh_max = f64::NAN)),
+            (
+                "Gamma_gravity",
+                Box::new(|p| p.adaptation.gain_gravity = -1.0),
+            ),
+            (
+                "Gamma_inertia",
+                Box::new(|p| p.adaptation.gain_inertia = f64::NAN),
+            ),
+            (
+                "Gamma_friction",
+                Box::new(|p| p.adaptation.gain_friction = -0.1),
+            ),
+            (
+                "Gamma_stiffness",
+                Box::new(|p| p.adaptation.gain_stiffness = -5.0),
+            ),
+            (
+                "Gamma_offset",
+                Box::new(|p| p.adaptation.gain_offset = f64::INFINITY),
+            ),
+            (
+                "theta_ratio_min",
+                Box::new(|p| p.adaptation.ratio_min = 0.0),
+            ),
+            (
+                "theta_ratio_min",
+                Box::new(|p| p.adaptation.ratio_min = 1.5),
+            ),
+            (
+                "theta_ratio_max",
+                Box::new(|p| p.adaptation.ratio_max = 0.9),
+            ),
+            (
+                "friction_max",
+                Box::new(|p| p.adaptation.friction_max = -1.0),
+            ),
+            (
+                "stiffness_max",
+                Box::new(|p| p.adaptation.stiffness_max = f64::NAN),
+            ),
+            ("offset_max", Box::new(|p| p.adaptation.offset_max = -2.0)),
+            ("hold_lambda", Box::new(|p| p.hold_lambda = 0.0)),
+            ("hold_bandwidth", Box::new(|p| p.hold_bandwidth = -30.0)),
+            ("hold_bandwidth", Box::new(|p| p.hold_bandwidth = 300.0)),
+            (
+                "hold_bandwidth",
+                Box::new(|p| p.hold_bandwidth = p.hold_lambda),
+            ),
+            ("observer_gain", Box::new(|p| p.observer_gain = -1.0)),
+            ("observer_gain", Box::new(|p| p.observer_gain = 1000.0)),
+            ("stop_hysteresis", Box::new(|p| p.stop_hysteresis = -1e-3)),
+            ("release_force", Box::new(|p| p.release_force = 0.0)),
+            ("I1c", Box::new(|p| p.robot.i1c = -0.01)),
         ];
         for (name, mutate) in cases {
             let err = refused(mutate);

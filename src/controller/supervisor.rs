@@ -39,6 +39,16 @@ pub enum Fault {
 }
 
 impl Fault {
+    /// The fault puts the measured posture in doubt (q or q̇ non-finite or beyond its limit),
+    /// so a hold must not anchor on it; a force or torque fault leaves the posture trusted.
+    pub fn posture_untrusted(&self) -> bool {
+        match self {
+            Fault::NonFinite { input } => *input < 4,
+            Fault::JointRange { .. } | Fault::Speed { .. } => true,
+            Fault::Force { .. } | Fault::Torque { .. } => false,
+        }
+    }
+
     /// The same check on the same joint or input, whatever the values.
     pub fn same_kind(&self, other: &Fault) -> bool {
         match (self, other) {

@@ -2,7 +2,8 @@
 //! source of truth for the value references, the getters and setters, and
 //! modelDescription.xml.
 
-use super::table::{self, out_int, out_real, real_input};
+use super::table::{self, fixed_bool, out_int, out_real, real_input};
+use crate::controller::adaptation::PARAMETERS;
 use crate::controller::events::{EventKind, Reason};
 use crate::controller::params::Params;
 use crate::controller::supervisor::Sample;
@@ -366,6 +367,23 @@ fn table() -> Vec<Variable<RehabController>> {
         par!("dq_max", Tunable, Some("rad/s"), "supervisor: per-joint speed limit", |p| p.dq_max),
         par!("Fh_max", Tunable, Some("N"), "supervisor: interaction force limit", |p| p.fh_max),
         par!("resume_speed", Fixed, Some("rad/s"), "speed of the return to the path after resume", |p| p.resume_speed),
+        par!("I1c", Fixed, Some("kg.m2"), "thigh inertia about its centre of mass (reference term model; Eq 55: 0)", |p| p.robot.i1c),
+        par!("I2c", Fixed, Some("kg.m2"), "calf inertia about its centre of mass (reference term model; Eq 55: 0)", |p| p.robot.i2c),
+        par!("Gamma_inertia", Fixed, Some("N.m.s4/rad3"), "adaptation gain of the inertial estimates theta_hat1-3 (0: not adapted)", |p| p.adaptation.gain_inertia),
+        par!("Gamma_gravity", Fixed, Some("N.m/rad"), "adaptation gain of the gravity estimates theta_hat4-5", |p| p.adaptation.gain_gravity),
+        par!("Gamma_friction", Fixed, Some("N.m.s/rad3"), "adaptation gain of the viscous friction estimates theta_hat6-7", |p| p.adaptation.gain_friction),
+        par!("Gamma_stiffness", Fixed, Some("N.m/rad3"), "adaptation gain of the joint stiffness estimates theta_hat8-9", |p| p.adaptation.gain_stiffness),
+        par!("Gamma_offset", Fixed, Some("N.m/rad"), "adaptation gain of the constant joint torque estimates theta_hat10-11", |p| p.adaptation.gain_offset),
+        par!("theta_ratio_min", Fixed, Some("1"), "theta_hat1-5 stay at or above this ratio of their nominal values, in (0, 1]", |p| p.adaptation.ratio_min),
+        par!("theta_ratio_max", Fixed, Some("1"), "theta_hat1-5 stay at or below this ratio of their nominal values, >= 1", |p| p.adaptation.ratio_max),
+        par!("friction_max", Fixed, Some("N.m.s/rad"), "upper bound of the viscous friction estimates (lower bound 0)", |p| p.adaptation.friction_max),
+        par!("stiffness_max", Fixed, Some("N.m/rad"), "upper bound of the joint stiffness estimates (lower bound 0)", |p| p.adaptation.stiffness_max),
+        par!("offset_max", Fixed, Some("N.m"), "bound on the magnitude of the constant joint torque estimates", |p| p.adaptation.offset_max),
+        par!("hold_lambda", Fixed, Some("1/s"), "position gain of the stop's hold: q_dot_ref = q_dot_brake + hold_lambda (q_hold - q)", |p| p.hold_lambda),
+        par!("hold_bandwidth", Fixed, Some("1/s"), "speed-loop bandwidth of the hold: L = hold_bandwidth * M_hat(q) in a stop; > hold_lambda, <= 1/(4 ts)", |p| p.hold_bandwidth),
+        par!("observer_gain", Fixed, Some("1/s"), "bandwidth of the momentum observer of the torque the estimated model does not explain (cancelled in patient-dominant mode), <= 1/(2 ts)", |p| p.observer_gain),
+        par!("release_force", Tunable, Some("N"), "with adapt, no safety-stop is left while |Fh| exceeds this (a push that caused it goes on)", |p| p.release_force),
+        par!("stop_hysteresis", Fixed, Some("rad"), "with adapt, a stop of Eq 8 begins at |e| >= a + stop_hysteresis (and ends at |e| < a), so that sensor noise cannot flicker it", |p| p.stop_hysteresis),
     ]);
     mat!(
         v,
@@ -444,6 +462,42 @@ fn table() -> Vec<Variable<RehabController>> {
         "A_21",
         "A_22"
     );
+    macro_rules! theta_out {
+        ($($i:literal $name:literal),*) => {$(
+            v.push(out_real(
+                $name,
+                PARAMETERS[$i].1,
+                PARAMETERS[$i].2,
+                |m| m.ctrl.theta()[$i],
+                none,
+            ));
+        )*};
+    }
+    v.push(out_real(
+        "tau_dist1",
+        "N.m",
+        "torque on the hip that the estimated model does not explain (momentum observer); cancelled in patient-dominant mode",
+        |m| m.ctrl.unexplained_torque()[0],
+        none,
+    ));
+    v.push(out_real(
+        "tau_dist2",
+        "N.m",
+        "torque on the knee that the estimated model does not explain (momentum observer); cancelled in patient-dominant mode",
+        |m| m.ctrl.unexplained_torque()[1],
+        none,
+    ));
+    theta_out!(
+        0 "theta_hat1", 1 "theta_hat2", 2 "theta_hat3", 3 "theta_hat4", 4 "theta_hat5",
+        5 "theta_hat6", 6 "theta_hat7", 7 "theta_hat8", 8 "theta_hat9", 9 "theta_hat10",
+        10 "theta_hat11"
+    );
+    v.push(fixed_bool(
+        "adapt",
+        "estimate the leg's model online, hold the posture in every stop and cancel the torque the model misses in patient-dominant mode (true); false: the paper's law, whose stop only damps",
+        |m| m.p().adapt,
+        |m, x| m.pm().adapt = x,
+    ));
     v.push(Variable {
         name: "D_learning_consistent",
         causality: Causality::Parameter,

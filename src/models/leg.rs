@@ -1,13 +1,14 @@
 //! Leg2Dof: the leg of Eq 55 with its virtual patient, as an FMU. The scenario that drives the
 //! patient is a parameter: a built-in name, or a file `<name>.toml` in the FMU's resources.
 
-use super::table::{self, continuous, fixed_real, out_real, real_input};
+use super::table::{self, continuous, fixed_int, fixed_real, out_real, real_input};
 use crate::dynamics::Robot;
 use crate::fmi::lasting::Lasting;
 use crate::fmi::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
 use crate::fmi::variables::{Access, Causality, Variability, Variable};
 use crate::plant::leg::{Leg, Q0};
 use crate::plant::scenario::Scenario;
+use crate::plant::sensor::MAX_DELAY;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -58,12 +59,12 @@ fn table() -> Vec<Variable<Leg2Dof>> {
         real_input("q_des2", "rad", "target knee angle the virtual patient sees", |m| m.leg.target.q[1], |m, x| m.leg.target.q[1] = x),
         real_input("dq_des1", "rad/s", "target hip speed the virtual patient sees", |m| m.leg.target.dq[0], |m, x| m.leg.target.dq[0] = x),
         real_input("dq_des2", "rad/s", "target knee speed the virtual patient sees", |m| m.leg.target.dq[1], |m, x| m.leg.target.dq[1] = x),
-        continuous(out_real("q1", "rad", "hip angle from the horizontal (Eq 55)", |m| m.leg.q[0], state)),
-        continuous(out_real("q2", "rad", "knee angle relative to the thigh (Eq 55)", |m| m.leg.q[1], state)),
-        continuous(out_real("dq1", "rad/s", "hip speed", |m| m.leg.dq[0], state)),
-        continuous(out_real("dq2", "rad/s", "knee speed", |m| m.leg.dq[1], state)),
-        out_real("Fh_x", "N", "interaction force of the patient at the robot end, x; sampled at each communication point and held over the step", |m| m.leg.fh[0], state),
-        out_real("Fh_y", "N", "interaction force of the patient at the robot end, y; sampled at each communication point and held over the step", |m| m.leg.fh[1], state),
+        continuous(out_real("q1", "rad", "measured hip angle from the horizontal (Eq 55), with the sensor noise and delay", |m| m.leg.reading().q[0], state)),
+        continuous(out_real("q2", "rad", "measured knee angle relative to the thigh (Eq 55), with the sensor noise and delay", |m| m.leg.reading().q[1], state)),
+        continuous(out_real("dq1", "rad/s", "measured hip speed, with the sensor noise and delay", |m| m.leg.reading().dq[0], state)),
+        continuous(out_real("dq2", "rad/s", "measured knee speed, with the sensor noise and delay", |m| m.leg.reading().dq[1], state)),
+        out_real("Fh_x", "N", "interaction force of the patient at the robot end, x; sampled at each communication point and held over the step (delayed with the joint sensors)", |m| m.leg.reading().fh[0], state),
+        out_real("Fh_y", "N", "interaction force of the patient at the robot end, y; sampled at each communication point and held over the step (delayed with the joint sensors)", |m| m.leg.reading().fh[1], state),
         continuous(out_real("x", "m", "end point x = l1 cos q1 + l2 cos(q1+q2)", |m| m.leg.end_point()[0], state)),
         continuous(out_real("y", "m", "end point y = l1 sin q1 + l2 sin(q1+q2)", |m| m.leg.end_point()[1], state)),
         robot_par!("m1", "kg", "thigh mass", m1),
@@ -73,6 +74,21 @@ fn table() -> Vec<Variable<Leg2Dof>> {
         robot_par!("lc1", "m", "hip to thigh centre of mass", lc1),
         robot_par!("lc2", "m", "knee to calf centre of mass", lc2),
         robot_par!("g", "m/s2", "acceleration of gravity", g),
+        robot_par!("I1c", "kg.m2", "thigh inertia about its centre of mass (Eq 55: 0, point masses)", i1c),
+        robot_par!("I2c", "kg.m2", "calf inertia about its centre of mass (Eq 55: 0, point masses)", i2c),
+        fixed_real("b1", "N.m.s/rad", "viscous damping of the hip", |m| m.leg.joints.b[0], |m, v| m.leg.joints.b[0] = v),
+        fixed_real("b2", "N.m.s/rad", "viscous damping of the knee", |m| m.leg.joints.b[1], |m, v| m.leg.joints.b[1] = v),
+        fixed_real("fc1", "N.m", "Coulomb friction of the hip, fc1 tanh(dq1/fc_speed)", |m| m.leg.joints.fc[0], |m, v| m.leg.joints.fc[0] = v),
+        fixed_real("fc2", "N.m", "Coulomb friction of the knee, fc2 tanh(dq2/fc_speed)", |m| m.leg.joints.fc[1], |m, v| m.leg.joints.fc[1] = v),
+        fixed_real("fc_speed", "rad/s", "speed over which the Coulomb friction rises to its full value", |m| m.leg.joints.fc_speed, |m, v| m.leg.joints.fc_speed = v),
+        fixed_real("k1", "N.m/rad", "passive elastic moment of the hip, -k1 (q1 - q1_rest)", |m| m.leg.joints.k[0], |m, v| m.leg.joints.k[0] = v),
+        fixed_real("k2", "N.m/rad", "passive elastic moment of the knee, -k2 (q2 - q2_rest)", |m| m.leg.joints.k[1], |m, v| m.leg.joints.k[1] = v),
+        fixed_real("q1_rest", "rad", "hip angle where the passive moment vanishes", |m| m.leg.joints.q_rest[0], |m, v| m.leg.joints.q_rest[0] = v),
+        fixed_real("q2_rest", "rad", "knee angle where the passive moment vanishes", |m| m.leg.joints.q_rest[1], |m, v| m.leg.joints.q_rest[1] = v),
+        fixed_real("noise_q", "rad", "standard deviation of the Gaussian noise on the measured angles q1, q2", |m| m.leg.sensor.params.noise_q, |m, v| m.leg.sensor.params.noise_q = v),
+        fixed_real("noise_dq", "rad/s", "standard deviation of the Gaussian noise on the measured speeds dq1, dq2", |m| m.leg.sensor.params.noise_dq, |m, v| m.leg.sensor.params.noise_dq = v),
+        fixed_int("noise_seed", "seed of the sensor noise (the same seed gives the same noise)", |m| m.leg.sensor.params.seed as i32, |m, v| m.leg.sensor.params.seed = v as u32 as u64),
+        fixed_int("delay_steps", "sensor delay in communication steps (0 to 1000): the outputs q, dq, Fh are those of that many steps ago", |m| m.leg.sensor.params.delay as i32, |m, v| m.leg.sensor.params.delay = v as usize),
         fixed_real("q1_0", "rad", "initial hip angle (7 pi/36)", |m| m.q0[0], |m, v| m.q0[0] = v),
         fixed_real("q2_0", "rad", "initial knee angle (-13 pi/36)", |m| m.q0[1], |m, v| m.q0[1] = v),
         fixed_real("max_substep", "s", "longest RK4 sub-step inside a communication step", |m| m.leg.max_substep, |m, v| m.leg.max_substep = v),
@@ -103,6 +119,7 @@ impl Leg2Dof {
             ("lc1", r.lc1),
             ("lc2", r.lc2),
             ("max_substep", self.leg.max_substep),
+            ("fc_speed", self.leg.joints.fc_speed),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!(
@@ -116,7 +133,38 @@ impl Leg2Dof {
                 r.g
             ));
         }
-        for (name, v) in [("q1_0", self.q0[0]), ("q2_0", self.q0[1])] {
+        let j = &self.leg.joints;
+        let sp = &self.leg.sensor.params;
+        for (name, v) in [
+            ("I1c", r.i1c),
+            ("I2c", r.i2c),
+            ("b1", j.b[0]),
+            ("b2", j.b[1]),
+            ("fc1", j.fc[0]),
+            ("fc2", j.fc[1]),
+            ("k1", j.k[0]),
+            ("k2", j.k[1]),
+            ("noise_q", sp.noise_q),
+            ("noise_dq", sp.noise_dq),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!(
+                    "parameter {name}: must be a finite number >= 0, is {v}"
+                ));
+            }
+        }
+        if sp.delay > MAX_DELAY {
+            return Err(format!(
+                "parameter delay_steps: must lie in [0, {MAX_DELAY}], is {}",
+                sp.delay as i64
+            ));
+        }
+        for (name, v) in [
+            ("q1_0", self.q0[0]),
+            ("q2_0", self.q0[1]),
+            ("q1_rest", j.q_rest[0]),
+            ("q2_rest", j.q_rest[1]),
+        ] {
             if !v.is_finite() {
                 return Err(format!("parameter {name}: must be finite, is {v}"));
             }
@@ -138,6 +186,7 @@ impl Leg2Dof {
         self.leg.dq = Vector2::zeros();
         self.leg.t = t;
         self.leg.sample_force();
+        self.leg.restart_sensor();
     }
 }
 

@@ -118,6 +118,20 @@ pub const UNITS: &[Unit] = &[
         rad: -3,
     },
     Unit {
+        name: "N.m/rad3",
+        kg: 1,
+        m: 2,
+        s: -2,
+        rad: -3,
+    },
+    Unit {
+        name: "N.m.s4/rad3",
+        kg: 1,
+        m: 2,
+        s: 2,
+        rad: -3,
+    },
+    Unit {
         name: "N.m.s2/rad3",
         kg: 1,
         m: 2,
@@ -218,4 +232,24 @@ pub fn fixed_real<M>(
         unit: Some(unit),
         ..row(name, description, Access::Real(get, Some(set)))
     }
+}
+
+/// A fixed Integer parameter.
+pub fn fixed_int<M>(
+    name: &'static str,
+    description: &'static str,
+    get: fn(&M) -> i32,
+    set: fn(&mut M, i32),
+) -> Variable<M> {
+    row(name, description, Access::Integer(get, Some(set)))
+}
+
+/// A fixed Boolean parameter.
+pub fn fixed_bool<M>(
+    name: &'static str,
+    description: &'static str,
+    get: fn(&M) -> bool,
+    set: fn(&mut M, bool),
+) -> Variable<M> {
+    row(name, description, Access::Boolean(get, Some(set)))
 }

@@ -6,8 +6,10 @@
 //! so the force the controller reads at t is exactly the force the leg feels over [t, t+h];
 //! τ_h = J(q)ᵀ·F_h follows the posture within the step.
 
+use super::joints::Joints;
 use super::patient::{self, Target};
 use super::scenario::Scenario;
+use super::sensor::{Reading, Sensor, SensorParams};
 use crate::dynamics::Robot;
 use crate::trajectory::Trajectory;
 use nalgebra::Vector2;
@@ -20,6 +22,11 @@ pub const Q0: [f64; 2] = [7.0 * PI / 36.0, -13.0 * PI / 36.0];
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Leg {
     pub robot: Robot,
+    /// damping, friction and passive moments at the joints (none in Eq 55)
+    pub joints: Joints,
+    pub sensor: Sensor,
+    /// what the sensors read at the last communication point
+    measured: Reading,
     pub scenario: Scenario,
     /// longest RK4 sub-step, s
     pub max_substep: f64,
@@ -42,6 +49,13 @@ impl Leg {
         let mut leg = Leg {
             tau: robot.gravity(&q),
             robot,
+            joints: Joints::default(),
+            sensor: Sensor::new(SensorParams::default()),
+            measured: Reading {
+                q,
+                dq: Vector2::zeros(),
+                fh: Vector2::zeros(),
+            },
             scenario,
             max_substep: 2.5e-4,
             q,
@@ -51,7 +65,33 @@ impl Leg {
             t: t0,
         };
         leg.sample_force();
+        leg.restart_sensor();
         leg
+    }
+
+    /// The state itself: q, q̇ and the force held over the next step.
+    pub fn truth(&self) -> Reading {
+        Reading {
+            q: self.q,
+            dq: self.dq,
+            fh: self.fh,
+        }
+    }
+
+    /// What the sensors read at the last communication point (the leg's outputs). Exact
+    /// sensors read the state as it is now, whoever last changed it.
+    pub fn reading(&self) -> Reading {
+        let p = &self.sensor.params;
+        if p.noise_q == 0.0 && p.noise_dq == 0.0 && p.delay == 0 {
+            self.truth()
+        } else {
+            self.measured
+        }
+    }
+
+    /// Start the sensors over from the state as it is (a new run; the noise from its seed).
+    pub fn restart_sensor(&mut self) {
+        self.measured = self.sensor.reset(self.truth());
     }
 
     /// Re-sample F_h at the current time from the state and the last target.
@@ -71,7 +111,10 @@ impl Leg {
     }
 
     fn derivative(&self, q: &Vector2<f64>, dq: &Vector2<f64>) -> Vector2<f64> {
-        let tau = self.tau + self.robot.jacobian(q).transpose() * self.fh;
+        let mut tau = self.tau + self.robot.jacobian(q).transpose() * self.fh;
+        if !self.joints.is_ideal() {
+            tau += self.joints.torque(q, dq);
+        }
         self.robot.acceleration(q, dq, &tau)
     }
 
@@ -93,6 +136,7 @@ impl Leg {
         }
         self.t += h;
         self.sample_force();
+        self.measured = self.sensor.read(self.truth());
     }
 }
 

@@ -120,8 +120,11 @@ def test_the_difference_is_pylegs_integration_error(passive_runs):
 
 
 def test_the_tolerance_would_catch_a_modelling_difference(passive_runs):
+    # A calf 0.1 % heavier than the controller's model. The estimated model absorbs most of
+    # it (the paper's law, adapt = false, moves the run by 0.15 rad), yet what is left is
+    # still well above the tolerance.
     heavier = run("Leg2Dof", 20.0, scenario="passive", m2=8.0 * 1.001)
-    assert worst(passive_runs["Leg2Dof"], heavier, ["q1", "q2"]) > 1000 * TOL
+    assert worst(passive_runs["Leg2Dof"], heavier, ["q1", "q2"]) > 10 * TOL
 
 
 def test_the_passive_run_has_nothing_new_after_20_s():

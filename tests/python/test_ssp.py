@@ -105,8 +105,11 @@ def test_the_ssd_is_ssp_1_0_and_follows_the_contract():
 
 def test_simulate_ssp_starts_every_connector_at_zero(ssp_run):
     first = ssp_run[0]  # the connector values after the first step
-    # the controller computed its first command for q = (0, 0): |e| = |q_d(0)|
-    assert first["e_norm"] == pytest.approx(np.hypot(np.pi / 12, np.pi / 3), abs=1e-12)
+    # the controller read q = (0, 0), outside the joint range: it computed its first command
+    # for the last trusted posture instead, q0 (its start values), so |e| = |q_d(0) - q0|
+    q0 = np.array([7 * np.pi / 36, -13 * np.pi / 36])
+    qd0 = np.array([np.pi / 12, -np.pi / 3])
+    assert first["e_norm"] == pytest.approx(np.linalg.norm(qd0 - q0), abs=1e-12)
     # the leg fell freely for that step (tau = 0) instead of resting on the holding torque
     assert first["Leg2Dof.dq1"] < -0.01
     # q2 = 0 is outside the joint range: the supervisor holds a stop from t = 0
@@ -119,7 +122,9 @@ def test_simulate_ssp_leaves_the_stop_where_the_supervisor_lets_it(ssp_run):
     # a supervisor stop ends at |e| <= b (hysteresis), not at |e| < a
     at_b = t[np.nonzero(ssp_run["e_norm"] <= np.pi / 18)[0][0]]
     assert abs(exit_t - at_b) <= 1.5 * STEP, (exit_t, at_b)
-    assert 5.6 < exit_t < 5.8, exit_t
+    # the hold keeps the leg at the first trusted posture (q0 after one step's fall), where
+    # |q_d(t) - q| falls to b at about 5.25 s
+    assert 5.2 < exit_t < 5.3, exit_t
     assert not ssp_run["supervisor_stop"][t > exit_t].any()
 
 
@@ -146,10 +151,11 @@ def test_jacobi_coupling_alone_keeps_the_exit_and_the_modes(jacobi_run, rust_pap
     got_names, jac = jacobi_run
     col = {n: jac[:, i] for i, n in enumerate(got_names)}
     exit_t = first_exit(col["time"], col["beta"])
+    # the position hold keeps the leg at q0 although the leg feels each command a step late:
+    # the exit is the Gauss-Seidel run's (whose CSV has a row every 10 ms)
+    gs_exit = first_exit(gs[:, 0], gs[:, names.index("beta")])
     assert abs(exit_t - 4.435) <= 0.01, exit_t
-    assert (
-        exit_t < 4.435
-    )  # the stop's force neutralisation lags a step: the leg drifts a little
+    assert abs(exit_t - gs_exit) <= every * STEP, (exit_t, gs_exit)  # its CSV: every 10 ms
     sub = {n: v[::every] for n, v in col.items()}
     assert [s[0] for s in segments(sub["time"], sub["mode"])] == [0, 1, 2, 1, 2, 0]
     ours = switch_times(sub["time"], sub["mode"])[1:]

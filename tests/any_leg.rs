@@ -1,0 +1,467 @@
+//! The controller on legs that are not its own model: it keeps its nominal parameters, the
+//! leg gets others (masses, centres of mass, lengths, inertia, joint damping, Coulomb friction,
+//! passive stiffness, sensor noise and delay). A fixed, seeded population of legs, each run on
+//! the weak, strong and paper patients.
+
+use rehab_fmu::controller::adaptation;
+use rehab_fmu::controller::modes::Mode;
+use rehab_fmu::controller::params::Params;
+use rehab_fmu::dynamics::Robot;
+use rehab_fmu::plant::joints::Joints;
+use rehab_fmu::plant::leg::Leg;
+use rehab_fmu::plant::scenario::Scenario;
+use rehab_fmu::plant::sensor::{Sensor, SensorParams};
+use rehab_fmu::report::CsvWriter;
+use rehab_fmu::sim::{ClosedLoop, Record};
+
+const H: f64 = 1e-3;
+/// Eq 8's exit for the nominal leg at q0 (the paper: "approximately 4.44 s").
+const EXIT: f64 = 4.435;
+
+#[derive(Debug, Clone, Copy)]
+struct LegSpec {
+    name: &'static str,
+    robot: Robot,
+    joints: Joints,
+    sensor: SensorParams,
+}
+
+fn nominal(name: &'static str) -> LegSpec {
+    LegSpec {
+        name,
+        robot: Robot::default(),
+        joints: Joints::default(),
+        sensor: SensorParams::default(),
+    }
+}
+
+/// A small generator for the seeded part of the population (SplitMix64).
+struct Rng(u64);
+
+impl Rng {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// The population: each property at its extreme alone, then seeded combinations of all.
+fn population() -> Vec<LegSpec> {
+    let r0 = Robot::default();
+    let mut v = Vec::new();
+    let mut add = |name, f: &dyn Fn(&mut LegSpec)| {
+        let mut s = nominal(name);
+        f(&mut s);
+        v.push(s);
+    };
+    add("masses +20 %", &|s| {
+        s.robot.m1 = 1.2 * r0.m1;
+        s.robot.m2 = 1.2 * r0.m2;
+    });
+    add("masses -20 %", &|s| {
+        s.robot.m1 = 0.8 * r0.m1;
+        s.robot.m2 = 0.8 * r0.m2;
+    });
+    add("thigh +20 %, calf -20 %", &|s| {
+        s.robot.m1 = 1.2 * r0.m1;
+        s.robot.m2 = 0.8 * r0.m2;
+    });
+    add("centres of mass +15 %", &|s| {
+        s.robot.lc1 = 1.15 * r0.lc1;
+        s.robot.lc2 = 1.15 * r0.lc2;
+    });
+    add("centres of mass -15 %", &|s| {
+        s.robot.lc1 = 0.85 * r0.lc1;
+        s.robot.lc2 = 0.85 * r0.lc2;
+    });
+    add("lengths +5 %", &|s| {
+        s.robot.l1 = 1.05 * r0.l1;
+        s.robot.l2 = 1.05 * r0.l2;
+    });
+    add("lengths -5 %", &|s| {
+        s.robot.l1 = 0.95 * r0.l1;
+        s.robot.l2 = 0.95 * r0.l2;
+    });
+    add("inertia 0.1 kg m2", &|s| {
+        s.robot.i1c = 0.1;
+        s.robot.i2c = 0.1;
+    });
+    add("damping 0.5", &|s| s.joints.b = [0.5, 0.5]);
+    add("Coulomb 0.5", &|s| s.joints.fc = [0.5, 0.5]);
+    add("stiffness 5", &|s| s.joints.k = [5.0, 5.0]);
+    add("noise", &|s| {
+        s.sensor.noise_q = 1e-4;
+        s.sensor.noise_dq = 2e-3;
+        s.sensor.seed = 7;
+    });
+    add("delay 3 ms", &|s| s.sensor.delay = 3);
+    add("heavy, friction, noise, delay", &|s| {
+        s.robot.m1 = 1.2 * r0.m1;
+        s.robot.m2 = 1.2 * r0.m2;
+        s.joints.b = [0.5, 0.5];
+        s.joints.fc = [0.5, 0.5];
+        s.sensor.noise_q = 1e-4;
+        s.sensor.noise_dq = 2e-3;
+        s.sensor.delay = 3;
+    });
+    let mut rng = Rng(2024);
+    let names = [
+        "seeded 1", "seeded 2", "seeded 3", "seeded 4", "seeded 5", "seeded 6", "seeded 7",
+        "seeded 8",
+    ];
+    for name in names {
+        let mut s = nominal(name);
+        let r = &mut s.robot;
+        r.m1 = r0.m1 * rng.uniform(0.8, 1.2);
+        r.m2 = r0.m2 * rng.uniform(0.8, 1.2);
+        r.lc1 = r0.lc1 * rng.uniform(0.85, 1.15);
+        r.lc2 = r0.lc2 * rng.uniform(0.85, 1.15);
+        r.l1 = r0.l1 * rng.uniform(0.95, 1.05);
+        r.l2 = r0.l2 * rng.uniform(0.95, 1.05);
+        r.i1c = rng.uniform(0.0, 0.1);
+        r.i2c = rng.uniform(0.0, 0.1);
+        s.joints.b = [rng.uniform(0.0, 0.5), rng.uniform(0.0, 0.5)];
+        s.joints.fc = [rng.uniform(0.0, 0.5), rng.uniform(0.0, 0.5)];
+        s.joints.k = [rng.uniform(0.0, 5.0), rng.uniform(0.0, 5.0)];
+        s.sensor.noise_q = 1e-4;
+        s.sensor.noise_dq = 2e-3;
+        s.sensor.seed = rng.uniform(1.0, 1e6) as u64;
+        s.sensor.delay = rng.uniform(0.0, 3.99) as usize;
+        v.push(s);
+    }
+    v
+}
+
+fn leg(spec: &LegSpec, scenario: &str) -> Leg {
+    let mut leg = Leg::new(spec.robot, Scenario::built_in(scenario).unwrap(), 0.0);
+    leg.joints = spec.joints;
+    leg.sensor = Sensor::new(spec.sensor);
+    leg.restart_sensor();
+    leg
+}
+
+/// What the tests look at in one run, with the leg's true state (not its noisy readings).
+struct Run {
+    records: Vec<Record>,
+    /// true joint angles and speeds after each step
+    q: Vec<[f64; 4]>,
+    theta: Vec<adaptation::Theta>,
+}
+
+fn run(spec: &LegSpec, scenario: &str, stop: f64, params: Params) -> Run {
+    let mut sim = ClosedLoop::with_leg(params, leg(spec, scenario), H).unwrap();
+    let q0 = sim.leg.q;
+    let mut out = Run {
+        records: Vec::new(),
+        q: vec![[q0[0], q0[1], 0.0, 0.0]],
+        theta: Vec::new(),
+    };
+    while sim.time() < stop - 0.5 * H {
+        out.records.push(sim.step());
+        out.q
+            .push([sim.leg.q[0], sim.leg.q[1], sim.leg.dq[0], sim.leg.dq[1]]);
+        out.theta.push(*sim.controller.theta());
+    }
+    out
+}
+
+fn first_exit(r: &Run) -> Option<usize> {
+    r.records.iter().position(|x| x.cmd.beta < 1.0)
+}
+
+fn modes(r: &Run, from: usize) -> Vec<Mode> {
+    let mut seq: Vec<Mode> = Vec::new();
+    for x in &r.records[from..] {
+        if seq.last() != Some(&x.cmd.mode) {
+            seq.push(x.cmd.mode);
+        }
+    }
+    seq
+}
+
+fn dist(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+fn speed(a: &[f64; 4]) -> f64 {
+    a[2].hypot(a[3])
+}
+
+/// The initial stop of a run: how far the leg moved from q0 before β first left 1, and when.
+fn initial_stop(r: &Run) -> (f64, f64) {
+    let k = first_exit(r).expect("the initial stop ends");
+    let drift = r.q[..=k]
+        .iter()
+        .map(|x| dist(x, &r.q[0]))
+        .fold(0.0, f64::max);
+    (drift, r.records[k].t)
+}
+
+fn rms_last_cycle(r: &Run, period: f64) -> f64 {
+    let t_end = r.records.last().unwrap().t;
+    let from = t_end - period + H;
+    let e: Vec<f64> = r
+        .records
+        .iter()
+        .filter(|x| x.t >= from)
+        .map(|x| x.cmd.e_norm)
+        .collect();
+    (e.iter().map(|v| v * v).sum::<f64>() / e.len() as f64).sqrt()
+}
+
+/// Every leg of the population, on each patient, with one line of figures per run.
+#[test]
+fn every_leg_of_the_population_is_held_tracked_and_followed() {
+    let legs = population();
+    assert!(legs.len() >= 20, "{} legs", legs.len());
+    let p = Params::default();
+    let failures = std::sync::Mutex::new(Vec::<String>::new());
+    let check = |ok: bool, what: String| {
+        if !ok {
+            failures.lock().unwrap().push(what);
+        }
+    };
+    let chunks: Vec<&[LegSpec]> = legs.chunks(legs.len().div_ceil(2)).collect();
+    std::thread::scope(|s| {
+        for chunk in chunks {
+            let check = &check;
+            s.spawn(move || {
+                for spec in chunk {
+                    let n = spec.name;
+                    // weak, 120 s: the initial stop holds, then robot-dominant throughout
+                    let w = run(spec, "weak", 120.0, p);
+                    let (drift, exit) = initial_stop(&w);
+                    check(drift <= 0.01, format!("{n}: initial stop moved {drift:.5} rad"));
+                    check(
+                        (exit - EXIT).abs() <= 0.05,
+                        format!("{n}: beta first < 1 at {exit} s"),
+                    );
+                    let k = first_exit(&w).unwrap();
+                    let seq = modes(&w, k);
+                    check(
+                        seq == [Mode::RobotDominant],
+                        format!("{n}: weak after the exit: {seq:?}"),
+                    );
+                    let rms = rms_last_cycle(&w, p.period);
+                    check(rms <= 0.02, format!("{n}: weak last cycle RMS |e| {rms:.5}"));
+
+                    // strong, 120 s: patient-dominant after the first evaluation, |e| < a
+                    let st = run(spec, "strong", 120.0, p);
+                    let k = first_exit(&st).unwrap();
+                    let after_eval = st.records.iter().position(|x| x.t >= 12.0).unwrap();
+                    let seq = modes(&st, after_eval);
+                    check(
+                        seq == [Mode::PatientDominant],
+                        format!("{n}: strong after 12 s: {seq:?}"),
+                    );
+                    check(
+                        !st.records[k..].iter().any(|x| x.cmd.mode == Mode::SafetyStop),
+                        format!("{n}: strong stopped"),
+                    );
+                    let e_max = st.records[k..]
+                        .iter()
+                        .map(|x| x.cmd.e_norm)
+                        .fold(0.0, f64::max);
+                    check(e_max < p.a, format!("{n}: strong max |e| {e_max:.4}"));
+                    let e_pd = st.records[after_eval..]
+                        .iter()
+                        .map(|x| x.cmd.e_norm)
+                        .fold(0.0, f64::max);
+
+                    // paper, 280 s: the mode sequence up to the push, then a stop that holds
+                    // while the push lasts (it fades out from 279.7 s, and the run ends at 280)
+                    let pr = run(spec, "paper", 280.0, p);
+                    use Mode::*;
+                    let push = pr.records.iter().position(|x| x.t >= 271.0).unwrap();
+                    let fade = pr.records.iter().position(|x| x.t >= 279.7).unwrap();
+                    let seq = modes(&pr, 0);
+                    let before: Vec<Mode> = {
+                        let mut v: Vec<Mode> = Vec::new();
+                        for x in &pr.records[..push] {
+                            if v.last() != Some(&x.cmd.mode) {
+                                v.push(x.cmd.mode);
+                            }
+                        }
+                        v
+                    };
+                    let expected = [
+                        SafetyStop,
+                        RobotDominant,
+                        PatientDominant,
+                        RobotDominant,
+                        PatientDominant,
+                    ];
+                    check(before == expected, format!("{n}: paper sequence {seq:?}"));
+                    let stop = pr.records[push..fade]
+                        .iter()
+                        .position(|x| x.cmd.mode == SafetyStop)
+                        .map(|k| k + push);
+                    let Some(stop) = stop else {
+                        check(false, format!("{n}: the push did not stop the robot: {seq:?}"));
+                        continue;
+                    };
+                    let t_stop = pr.records[stop].t;
+                    if std::env::var("DEBUG_LEG").is_ok_and(|v| v == n) {
+                        for x in &pr.records[push..] {
+                            for e in x.cmd.events.iter() {
+                                println!("{n}: {e}");
+                            }
+                        }
+                    }
+                    check(
+                        pr.records[stop..fade].iter().all(|x| x.cmd.mode == SafetyStop),
+                        format!("{n}: the push-stop at {t_stop:.3} s did not hold: {seq:?}"),
+                    );
+                    // q[k + 1] is the leg after the step of record k
+                    let rest = stop + 2000 + 1;
+                    if rest < fade {
+                        let v = speed(&pr.q[rest]);
+                        // at rest: slower than 5 mrad/s (0.3 °/s), about the jitter that a
+                        // 2 mrad/s speed-sensor noise leaves through the hold
+                        check(v < 5e-3, format!("{n}: 2 s after the push-stop at {t_stop:.3} s the leg moves at {v:.2e} rad/s"));
+                        let held = pr.q[rest..=fade]
+                            .iter()
+                            .map(|x| dist(x, &pr.q[rest]))
+                            .fold(0.0, f64::max);
+                        check(held <= 0.01, format!("{n}: the push-stop held within {held:.4} rad"));
+                    } else {
+                        check(false, format!("{n}: the push-stop at {t_stop} s came too late"));
+                    }
+                    println!(
+                        "{n:32} hold {:.2} mrad, exit {exit:.3} s, weak RMS {rms:.5} rad, strong max |e| after 12 s {e_pd:.4} rad, paper push-stop at {t_stop:.3} s",
+                        1e3 * drift
+                    );
+                }
+            });
+        }
+    });
+    let failures = failures.into_inner().unwrap();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The estimated gravity parameters converge to the leg's own on a weak patient.
+#[test]
+fn gravity_estimates_converge_to_the_legs_own() {
+    let mut spec = nominal("masses +20 %");
+    spec.robot.m1 = 9.6;
+    spec.robot.m2 = 9.6;
+    let truth = adaptation::parameters(&spec.robot);
+    let r = run(&spec, "weak", 60.0, Params::default());
+    let last = r.theta.last().unwrap();
+    for i in [3, 4] {
+        let err = (last[i] - truth[i]) / truth[i];
+        assert!(
+            err.abs() < 0.05,
+            "theta_hat{} = {:.3}, the leg's {:.3} ({:+.1} %)",
+            i + 1,
+            last[i],
+            truth[i],
+            100.0 * err
+        );
+        // and it came from the nominal estimate, 20 % off
+        let start = (r.theta[0][i] - truth[i]) / truth[i];
+        assert!(start.abs() > 0.1, "{start}");
+    }
+}
+
+/// Without adaptation the 5 %-heavier leg falls during the initial stop, as the issue found;
+/// with it the same leg is held.
+#[test]
+fn the_hold_is_what_keeps_a_heavier_leg_up() {
+    let mut spec = nominal("masses +5 %");
+    spec.robot.m1 = 8.4;
+    spec.robot.m2 = 8.4;
+    let off = Params {
+        adapt: false,
+        ..Params::default()
+    };
+    let falls = run(&spec, "paper", 4.0, off);
+    let moved = falls
+        .q
+        .iter()
+        .map(|x| dist(x, &falls.q[0]))
+        .fold(0.0, f64::max);
+    assert!(moved > 0.3, "adapt = false: moved {moved}");
+    let held = run(&spec, "paper", 4.0, Params::default());
+    let moved = held
+        .q
+        .iter()
+        .map(|x| dist(x, &held.q[0]))
+        .fold(0.0, f64::max);
+    assert!(moved < 1e-3, "adapt = true: moved {moved}");
+}
+
+/// adapt = false is the law of the previous release: the paper run's CSV (every 10th row, as
+/// fmu-build writes it) hashes to what that release wrote.
+#[test]
+fn adapt_false_reproduces_the_previous_paper_csv_bit_for_bit() {
+    let params = Params {
+        adapt: false,
+        ..Params::default()
+    };
+    let mut sim = ClosedLoop::new(params, Scenario::built_in("paper").unwrap(), H).unwrap();
+    let mut csv = CsvWriter::new(Vec::new(), 10).unwrap();
+    sim.run_until(280.0, |r| csv.write(&r.row()).unwrap());
+    let bytes = csv.finish().unwrap();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in &bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    assert_eq!(bytes.len(), 13_763_588);
+    assert_eq!(h, 0x45ce_8dd0_51ac_7070, "FNV-1a of paper.csv");
+}
+
+/// An estimate that reaches a bound of its projection is held there, and the arrival is
+/// logged once (a `logEvents` line through the FMU) with the parameter's name and bound.
+#[test]
+fn an_estimate_at_its_bound_is_held_there_and_logged_once() {
+    use rehab_fmu::controller::adaptation::AdaptParams;
+    use rehab_fmu::controller::events::EventKind;
+    let mut spec = nominal("masses +20 %");
+    spec.robot.m1 = 9.6;
+    spec.robot.m2 = 9.6;
+    let params = Params {
+        adaptation: AdaptParams {
+            ratio_max: 1.05,
+            ..AdaptParams::default()
+        },
+        ..Params::default()
+    };
+    let nominal_theta = adaptation::parameters(&Robot::default());
+    let r = run(&spec, "weak", 20.0, params);
+    let at_bound: Vec<(f64, usize, String)> = r
+        .records
+        .iter()
+        .flat_map(|x| x.cmd.events.iter())
+        .filter_map(|e| match e.kind {
+            EventKind::EstimateAtBound { index, .. } => Some((e.t, index, e.to_string())),
+            _ => None,
+        })
+        .collect();
+    // θ4, the hip's gravity, needs 20 % more than nominal and may have 5 %
+    let hip: Vec<_> = at_bound.iter().filter(|(_, i, _)| *i == 3).collect();
+    assert!(!hip.is_empty(), "{at_bound:?}");
+    assert!(
+        hip[0].2.contains("theta_hat4") && hip[0].2.contains("upper bound"),
+        "{}",
+        hip[0].2
+    );
+    let bound = 1.05 * nominal_theta[3];
+    assert!(r.theta.iter().all(|th| th[3] <= bound * (1.0 + 1e-12)));
+    // held at the bound from the first arrival on, so logged once while it stays there
+    let k = r.records.iter().position(|x| x.t >= hip[0].0).unwrap();
+    let left = r.theta[k..]
+        .iter()
+        .filter(|th| th[3] < bound * (1.0 - 1e-9))
+        .count();
+    assert!(
+        hip.len() <= 1 + left,
+        "{} arrivals, {left} samples off the bound",
+        hip.len()
+    );
+}
