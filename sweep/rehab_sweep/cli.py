@@ -2,6 +2,7 @@
 
 rehab-sweep run SWEEP.toml [--out DIR] [--scheduler ADDRESS] [--workers N] ...
 rehab-sweep report DIR/runs.csv
+rehab-sweep success DIR/runs.csv
 rehab-sweep list SWEEP.toml
 rehab-sweep bench [--runs N] [--stop S] [--workers W] [--fmpy-runs K]
 """
@@ -63,6 +64,14 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("table", help="runs.csv of a sweep")
     p.add_argument("--out", help="directory for the PNGs (default: next to the table)")
 
+    ok = sub.add_parser(
+        "success",
+        help="Markdown: success fraction per patient, the worst parameter bins "
+        "(a sweep of built-in patients)",
+    )
+    ok.add_argument("table", help="runs.csv of a sweep")
+    ok.add_argument("--worst", type=int, default=10, help="how many bins to list")
+
     ls = sub.add_parser("list", help="print the runs a sweep expands to")
     ls.add_argument("sweep")
 
@@ -107,6 +116,13 @@ def main(argv: list[str] | None = None) -> int:
         elif args.command == "report":
             for png in report.write(args.table, args.out):
                 print(f"rehab-sweep: wrote {png}", file=sys.stderr)
+        elif args.command == "success":
+            from . import table
+
+            _, rows = table.read(args.table)
+            if not rows:
+                raise ValueError(f"{args.table}: no rows to report on")
+            print(report.success_markdown(rows, worst=args.worst), end="")
         elif args.command == "list":
             sweep = spec.load(args.sweep)
             for r in sweep.runs:
@@ -115,7 +131,9 @@ def main(argv: list[str] | None = None) -> int:
                         {
                             "key": r.key,
                             "patient_id": r.patient_id,
+                            "leg_id": r.leg_id,
                             "patient": r.patient,
+                            "stop": r.stop,
                             "controller": r.controller,
                             "leg": r.leg,
                         }

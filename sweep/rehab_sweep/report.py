@@ -4,8 +4,12 @@
 - mode_shares.png  mean time share of each mode, per controller setting
 - rms_error.png    distribution of RMS |e| (whole run and last cycle), per controller setting
 - peak_torque.png  distribution of peak |tau| per controller setting, and against f_par
+- success_by_parameter.png  (a sweep of built-in patients, `leg.scenario`, only) the success
+                   fraction (rehab_sweep.success) in bins of each varied leg parameter, one line
+                   per patient; `success_markdown` tabulates the same
 
-Only rows with status "ok" enter the figures; failed runs are counted in each title.
+Only rows with status "ok" enter the figures; failed runs are counted in each title (in the
+success figure a failed run counts as a failure, see rehab_sweep.success).
 """
 
 from __future__ import annotations
@@ -16,6 +20,7 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
+from . import success as success_mod
 from . import table as table_mod
 
 MODES = (
@@ -187,7 +192,254 @@ def write(table_path: str | Path, out_dir: str | Path | None = None) -> list[Pat
     written.append(out_dir / "peak_torque.png")
     fig.savefig(written[-1], dpi=110)
     plt.close(fig)
+
+    if any(success_mod.success(r) is not None for r in rows):
+        written.append(out_dir / "success_by_parameter.png")
+        _success_figure(plt, rows, written[-1])
     return written
+
+
+# --- success per parameter -------------------------------------------------------------------
+
+BINS = 5  # bins of a parameter with more distinct values than this (else one bin per value)
+PATIENT_COLORS = {"weak": "#27ae60", "strong": "#2e86c1", "paper": "#c0392b"}
+# Leg columns that are not a property of the leg: the patient itself, the noise's seed.
+NOT_PARAMETERS = ("leg.scenario", "leg.noise_seed")
+UNITS = {
+    "m": "kg",
+    "l": "m",
+    "lc": "m",
+    "I": "kg.m^2",
+    "b": "N.m.s/rad",
+    "fc": "N.m",
+    "k": "N.m/rad",
+    "noise_q": "rad",
+    "noise_dq": "rad/s",
+    "delay_steps": "steps",
+}
+
+
+def _group(col: str) -> str | None:
+    """The UNITS entry of a leg column: its own name, or its family (m1 -> m, I2c -> I)."""
+    name = col.split(".", 1)[1]
+    if name in UNITS:
+        return name
+    for prefix in ("lc", "fc", "m", "l", "I", "b", "k"):  # m1, lc2, I1c, ...
+        if name.startswith(prefix) and name[len(prefix) : len(prefix) + 1].isdigit():
+            return prefix
+    return None
+
+
+def _unit(col: str) -> str:
+    g = _group(col)
+    return UNITS[g] if g else ""
+
+
+def _panel_order(col: str) -> tuple[int, str]:
+    """Leg parameters by family, in UNITS order (masses, lengths, ... delay), then the rest."""
+    g = _group(col)
+    return (list(UNITS).index(g) if g else len(UNITS), col)
+
+
+def varied_leg_parameters(rows: list[dict[str, Any]]) -> list[str]:
+    """The numeric leg columns that take more than one value, by family (see UNITS)."""
+    cols = [c for c in (rows[0] if rows else {}) if c.startswith("leg.")]
+    out = []
+    for c in cols:
+        if c in NOT_PARAMETERS:
+            continue
+        values = [_num(r.get(c)) for r in rows]
+        if any(math.isnan(v) for v in values):
+            continue
+        if len(set(values)) > 1:
+            out.append(c)
+    return sorted(out, key=_panel_order)
+
+
+def bins_of(values: list[float], n: int = BINS) -> list[tuple[float, float, str]]:
+    """(low, high, label) bins of a parameter: one per value when it takes at most `n`
+    (low = high), else about `n` of equal width with round edges over its range (each bin
+    [low, high), the last one closed)."""
+    from matplotlib.ticker import MaxNLocator
+
+    distinct = sorted(set(values))
+    if len(distinct) <= n:
+        return [(v, v, f"{v:g}") for v in distinct]
+    lo, hi = distinct[0], distinct[-1]
+    edges = [float(e) for e in MaxNLocator(nbins=n).tick_values(lo, hi)]
+    # The locator's edges cover [lo, hi]; drop the ones outside it with nothing in their bin.
+    while len(edges) > 2 and edges[1] <= lo:
+        edges.pop(0)
+    while len(edges) > 2 and edges[-2] >= hi:
+        edges.pop()
+    last = len(edges) - 2
+    return [
+        (a, b, f"[{a:.3g}, {b:.3g}{']' if i == last else ')'}")
+        for i, (a, b) in enumerate(zip(edges[:-1], edges[1:], strict=True))
+    ]
+
+
+def _in_bin(v: float, b: tuple[float, float, str], last: bool) -> bool:
+    lo, hi, _ = b
+    if lo == hi:
+        return v == lo
+    return lo <= v < hi or (last and v == hi)
+
+
+def success_by_bin(
+    rows: list[dict[str, Any]], col: str, n: int = BINS
+) -> list[tuple[tuple[float, float, str], dict[str, tuple[int, int]]]]:
+    """For each bin of `col`: {patient: (successes, runs)} over the rows a rule applies to,
+    "all" included."""
+    judged = [(r, success_mod.success(r)) for r in rows]
+    judged = [(r, ok) for r, ok in judged if ok is not None]
+    bins = bins_of([_num(r.get(col)) for r, _ in judged], n)
+    out = []
+    for i, b in enumerate(bins):
+        cells: dict[str, list[int]] = defaultdict(lambda: [0, 0])
+        for r, ok in judged:
+            if _in_bin(_num(r.get(col)), b, i == len(bins) - 1):
+                for who in (success_mod.patient(r), "all"):
+                    cells[who][0] += int(bool(ok))
+                    cells[who][1] += 1
+        out.append((b, {k: (v[0], v[1]) for k, v in cells.items()}))
+    return out
+
+
+def _patients(rows: list[dict[str, Any]]) -> list[str]:
+    names = {success_mod.patient(r) for r in rows if success_mod.success(r) is not None}
+    return [p for p in success_mod.RULES if p in names] + sorted(
+        p for p in names if p not in success_mod.RULES and p is not None
+    )
+
+
+def success_fractions(rows: list[dict[str, Any]]) -> dict[str, tuple[int, int]]:
+    """{patient: (successes, runs)}, "all" included, over the rows a rule applies to."""
+    out: dict[str, list[int]] = {p: [0, 0] for p in [*_patients(rows), "all"]}
+    for r in rows:
+        ok = success_mod.success(r)
+        if ok is None:
+            continue
+        for who in (success_mod.patient(r), "all"):
+            out[who][0] += int(ok)
+            out[who][1] += 1
+    return {k: (v[0], v[1]) for k, v in out.items()}
+
+
+def _success_figure(plt: Any, rows: list[dict[str, Any]], path: Path) -> None:
+    judged = [r for r in rows if success_mod.success(r) is not None]
+    params = varied_leg_parameters(judged)
+    patients = _patients(judged)
+    ncols = min(4, max(1, len(params)))
+    nrows = max(1, math.ceil(len(params) / ncols))
+    fig, axes = plt.subplots(
+        nrows, ncols, figsize=(3.6 * ncols, 3.0 * nrows), constrained_layout=True, squeeze=False
+    )
+    flat = [ax for row in axes for ax in row]
+    for ax, col in zip(flat, params, strict=False):
+        cells = success_by_bin(judged, col)
+        xs = [(b[0] + b[1]) / 2 for b, _ in cells]
+        # The patients' points side by side around the bin's centre, so equal fractions do
+        # not hide one another.
+        dodge = 0.015 * ((max(xs) - min(xs)) or 1.0)
+        for j, who in enumerate([*patients, "all"]):
+            shift = (j - len(patients) / 2) * dodge if who != "all" else 0.0
+            pts = [(x + shift, c[who]) for x, (_, c) in zip(xs, cells, strict=True) if who in c]
+            if who == "all":
+                for x, (_, n) in pts:  # runs in the bin
+                    ax.annotate(
+                        str(n), (x, 0.0), ha="center", va="bottom", fontsize=7, color="#7f8c8d"
+                    )
+            style = dict(color="black", ls="--", lw=1.0) if who == "all" else dict(ls="-")
+            if who in PATIENT_COLORS:
+                style["color"] = PATIENT_COLORS[who]
+            xs_, ys_ = [x for x, _ in pts], [s / n for _, (s, n) in pts]
+            ax.plot(xs_, ys_, marker="o", ms=4, label=who, **style)
+        unit = _unit(col)
+        ax.set_xlabel(col.split(".", 1)[1] + (f" [{unit}]" if unit else ""))
+        ax.set_ylim(-0.05, 1.05)
+        ax.grid(alpha=0.3)
+    for ax in flat[len(params) :]:
+        ax.axis("off")
+    for row in axes:
+        row[0].set_ylabel("success fraction")
+    if params:
+        handles, names = flat[0].get_legend_handles_labels()
+        fig.legend(
+            handles,
+            names,
+            loc="outside right upper",
+            fontsize="small",
+            title="patient\n(grey: runs\nper bin)",
+            title_fontsize="x-small",
+        )
+    else:
+        flat[0].text(0.5, 0.5, "no leg parameter varies", ha="center", transform=flat[0].transAxes)
+    fr = success_fractions(judged)
+    overall = ", ".join(f"{p} {s}/{n}" for p, (s, n) in fr.items())
+    failed = sum(1 for r in judged if r.get("status") != "ok")
+    extra = f"  ({failed} failed runs count as failures)" if failed else ""
+    fig.suptitle(f"Success per leg parameter, bins of its range: {overall}{extra}")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _frac(s: int, n: int) -> str:
+    return f"{s}/{n} ({100 * s / n:.0f} %)" if n else "0/0"
+
+
+def success_markdown(
+    rows: list[dict[str, Any]], worst: int = 10, min_runs: int = 3, max_failed: int = 30
+) -> str:
+    """Markdown: the success fraction per patient and overall, the `worst` parameter bins
+    (fewest successes among the bins of at least `min_runs` runs of one patient), how the
+    failed runs failed, and (the first `max_failed` of) those runs."""
+    judged = [r for r in rows if success_mod.success(r) is not None]
+    if not judged:
+        raise ValueError("no row has a success rule (a sweep of built-in patients has)")
+    out = ["| patient | legs | runs | successes |", "| --- | --- | --- | --- |"]
+    for who, (s, n) in success_fractions(judged).items():
+        these = judged if who == "all" else [r for r in judged if success_mod.patient(r) == who]
+        nlegs = len({r.get("leg_id") for r in these})
+        out.append(f"| {'**overall**' if who == 'all' else who} | {nlegs} | {n} | {_frac(s, n)} |")
+    cells = []
+    for col in varied_leg_parameters(judged):
+        for b, by in success_by_bin(judged, col):
+            for who, (s, n) in by.items():
+                if who != "all" and n >= min_runs:
+                    cells.append((s / n, -n, col, b[2], who, s, n))
+    cells.sort(key=lambda c: (c[0], c[1], c[2], c[3], c[4]))
+    out += ["", "Worst parameter bins (success fraction of one patient's runs in one bin):", ""]
+    out += ["| parameter | bin | patient | successes |", "| --- | --- | --- | --- |"]
+    for _, _, col, lab, who, s, n in cells[:worst]:
+        unit = _unit(col)
+        out.append(
+            f"| {col.split('.', 1)[1]}{f' [{unit}]' if unit else ''} | {lab} | {who} | "
+            f"{_frac(s, n)} |"
+        )
+    reasons: dict[tuple[str, str], int] = defaultdict(int)
+    for r in judged:
+        v = success_mod.judge(r)
+        if not v.ok:
+            reasons[(str(success_mod.patient(r)), v.kind)] += 1
+    if reasons:
+        out += ["", "How the runs that did not succeed failed:", ""]
+        out += ["| patient | first condition failed | runs |", "| --- | --- | --- |"]
+        for (who, kind), n in sorted(reasons.items(), key=lambda x: (-x[1], x[0])):
+            out.append(f"| {who} | {kind} | {n} |")
+        failed = [(r, success_mod.judge(r)) for r in judged]
+        failed = [(r, v) for r, v in failed if not v.ok]
+        out += ["", "The runs that did not succeed:", ""]
+        out += ["| leg_id | patient | first condition failed | figures | key |"]
+        out += ["| --- | --- | --- | --- | --- |"]
+        for r, v in failed[:max_failed]:
+            out.append(
+                f"| {r.get('leg_id', '')} | {success_mod.patient(r)} | {v.kind} | "
+                f"{v.detail.replace('|', '/')} | {r.get('key', '')} |"
+            )
+        if len(failed) > max_failed:
+            out.append(f"| ... | {len(failed) - max_failed} more | | | |")
+    return "\n".join(out) + "\n"
 
 
 def per_cycle(row: dict[str, Any]) -> list[float]:

@@ -24,11 +24,24 @@ controller (and leg) parameters, expanded into runs.
     a = [0.2, 0.2618]
     c = [-0.5, -0.1]
 
-    [leg]                   # other leg parameters, the same way (not `scenario`)
+    [leg]                   # leg parameters: fixed, a grid, or drawn (then `size` is needed)
+    # size = 25             # draws of the leg distributions (crossed with the leg grids)
+    # m1 = { dist = "uniform", low = 6.0, high = 10.0 }
+    # delay_steps = { dist = "integer", low = 0, high = 3 }   # both ends included
 
-The runs are the cartesian product patients x controller grid x leg grid (or a sample of it).
+The runs are the cartesian product patients x controller grid x legs (or a sample of it), the
+legs being the leg draws x the leg grid. Each leg parameter has a generator of its own, seeded
+from `seed` and its name, so draw i of a parameter is the same whatever else the table holds.
+
+A built-in scenario per run instead of generated patients: `[leg] scenario = "weak"` or a grid
+of them (`scenario = ["weak", "strong", "paper"]`, names from BUILTIN_SCENARIOS); the sweep then
+has no [population] nor [scenario] table, and `stop` may be a table of stops per scenario:
+
+    stop = { paper = 280.0, weak = 120.0, strong = 120.0 }   # `default = ...` for the others
+
 Each run has a key: a hash of everything that decides its result (patient, parameters, stop,
-step, shared scenario), so a re-run of the sweep recognises the runs it already has.
+step, shared scenario), so a re-run of the sweep recognises the runs it already has; the
+extensions above add nothing to the key of a description that does not use them.
 """
 
 from __future__ import annotations
@@ -53,7 +66,11 @@ DISTRIBUTIONS = {
     "normal": (("mean", "sd"), ("min", "max")),
     "lognormal": (("mu", "sigma"), ("min", "max")),
     "choice": (("values",), ()),
+    "integer": (("low", "high"), ()),  # a whole number in [low, high], both ends included
 }
+
+# The Leg2Dof `scenario` parameter's built-in virtual patients (src/plant/scenario.rs).
+BUILTIN_SCENARIOS = ("paper", "passive", "weak", "strong")
 
 
 class SpecError(ValueError):
@@ -73,7 +90,14 @@ class Run:
     step: float | None
     scenario: dict[str, Any]  # the shared part of the scenario file
     timeout: float | None = None
+    leg_id: int = 0  # which draw of [leg]'s distributions (0 when it has none)
     key: str = field(default="", compare=False)
+
+    @property
+    def builtin_scenario(self) -> str | None:
+        """The built-in scenario the run uses instead of a generated patient file, if any."""
+        v = self.leg.get("scenario")
+        return str(v) if v is not None else None
 
     def identity(self) -> dict[str, Any]:
         """Everything that decides the run's result (its key is a hash of this)."""
@@ -102,6 +126,7 @@ class Sweep:
     controller_axes: dict[str, list[Any]]  # grid axes with more than one value
     leg_axes: dict[str, list[Any]]
     source: str = ""
+    leg_drawn: list[str] = field(default_factory=list)  # leg parameters with a distribution
 
     @property
     def controller_names(self) -> list[str]:
@@ -118,7 +143,15 @@ def _number(where: str, v: Any) -> float:
     return float(v)
 
 
-def _draw(where: str, d: dict[str, Any], rng: random.Random) -> float:
+def _integer(where: str, v: Any) -> int:
+    if isinstance(v, bool) or not isinstance(v, int):
+        raise SpecError(f"{where}: expected an integer, got {v!r}")
+    return v
+
+
+def _draw(where: str, d: dict[str, Any], rng: random.Random, numeric: bool = True) -> Any:
+    """One draw of the distribution `d`. `numeric`: a choice's value must be a number (and is
+    read as a float); otherwise it is kept as it is (an integer, a boolean, a string)."""
     kind = d.get("dist")
     if kind not in DISTRIBUTIONS:
         raise SpecError(f"{where}: dist must be one of {', '.join(DISTRIBUTIONS)}, got {kind!r}")
@@ -133,7 +166,14 @@ def _draw(where: str, d: dict[str, Any], rng: random.Random) -> float:
         values = d["values"]
         if not isinstance(values, list) or not values:
             raise SpecError(f"{where}: values must be a non-empty list")
-        return _number(where, rng.choice(values))
+        if numeric:
+            return _number(where, rng.choice(values))
+        return _scalar(where, rng.choice(values))
+    if kind == "integer":
+        low, high = _integer(f"{where}.low", d["low"]), _integer(f"{where}.high", d["high"])
+        if not low <= high:
+            raise SpecError(f"{where}: need low <= high")
+        return rng.randint(low, high)
     if kind == "uniform":
         low, high = _number(where, d["low"]), _number(where, d["high"])
         if not low <= high:
@@ -190,6 +230,98 @@ def _grid(where: str, table: dict[str, Any]) -> tuple[list[dict[str, Any]], dict
     for values in itertools.product(*axes.values()):
         combos.append({**fixed, **dict(zip(axes, values, strict=True))})
     return combos, {k: v for k, v in axes.items() if len(v) > 1}
+
+
+def _legs(
+    table: dict[str, Any], seed: int
+) -> tuple[list[tuple[int, dict[str, Any]]], dict[str, list], list[str]]:
+    """The legs of a [leg] table: (leg_id, parameters) for each draw x grid combination, the
+    grid axes with more than one value, and the names of the drawn parameters.
+
+    Without a distribution this is `_grid`'s product, in the same order, all with leg_id 0."""
+    table = dict(table)
+    size = table.pop("size", None)
+    fixed: dict[str, Any] = {}
+    axes: dict[str, list[Any]] = {}
+    dists: dict[str, dict[str, Any]] = {}
+    for name, v in table.items():
+        where = f"leg.{name}"
+        if isinstance(v, dict) and "dist" in v:
+            dists[name] = v
+            continue
+        axis = _axis(where, v)
+        if axis is None:
+            fixed[name] = _scalar(where, v)
+        else:
+            axes[name] = axis
+    if size is None:
+        if dists:
+            raise SpecError("[leg]: size is needed when a leg parameter has a distribution")
+        size = 1
+    if isinstance(size, bool) or not isinstance(size, int) or size < 1:
+        raise SpecError(f"leg.size: expected an integer >= 1, got {size!r}")
+    if size > 1 and not dists:
+        raise SpecError("leg.size: more than one draw, but no leg parameter has a distribution")
+    # One generator per parameter, seeded from the sweep's seed and the parameter's name: a
+    # parameter's draws do not depend on the table's order or on the other parameters, and
+    # never on the population's generator.
+    draws: list[dict[str, Any]] = [{} for _ in range(size)]
+    for name, d in dists.items():
+        rng = random.Random(f"leg-{seed}-{name}")
+        for draw in draws:
+            draw[name] = _draw(f"leg.{name}", d, rng, numeric=False)
+    legs = []
+    for leg_id, draw in enumerate(draws):
+        for values in itertools.product(*axes.values()):
+            legs.append((leg_id, {**fixed, **draw, **dict(zip(axes, values, strict=True))}))
+    return legs, {k: v for k, v in axes.items() if len(v) > 1}, list(dists)
+
+
+def _builtin_scenarios(table: dict[str, Any]) -> list[str] | None:
+    """The built-in scenario names [leg] `scenario` can take, or None if it is not set."""
+    if "scenario" not in table:
+        return None
+    v = table["scenario"]
+    if isinstance(v, dict) and "dist" in v:
+        values = v.get("values", []) if v.get("dist") == "choice" else None
+        if values is None:
+            raise SpecError('leg.scenario: only { dist = "choice", values = [...] } can draw it')
+    else:
+        values = _axis("leg.scenario", v) or [v]
+    for x in values:
+        if x not in BUILTIN_SCENARIOS:
+            raise SpecError(
+                f"leg.scenario: {x!r} is not a built-in scenario ({', '.join(BUILTIN_SCENARIOS)});"
+                " a sweep's own patients come from [population] and [scenario]"
+            )
+    return list(values)
+
+
+def _stops(where: str, v: Any, scenarios: list[str] | None) -> dict[str, float] | float:
+    """`stop`: a number, or (with a built-in scenario per run) a table of stops per scenario,
+    `default` for the ones it does not name."""
+
+    def one(w: str, x: Any) -> float:
+        x = _number(w, x)
+        if not (math.isfinite(x) and x > 0):
+            raise SpecError(f"{w} must be a finite number > 0")
+        return x
+
+    if not isinstance(v, dict):
+        return one(where, v)
+    if scenarios is None:
+        raise SpecError(f"{where}: a table of stops per scenario needs leg.scenario")
+    unknown = set(v) - {*BUILTIN_SCENARIOS, "default"}
+    if unknown:
+        raise SpecError(
+            f"{where}: unknown scenario(s) {', '.join(sorted(unknown))} "
+            f"(built-in: {', '.join(BUILTIN_SCENARIOS)}; or default)"
+        )
+    stops = {k: one(f"{where}.{k}", x) for k, x in v.items()}
+    missing = sorted({s for s in scenarios if s not in stops and "default" not in stops})
+    if missing:
+        raise SpecError(f"{where}: no stop for scenario(s) {', '.join(missing)} (and no default)")
+    return stops
 
 
 def _population(spec: dict[str, Any], seed: int) -> list[tuple[int, dict[str, float]]]:
@@ -290,9 +422,16 @@ def parse(text: str, source: str = "<sweep>") -> Sweep:
         raise SpecError(f"{source}: seed must be an integer")
     if "stop" not in spec:
         raise SpecError(f"{source}: stop (simulated seconds per run) is required")
-    stop = _number("stop", spec["stop"])
-    if not (math.isfinite(stop) and stop > 0):
-        raise SpecError("stop must be a finite number > 0")
+    for table in ("controller", "leg", "population", "scenario"):
+        if not isinstance(spec.get(table, {}), dict):
+            raise SpecError(f"{source}: {table} must be a table")
+    builtin = _builtin_scenarios(spec.get("leg", {}))
+    if builtin is not None and ("population" in spec or "scenario" in spec):
+        raise SpecError(
+            "leg.scenario (a built-in scenario per run) cannot be combined with [population] "
+            "or [scenario]: the patients of those are written by the sweep into leg.scenario"
+        )
+    stops = _stops("stop", spec["stop"], builtin)
     step = spec.get("step")
     if step is not None:
         step = _number("step", step)
@@ -301,21 +440,26 @@ def parse(text: str, source: str = "<sweep>") -> Sweep:
     timeout = spec.get("timeout")
     if timeout is not None:
         timeout = _number("timeout", timeout)
-    for table in ("controller", "leg", "population", "scenario"):
-        if not isinstance(spec.get(table, {}), dict):
-            raise SpecError(f"{source}: {table} must be a table")
-    if "scenario" in spec.get("leg", {}):
-        raise SpecError("leg.scenario is written by the sweep from [population] and [scenario]")
 
-    patients = _population(spec, seed)
     controllers, c_axes = _grid("controller", spec.get("controller", {}))
-    legs, l_axes = _grid("leg", spec.get("leg", {}))
-    scenario = _scenario(spec, stop)
+    legs, l_axes, drawn = _legs(spec.get("leg", {}), seed)
+    if builtin is None:
+        assert isinstance(stops, float)
+        patients = _population(spec, seed)
+        scenario = _scenario(spec, stops)
+    else:
+        # The built-in scenario is the patient: no generated file, nothing shared.
+        patients, scenario = [(0, {})], {}
+
+    def stop_of(leg: dict[str, Any]) -> float:
+        if isinstance(stops, float):
+            return stops
+        return stops.get(str(leg["scenario"]), stops.get("default", math.nan))
 
     runs = []
     product = itertools.product(patients, controllers, legs)
-    for index, ((pid, patient), ctrl, leg) in enumerate(product):
-        r = Run(index, pid, patient, ctrl, leg, stop, step, scenario, timeout)
+    for index, ((pid, patient), ctrl, (leg_id, leg)) in enumerate(product):
+        r = Run(index, pid, patient, ctrl, leg, stop_of(leg), step, scenario, timeout, leg_id)
         runs.append(replace(r, key=run_key(r.identity())))
     total = len(runs)
 
@@ -331,9 +475,9 @@ def parse(text: str, source: str = "<sweep>") -> Sweep:
     if len(set(keys)) != len(keys):
         raise SpecError(
             f"{source}: some runs are identical (a grid lists a value twice, or a "
-            "distribution drew the same patient twice): each run must be distinct"
+            "distribution drew the same patient or leg twice): each run must be distinct"
         )
-    return Sweep(name, seed, runs, total, c_axes, l_axes, source)
+    return Sweep(name, seed, runs, total, c_axes, l_axes, source, drawn)
 
 
 def load(path: str | Path) -> Sweep:

@@ -39,11 +39,14 @@ SCALAR_FIELDS = (
     "supervisor_events_total",
     "steps",
 )
+# Summary fields the success rules use when rehab-cosim gives them (see rehab_sweep.success);
+# copied as they are, empty cells while the summary lacks them.
+OPTIONAL_FIELDS = ("max_e_after_initial_stop",)  # max |e| [rad] after the initial stop
 SHARE_FIELDS = ("safety_stop", "robot_dominant", "patient_dominant", "other")
 
 # The columns of every row, in table order; parameter columns (`controller.NAME`,
 # `leg.NAME`) go between the patient's and the results.
-HEAD_COLUMNS = ("key", "index", "patient_id", *PATIENT_FIELDS)
+HEAD_COLUMNS = ("key", "index", "patient_id", "leg_id", *PATIENT_FIELDS)
 RESULT_COLUMNS = (
     "stop",
     "step",
@@ -51,6 +54,7 @@ RESULT_COLUMNS = (
     "error",
     "stopped",
     *SCALAR_FIELDS,
+    *OPTIONAL_FIELDS,
     *(f"share_{m}" for m in SHARE_FIELDS),
     "rms_e_last_cycle",
     "rms_e_per_cycle",
@@ -123,8 +127,11 @@ def _text(v: Any) -> str:
     return str(v)
 
 
-def command(run: Run, cosim: str, controller: str, leg: str, scenario_file: str) -> list[str]:
-    """The rehab-cosim command line of one run (every name qualified: no ambiguity)."""
+def command(
+    run: Run, cosim: str, controller: str, leg: str, scenario_file: str | None
+) -> list[str]:
+    """The rehab-cosim command line of one run (every name qualified: no ambiguity). A run of a
+    built-in scenario has its `leg.scenario` among its leg parameters, and no scenario file."""
     cmd = [cosim, "--controller", controller, "--leg", leg, "--stop", repr(float(run.stop))]
     if run.step is not None:
         cmd += ["--step", repr(float(run.step))]
@@ -132,7 +139,10 @@ def command(run: Run, cosim: str, controller: str, leg: str, scenario_file: str)
         cmd += ["--set", f"controller.{name}={_text(v)}"]
     for name, v in run.leg.items():
         cmd += ["--set", f"leg.{name}={_text(v)}"]
-    cmd += ["--set", f"leg.scenario={scenario_file}"]
+    if run.builtin_scenario is None:
+        if scenario_file is None:
+            raise ValueError("a run of a generated patient needs its scenario file")
+        cmd += ["--set", f"leg.scenario={scenario_file}"]
     return cmd
 
 
@@ -141,6 +151,7 @@ def base_row(run: Run) -> dict[str, Any]:
         "key": run.key,
         "index": run.index,
         "patient_id": run.patient_id,
+        "leg_id": run.leg_id,
         **run.patient,
         "stop": run.stop,
         "step": run.step if run.step is not None else "",
@@ -160,7 +171,7 @@ def summary_row(run: Run, summary: dict[str, Any]) -> dict[str, Any]:
     """The table row of a finished run."""
     row = base_row(run)
     row.update(status="ok", error="")
-    for f in SCALAR_FIELDS:
+    for f in (*SCALAR_FIELDS, *OPTIONAL_FIELDS):
         row[f] = summary.get(f)
     row["stopped"] = int((summary.get("safety_stop_count") or 0) > 0)
     for m in SHARE_FIELDS:
@@ -185,9 +196,11 @@ def run_one(run: Run, tools: Tools) -> dict[str, Any]:
     except OSError as e:
         return error_row(run, f"cannot place the tools on this worker: {e}")
     with tempfile.TemporaryDirectory(prefix="rehab-sweep-") as tmp:
-        scenario_file = os.path.join(tmp, f"patient-{run.key}.toml")
-        with open(scenario_file, "w") as f:
-            f.write(scenario_toml(run))
+        scenario_file = None
+        if run.builtin_scenario is None:
+            scenario_file = os.path.join(tmp, f"patient-{run.key}.toml")
+            with open(scenario_file, "w") as f:
+                f.write(scenario_toml(run))
         cmd = command(run, cosim, controller, leg, scenario_file)
         try:
             done = subprocess.run(cmd, capture_output=True, text=True, timeout=run.timeout)

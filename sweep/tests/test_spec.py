@@ -119,8 +119,9 @@ f_ort = { dist = "uniform", low = 0.2, high = 0.4 }
         (("c = [-0.5, -0.1]", "c = [-0.5, -0.5]"), "identical"),
         (("c = [-0.5, -0.1]", "c = []"), "empty grid"),
         (
+            # a built-in scenario per run has no generated patients to go with
             ("d = -0.8", "d = -0.8\n[leg]\nscenario = 'weak'"),
-            "leg.scenario is written by the sweep",
+            "cannot be combined with [population]",
         ),
         (("seed = 3", "seed = 3\nbogus = 1"), "unknown key(s) bogus"),
         (("stop = 20.0", "stop = 20.0\nstop2 = 1"), "unknown key(s) stop2"),
