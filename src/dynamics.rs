@@ -47,6 +47,34 @@ impl Default for Robot {
     }
 }
 
+/// The sines and cosines of one posture, computed once per sample and shared by every term
+/// that needs them (the Jacobian, the regressor of the estimated model, its inertia).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Posture {
+    pub s1: f64,
+    pub c1: f64,
+    pub s2: f64,
+    pub c2: f64,
+    pub s12: f64,
+    pub c12: f64,
+}
+
+impl Posture {
+    pub fn new(q: &Vector2<f64>) -> Posture {
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        Posture {
+            s1,
+            c1,
+            s2,
+            c2,
+            s12,
+            c12,
+        }
+    }
+}
+
 impl Robot {
     /// I1 = m1·lc1² + I1c, I2 = m2·lc2² + I2c: each segment's inertia about its joint (Eq 55
     /// has point masses, I_c = 0; a real segment adds its inertia about the centre of mass).
@@ -94,9 +122,12 @@ impl Robot {
 
     /// J(q) = ∂(x, y)/∂q, so that ẋ = J q̇ and τ_h = Jᵀ F_h (Eq 2).
     pub fn jacobian(&self, q: &Vector2<f64>) -> Matrix2<f64> {
-        let q12 = q[0] + q[1];
-        let (s1, c1) = q[0].sin_cos();
-        let (s12, c12) = q12.sin_cos();
+        self.jacobian_at(&Posture::new(q))
+    }
+
+    /// J at a posture whose sines and cosines are known.
+    pub fn jacobian_at(&self, a: &Posture) -> Matrix2<f64> {
+        let (s1, c1, s12, c12) = (a.s1, a.c1, a.s12, a.c12);
         Matrix2::new(
             -self.l1 * s1 - self.l2 * s12,
             -self.l2 * s12,

@@ -29,7 +29,7 @@
 //! damping), stiffness the measured q. θ 8–11 together model a passive moment −k·(q − q_rest)
 //! and any constant torque the model lacks; in a hold they are the integral action.
 
-use crate::dynamics::Robot;
+use crate::dynamics::{Posture, Robot};
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
@@ -90,7 +90,11 @@ pub fn parameters(r: &Robot) -> Theta {
 
 /// M(q) of an estimate (the inertial part of the module table).
 pub fn mass(th: &Theta, q: &Vector2<f64>) -> Matrix2<f64> {
-    let c2 = q[1].cos();
+    mass_at(th, q[1].cos())
+}
+
+/// M of an estimate at a posture whose cos q2 is known.
+pub fn mass_at(th: &Theta, c2: f64) -> Matrix2<f64> {
     let m12 = th[2] + th[1] * c2;
     Matrix2::new(th[0] + 2.0 * th[1] * c2, m12, m12, th[2])
 }
@@ -108,9 +112,18 @@ impl Regressor {
         dq_ref: &Vector2<f64>,
         ddq_ref: &Vector2<f64>,
     ) -> Regressor {
-        let (s2, c2) = q[1].sin_cos();
-        let c1 = q[0].cos();
-        let c12 = (q[0] + q[1]).cos();
+        Self::at(&Posture::new(q), q, dq, dq_ref, ddq_ref)
+    }
+
+    /// Y at a posture whose sines and cosines are known.
+    pub fn at(
+        a: &Posture,
+        q: &Vector2<f64>,
+        dq: &Vector2<f64>,
+        dq_ref: &Vector2<f64>,
+        ddq_ref: &Vector2<f64>,
+    ) -> Regressor {
+        let (s2, c2, c1, c12) = (a.s2, a.c2, a.c1, a.c12);
         let (a1, a2) = (ddq_ref[0], ddq_ref[1]);
         let (v1, v2) = (dq_ref[0], dq_ref[1]);
         let mut r = [[0.0; N]; 2];

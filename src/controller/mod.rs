@@ -22,7 +22,7 @@ pub mod params;
 pub mod recovery;
 pub mod supervisor;
 
-use crate::dynamics::{max_eigenvalue, min_eigenvalue};
+use crate::dynamics::{max_eigenvalue, min_eigenvalue, Posture};
 use adaptation::{Regressor, Theta};
 use evaluation::CycleIntegral;
 use events::{Event, EventKind, Events, Reason};
@@ -192,6 +192,8 @@ struct Frame {
     brake_from: Vector2<f64>,
     /// the measured posture can be trusted this sample
     posture_trusted: bool,
+    /// sines and cosines of x.q
+    pose: Posture,
 }
 
 /// The law's result at one sample, before it is committed to the state.
@@ -373,10 +375,12 @@ impl MultiModeController {
         if input_fault.is_none() {
             self.last_trusted = x;
         }
+        // the posture's sines and cosines, once for the whole sample
+        let pose = Posture::new(&x.q);
         if self.params.adapt {
             if posture_trusted {
                 let gain = self.params.observer_gain;
-                self.observer.sample(&self.theta, &x.q, &x.dq, gain);
+                self.observer.sample(&self.theta, &pose, &x.q, &x.dq, gain);
             } else {
                 self.observer.restart();
             }
@@ -425,7 +429,7 @@ impl MultiModeController {
             _ => {}
         }
 
-        let tau_h = p.robot.jacobian(&x.q).transpose() * x.fh;
+        let tau_h = p.robot.jacobian_at(&pose).transpose() * x.fh;
         let slot = self
             .buffer
             .index(t - self.t0 - (self.cycle - 1) as f64 * p.period);
@@ -446,6 +450,7 @@ impl MultiModeController {
             }
             .map(|v| v.clamp(-p.dq_max, p.dq_max)),
             posture_trusted,
+            pose,
         };
 
         let mut alpha_state = self.alpha;
@@ -710,7 +715,7 @@ impl MultiModeController {
         let s = dq_ref - x.dq;
 
         let (reference, regressor) = if p.adapt {
-            let y = Regressor::new(&x.q, &x.dq, &dq_ref, &ddq_ref);
+            let y = Regressor::at(&f.pose, &x.q, &x.dq, &dq_ref, &ddq_ref);
             (y.torque(&self.theta), Some((y, s)))
         } else {
             let r = robot.mass(&x.q) * ddq_ref
@@ -746,7 +751,7 @@ impl MultiModeController {
         };
         // the hold's own gain in a stop (it holds position, Eq 25's L only damps)
         let l = match hold {
-            Some(_) => adaptation::mass(&self.theta, &x.q) * p.hold_bandwidth,
+            Some(_) => adaptation::mass_at(&self.theta, f.pose.c2) * p.hold_bandwidth,
             None => l_mode,
         };
 

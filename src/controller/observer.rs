@@ -12,7 +12,8 @@
 //! patient's own effort is not part of it: what it finds is the model's error, which
 //! patient-dominant mode then cancels.
 
-use super::adaptation::{mass, Theta};
+use super::adaptation::{mass_at, Theta};
+use crate::dynamics::Posture;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -33,10 +34,8 @@ pub struct Observer {
 
 /// n̂(q, q̇): the momentum's rate less the torques, for the estimate θ̂ (module table of
 /// adaptation.rs).
-fn nonlinear(th: &Theta, q: &Vector2<f64>, dq: &Vector2<f64>) -> Vector2<f64> {
-    let c1 = q[0].cos();
-    let c12 = (q[0] + q[1]).cos();
-    let s2 = q[1].sin();
+fn nonlinear(th: &Theta, a: &Posture, q: &Vector2<f64>, dq: &Vector2<f64>) -> Vector2<f64> {
+    let (c1, c12, s2) = (a.c1, a.c12, a.s2);
     Vector2::new(
         th[3] * c1 + th[4] * c12 + th[5] * dq[0] + th[7] * q[0] + th[9],
         th[4] * c12 + th[6] * dq[1] + th[8] * q[1] + th[10] + th[1] * s2 * dq[0] * (dq[0] + dq[1]),
@@ -49,10 +48,18 @@ impl Observer {
         self.residual
     }
 
-    /// Take the sample (q, q̇) with the estimate θ̂; `gain` is K_o, 1/s.
-    pub fn sample(&mut self, th: &Theta, q: &Vector2<f64>, dq: &Vector2<f64>, gain: f64) {
-        let p = mass(th, q) * dq;
-        let n = nonlinear(th, q, dq);
+    /// Take the sample (q, q̇), whose sines and cosines are `a`, with the estimate θ̂; `gain`
+    /// is K_o, 1/s.
+    pub fn sample(
+        &mut self,
+        th: &Theta,
+        a: &Posture,
+        q: &Vector2<f64>,
+        dq: &Vector2<f64>,
+        gain: f64,
+    ) {
+        let p = mass_at(th, a.c2) * dq;
+        let n = nonlinear(th, a, q, dq);
         if !self.started || self.applied_for.is_nan() || self.applied_for <= 0.0 {
             *self = Observer {
                 integral: p,
@@ -98,7 +105,7 @@ mod tests {
         let h = 1e-3;
         let gain = 30.0;
         for k in 0..3000 {
-            obs.sample(&th, &q, &dq, gain);
+            obs.sample(&th, &Posture::new(&q), &q, &dq, gain);
             let t = k as f64 * h;
             // a commanded torque that moves the leg about: gravity plus a wobble
             let tau = robot.gravity(&q) + Vector2::new((3.0 * t).sin() * 5.0, (2.0 * t).cos());
