@@ -1,7 +1,7 @@
 //! `cargo run --release -p fmu-build [-- --no-cosim] [--stop S] [--every N] [--figures]
 //! [--set [FMU.]NAME=VALUE]... [--out DIR]`
 //!
-//! 1. builds the release shared library of `rehab-fmu`,
+//! 1. builds the release shared library of `rehab-fmu` against glibc 2.17 (see [`library`]),
 //! 2. writes `target/fmu/RehabController.fmu` and `target/fmu/Leg2Dof.fmu` (byte-identical on
 //!    every rebuild),
 //! 3. writes the FMI cross-check files of the controller's open-loop run
@@ -18,10 +18,11 @@ mod archive;
 mod cosim;
 mod crosscheck;
 mod figures;
+mod library;
 mod ssp;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::process::ExitCode;
 
 struct Args {
     cosim: bool,
@@ -85,25 +86,6 @@ fn target_dir(root: &Path) -> PathBuf {
         .unwrap_or_else(|| root.join("target"))
 }
 
-/// Build the release cdylib and return its path.
-fn build_library(root: &Path) -> Result<PathBuf, String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    eprintln!("fmu-build: building the release shared library");
-    let status = Command::new(cargo)
-        .current_dir(root)
-        .args(["build", "--release", "--lib", "-p", "rehab-fmu"])
-        .status()
-        .map_err(|e| format!("cannot run cargo: {e}"))?;
-    if !status.success() {
-        return Err(format!("cargo build failed ({status})"));
-    }
-    let lib = target_dir(root).join("release").join("librehab_fmu.so");
-    if !lib.is_file() {
-        return Err(format!("{} was not built", lib.display()));
-    }
-    Ok(lib)
-}
-
 fn run() -> Result<(), String> {
     let args = parse_args()?;
     let root = workspace_root();
@@ -113,7 +95,7 @@ fn run() -> Result<(), String> {
     } else {
         None
     };
-    let lib = build_library(&root)?;
+    let lib = library::build(&root, &target_dir(&root))?;
     let out = args
         .out
         .clone()

@@ -3,14 +3,24 @@
 //!
 //! A `static` of a shared library vanishes with it at `dlclose`, but the heap memory it points
 //! to does not: a master that loads the FMU for each run and unloads it afterwards (fmpy's
-//! `simulate_fmu` does) would lose the tables, some 20 kB, every run. So a [`Lasting`] value
-//! registers its own release with the C runtime for this library (`__cxa_atexit` with the
-//! library's `__dso_handle`, the mechanism behind C++ static destructors), which runs it when
-//! the library is unloaded, or at process exit for a library that never is.
+//! `simulate_fmu` does) would lose the tables, some 20 kB, every run. So every [`Lasting`]
+//! value, once built, is put on a list that one function of this library frees, and that
+//! function is an entry of the library's own `.fini_array`: the dynamic loader calls it when
+//! `dlclose` unmaps the library, or at process exit for a library that is never unloaded,
+//! always while the library's code and data are still mapped.
+//!
+//! Why not the C runtime's exit handlers (`__cxa_atexit` with the library's `__dso_handle`, the
+//! mechanism behind C++ static destructors), as before: a library registered there is only
+//! taken off the process's handler list by `__cxa_finalize`, which the C runtime's start files
+//! call from the library's own finalizer. A library linked without those start files (zig's
+//! linker, which builds the shipped library against an old glibc, has none) is unloaded with its
+//! handler still registered, and the host then jumps into unmapped memory at exit. A
+//! `.fini_array` entry registers nothing anywhere: it is part of the library's image and leaves
+//! with it.
 //!
 //! FMI 2.0 lets an importer unload a library only once every instance is freed, so the release
 //! never races an FMI call; at exit it is skipped while instances are alive, in case another
-//! thread is still inside one. After a release the value is built again if it is asked for.
+//! thread is still inside one. After a release a value is built again if it is asked for.
 
 use std::sync::atomic::{AtomicPtr, AtomicUsize, Ordering};
 
@@ -25,8 +35,21 @@ pub(crate) fn instance_dropped() {
     LIVE_INSTANCES.fetch_sub(1, Ordering::AcqRel);
 }
 
+/// The type-erased part of a [`Lasting`]: its place on the list of built values and the
+/// function that frees its value.
+struct Link {
+    next: AtomicPtr<Link>,
+    release: fn(&'static Link),
+}
+
+/// The built values, newest first; every entry is the `link` of a `static` Lasting.
+static BUILT: AtomicPtr<Link> = AtomicPtr::new(std::ptr::null_mut());
+
 /// A value built on first use, kept until the library is unloaded.
+// `link` comes first so that a `&Link` on the list is also the address of its Lasting.
+#[repr(C)]
 pub(crate) struct Lasting<T: Send + Sync + 'static> {
+    link: Link,
     value: AtomicPtr<T>,
 }
 
@@ -34,6 +57,10 @@ impl<T: Send + Sync + 'static> Lasting<T> {
     #[allow(clippy::new_without_default)]
     pub(crate) const fn new() -> Self {
         Lasting {
+            link: Link {
+                next: AtomicPtr::new(std::ptr::null_mut()),
+                release: release::<T>,
+            },
             value: AtomicPtr::new(std::ptr::null_mut()),
         }
     }
@@ -55,7 +82,9 @@ impl<T: Send + Sync + 'static> Lasting<T> {
             Ordering::Acquire,
         ) {
             Ok(_) => {
-                release_at_unload(self);
+                // Only the thread that stored the value links it, so a cell is on the list
+                // at most once (the list is emptied before any value on it is freed).
+                push(&self.link);
                 // SAFETY: as above; `fresh` is now the stored pointer.
                 unsafe { &*fresh }
             }
@@ -70,15 +99,22 @@ impl<T: Send + Sync + 'static> Lasting<T> {
     }
 }
 
-#[cfg_attr(not(target_os = "linux"), allow(dead_code))]
-extern "C" fn release<T: Send + Sync + 'static>(cell: *mut std::ffi::c_void) {
-    if LIVE_INSTANCES.load(Ordering::Acquire) != 0 {
-        return;
+fn push(link: &'static Link) {
+    let me = (link as *const Link).cast_mut();
+    let mut head = BUILT.load(Ordering::Acquire);
+    loop {
+        link.next.store(head, Ordering::Relaxed);
+        match BUILT.compare_exchange_weak(head, me, Ordering::AcqRel, Ordering::Acquire) {
+            Ok(_) => return,
+            Err(now) => head = now,
+        }
     }
-    // SAFETY: `cell` is the address of a `static` Lasting<T> registered by
-    // `release_at_unload`, and the library holding it is still mapped while its exit
-    // handlers run.
-    let cell = unsafe { &*cell.cast::<Lasting<T>>() };
+}
+
+fn release<T: Send + Sync + 'static>(link: &'static Link) {
+    // SAFETY: every Link on the list is the first field of a `static` Lasting<T> (repr(C)),
+    // pushed by that Lasting<T>'s own `get_or_init`, which also chose this `release::<T>`.
+    let cell = unsafe { &*(link as *const Link).cast::<Lasting<T>>() };
     let value = cell.value.swap(std::ptr::null_mut(), Ordering::AcqRel);
     if !value.is_null() {
         // SAFETY: the pointer came from Box::into_raw in `get_or_init` and, swapped out,
@@ -87,30 +123,50 @@ extern "C" fn release<T: Send + Sync + 'static>(cell: *mut std::ffi::c_void) {
     }
 }
 
-#[cfg(target_os = "linux")]
-fn release_at_unload<T: Send + Sync + 'static>(cell: &'static Lasting<T>) {
-    use std::ffi::{c_int, c_void};
-    extern "C" {
-        /// Defined by the C runtime's start files in every shared object and executable; its
-        /// address identifies this one to `__cxa_atexit`.
-        static __dso_handle: u8;
-        fn __cxa_atexit(
-            func: extern "C" fn(*mut c_void),
-            arg: *mut c_void,
-            dso: *mut c_void,
-        ) -> c_int;
+/// Frees every built value; the library's finalizer (see the module documentation).
+extern "C" fn release_all() {
+    if LIVE_INSTANCES.load(Ordering::Acquire) != 0 {
+        return;
     }
-    // SAFETY: `release::<T>` may run at any time after this with the address of a `static`,
-    // which stays valid until the object holding it is unmapped, after the handlers ran.
-    // If registration fails the value is simply kept, as it would be without it.
-    unsafe {
-        __cxa_atexit(
-            release::<T>,
-            (cell as *const Lasting<T>).cast_mut().cast(),
-            (&raw const __dso_handle).cast_mut().cast(),
-        );
+    let mut next = BUILT.swap(std::ptr::null_mut(), Ordering::AcqRel);
+    while !next.is_null() {
+        // SAFETY: list entries are `static` Links (see `push`), mapped until after this runs.
+        let link: &'static Link = unsafe { &*next };
+        next = link.next.swap(std::ptr::null_mut(), Ordering::AcqRel);
+        (link.release)(link);
     }
 }
 
-#[cfg(not(target_os = "linux"))]
-fn release_at_unload<T: Send + Sync + 'static>(_cell: &'static Lasting<T>) {}
+/// The library's `.fini_array` entry: the loader calls it at `dlclose` and at exit.
+#[cfg(target_os = "linux")]
+#[used]
+#[link_section = ".fini_array"]
+static RELEASE_AT_UNLOAD: extern "C" fn() = release_all;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_value_is_built_once_and_put_on_the_list_the_finalizer_frees() {
+        static CELL: Lasting<Vec<u32>> = Lasting::new();
+        let first = CELL.get_or_init(|| vec![1, 2, 3]);
+        assert_eq!(first, &[1, 2, 3]);
+        // built once: a second init is not called
+        assert_eq!(CELL.get_or_init(|| unreachable!()), &[1, 2, 3]);
+        let list_has_it = {
+            let mut p = BUILT.load(Ordering::Acquire);
+            let mut found = false;
+            while !p.is_null() {
+                found |= std::ptr::eq(p, &CELL.link);
+                // SAFETY: list entries are static Links.
+                p = unsafe { &*p }.next.load(Ordering::Acquire);
+            }
+            found
+        };
+        assert!(
+            list_has_it,
+            "a built value is on the list the finalizer frees"
+        );
+    }
+}
