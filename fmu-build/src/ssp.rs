@@ -1,13 +1,24 @@
 //! `RehabSystem.ssp`: the closed loop as one SSP 1.0 package, so that SSP tools open it in one
-//! file. It holds both FMUs in `resources/`, their connections per the interface contract
-//! (SPEC §2: the leg's `q* dq* Fh_*` to the controller, the controller's `tau* q_des* dq_des*`
-//! to the leg), a system input `resume` and system outputs to watch the run, the units, and the
-//! default experiment (0–280 s). SSP 1.0 has no element for the step size or the coupling
-//! order, so an annotation records them: Gauss–Seidel, h = 1 ms, the controller first.
+//! file. It holds both FMUs in `resources/`, their connections per the interface contract (the
+//! leg's `q* dq* Fh_*` to the controller, the controller's `tau* q_des* dq_des*` to the leg),
+//! the signals worth watching as connectors of their components, the units, and the default
+//! experiment (0–280 s). SSP 1.0 has no element for the step size or the coupling order, so two
+//! annotations record them: OSP's `FixedStepAlgorithm` (`baseStepSize`, which libcosim needs to
+//! run without a step size of the caller's) and ours, Gauss–Seidel, h = 1 ms, the controller
+//! first.
+//!
+//! Every connection joins two components: the system has no connectors of its own. SSP allows
+//! a connection to the system's boundary (no `startElement` or `endElement`), but libcosim
+//! rejects any connection without both, and a boundary adds nothing an importer needs: every
+//! tool reads and sets a component's connectors by `Component.name` (fmpy records them so,
+//! libcosim observes any variable), and `resume` is an input of the controller that a master
+//! sets there. Nor is `resume` a connector of the controller: every input connector is the end
+//! of a connection, as fmpy 0.3.32's SSP master needs (it wires an input connector that has no
+//! connection to the source of the input connector before it).
 //!
 //! A master that steps every component on the values of the last communication point (Jacobi,
-//! as fmpy's `simulate_ssp`) runs the same loop with one more step of delay from the
-//! controller to the leg.
+//! as fmpy's `simulate_ssp` and libcosim's fixed-step algorithm) runs the same loop with one
+//! more step of delay from the controller to the leg.
 
 use crate::archive::{self, Entry};
 use fmi_import::master::{CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER};
@@ -18,7 +29,7 @@ pub const SYSTEM: &str = "RehabSystem";
 pub const CONTROLLER: &str = "RehabController";
 pub const LEG: &str = "Leg2Dof";
 
-/// Controller outputs also offered at the system's boundary.
+/// Controller outputs declared as connectors, to be watched.
 const WATCH_CONTROLLER: [&str; 6] = [
     "mode",
     "cycle",
@@ -27,8 +38,12 @@ const WATCH_CONTROLLER: [&str; 6] = [
     "e_norm",
     "supervisor_stop",
 ];
-/// Leg outputs also offered at the system's boundary.
+/// Leg outputs declared as connectors, to be watched.
 const WATCH_LEG: [&str; 2] = ["x", "y"];
+
+/// The namespace of OSP's SSP annotations, declared on the root: libcosim takes every attribute
+/// of `osp:Algorithm`, a namespace declaration too, for an algorithm's name.
+const OSP_NAMESPACE: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
 
 /// One model as the SSD needs it.
 pub struct Model<'a> {
@@ -113,7 +128,7 @@ pub fn ssd(controller: &Model, leg: &Model) -> Result<String, String> {
         "<ssd:SystemStructureDescription \
          xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" \
          xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" \
-         version=\"1.0\" name=\"{SYSTEM}\" generationTool=\"rehab-fmu {}\" \
+         xmlns:osp=\"{OSP_NAMESPACE}\" version=\"1.0\" name=\"{SYSTEM}\" generationTool=\"rehab-fmu {}\" \
          description=\"The paper's closed loop: RehabController coupled to Leg2Dof as the \
          interface contract says\">\n",
         env!("CARGO_PKG_VERSION")
@@ -124,23 +139,12 @@ pub fn ssd(controller: &Model, leg: &Model) -> Result<String, String> {
          controller steps, its command goes to the leg, the leg steps\">\n"
     ));
 
-    // The system's boundary: the resume request in, what to watch out.
-    s.push_str("    <ssd:Connectors>\n");
-    s.push_str(&connector(6, "resume", "input", &typed(&cmd, "resume")?));
-    for n in WATCH_CONTROLLER {
-        s.push_str(&connector(6, n, "output", &typed(&cmd, n)?));
-    }
-    for n in WATCH_LEG {
-        s.push_str(&connector(6, n, "output", &typed(&lmd, n)?));
-    }
-    s.push_str("    </ssd:Connectors>\n");
-
     s.push_str("    <ssd:Elements>\n");
     for (model, md, inputs, outputs) in [
         (
             controller,
             &cmd,
-            [&PLANT_TO_CONTROLLER[..], &["resume"]].concat(),
+            PLANT_TO_CONTROLLER.to_vec(),
             [&CONTROLLER_TO_PLANT[..], &WATCH_CONTROLLER[..]].concat(),
         ),
         (
@@ -167,18 +171,9 @@ pub fn ssd(controller: &Model, leg: &Model) -> Result<String, String> {
 
     s.push_str("    <ssd:Connections>\n");
     let link = |from: &str, fc: &str, to: &str, tc: &str| {
-        let start = if from.is_empty() {
-            String::new()
-        } else {
-            format!("startElement=\"{from}\" ")
-        };
-        let end = if to.is_empty() {
-            String::new()
-        } else {
-            format!("endElement=\"{to}\" ")
-        };
         format!(
-            "      <ssd:Connection {start}startConnector=\"{fc}\" {end}endConnector=\"{tc}\"/>\n"
+            "      <ssd:Connection startElement=\"{from}\" startConnector=\"{fc}\" \
+             endElement=\"{to}\" endConnector=\"{tc}\"/>\n"
         )
     };
     for n in PLANT_TO_CONTROLLER {
@@ -186,13 +181,6 @@ pub fn ssd(controller: &Model, leg: &Model) -> Result<String, String> {
     }
     for n in CONTROLLER_TO_PLANT {
         s.push_str(&link(controller.name, n, leg.name, n));
-    }
-    s.push_str(&link("", "resume", controller.name, "resume"));
-    for n in WATCH_CONTROLLER {
-        s.push_str(&link(controller.name, n, "", n));
-    }
-    for n in WATCH_LEG {
-        s.push_str(&link(leg.name, n, "", n));
     }
     s.push_str("    </ssd:Connections>\n  </ssd:System>\n");
 
@@ -223,6 +211,11 @@ pub fn ssd(controller: &Model, leg: &Model) -> Result<String, String> {
     s.push_str(&format!(
         "  <ssd:DefaultExperiment startTime=\"{start}\" stopTime=\"{stop}\">\n\
          \x20   <ssd:Annotations>\n\
+         \x20     <ssc:Annotation type=\"com.opensimulationplatform\">\n\
+         \x20       <osp:Algorithm>\n\
+         \x20         <osp:FixedStepAlgorithm baseStepSize=\"{step}\"/>\n\
+         \x20       </osp:Algorithm>\n\
+         \x20     </ssc:Annotation>\n\
          \x20     <ssc:Annotation type=\"org.rehab-fmu.coupling\">\n\
          \x20       <rf:Coupling xmlns:rf=\"urn:rehab-fmu:coupling\" algorithm=\"Gauss-Seidel\" \
          stepSize=\"{step}\" stepOrder=\"{} {}\"/>\n\
@@ -327,7 +320,14 @@ mod tests {
             );
             assert_eq!(text.matches(&conn).count(), 1, "{n}");
         }
+        // the contract's twelve and nothing else: no connection to the system's boundary,
+        // which libcosim refuses
+        assert_eq!(text.matches("<ssd:Connection ").count(), 12);
+        let system =
+            &text[text.find("<ssd:System ").unwrap()..text.find("<ssd:Elements>").unwrap()];
+        assert!(!system.contains("<ssd:Connectors>"), "{system}");
         assert!(text.contains("<ssd:DefaultExperiment startTime=\"0\" stopTime=\"280\">"));
+        assert!(text.contains("<osp:FixedStepAlgorithm baseStepSize=\"0.001\"/>"));
         assert!(text.contains("<ssc:Unit name=\"rad/s\"><ssc:BaseUnit s=\"-1\" rad=\"1\"/>"));
         assert!(
             text.contains("<ssd:Connector name=\"tau1\" kind=\"output\"><ssc:Real unit=\"N.m\"/>")

@@ -35,6 +35,7 @@ from fmpy.ssp.ssd import read_ssd
 import cosim_fmpy
 from conftest import STEP, built, first_exit, segments, slave
 
+OSP = "http://opensimulationplatform.com/SSP/OSPAnnotations"
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
@@ -85,16 +86,28 @@ def test_the_ssd_is_ssp_1_0_and_follows_the_contract():
     contract |= {
         ("RehabController", n, "Leg2Dof", n) for n in cosim_fmpy.CONTROLLER_TO_LEG
     }
-    assert contract <= links
-    # everything else only links the system's boundary (resume in, signals to watch out)
-    assert all(None in link for link in links - contract), links - contract
+    # the contract and nothing else: every connection joins two components (libcosim refuses
+    # one to the system's boundary)
+    assert links == contract
+    assert ssd.system.connectors == []
+    # every input connector is the end of a connection: fmpy 0.3.32 wires one that is not to
+    # the source of the input connector before it (resume would read the leg's Fh_y)
+    for c in comps.values():
+        inputs = {k.name for k in c.connectors if k.kind == "input"}
+        assert inputs == {e for (_, _, el, e) in links if el == c.name}, c.name
     with zipfile.ZipFile(path) as z:
         root = ET.fromstring(z.read("SystemStructure.ssd"))
         for name in comps:
             assert z.read(f"resources/{name}.fmu") == built(f"{name}.fmu").read_bytes()
     exp = root.find("ssd:DefaultExperiment", NS)
     assert (float(exp.get("startTime")), float(exp.get("stopTime"))) == (0.0, 280.0)
-    coupling = exp.find("ssd:Annotations/ssc:Annotation", NS)[0]
+    annotations = {
+        a.get("type"): a[0] for a in exp.findall("ssd:Annotations/ssc:Annotation", NS)
+    }
+    osp = annotations["com.opensimulationplatform"]
+    assert osp.tag == f"{{{OSP}}}Algorithm" and osp.attrib == {}
+    assert float(osp.find(f"{{{OSP}}}FixedStepAlgorithm").get("baseStepSize")) == STEP
+    coupling = annotations["org.rehab-fmu.coupling"]
     assert (
         coupling.get("algorithm") == "Gauss-Seidel"
         and float(coupling.get("stepSize")) == STEP
@@ -106,30 +119,30 @@ def test_the_ssd_is_ssp_1_0_and_follows_the_contract():
 def test_simulate_ssp_starts_every_connector_at_zero(ssp_run):
     first = ssp_run[0]  # the connector values after the first step
     # the controller computed its first command for q = (0, 0): |e| = |q_d(0)|
-    assert first["e_norm"] == pytest.approx(np.hypot(np.pi / 12, np.pi / 3), abs=1e-12)
+    assert first["RehabController.e_norm"] == pytest.approx(np.hypot(np.pi / 12, np.pi / 3), abs=1e-12)
     # the leg fell freely for that step (tau = 0) instead of resting on the holding torque
     assert first["Leg2Dof.dq1"] < -0.01
     # q2 = 0 is outside the joint range: the supervisor holds a stop from t = 0
-    assert first["supervisor_stop"]
+    assert first["RehabController.supervisor_stop"]
 
 
 def test_simulate_ssp_leaves_the_stop_where_the_supervisor_lets_it(ssp_run):
     t = ssp_run["time"]
-    exit_t = first_exit(t, ssp_run["beta"])
+    exit_t = first_exit(t, ssp_run["RehabController.beta"])
     # a supervisor stop ends at |e| <= b (hysteresis), not at |e| < a
-    at_b = t[np.nonzero(ssp_run["e_norm"] <= np.pi / 18)[0][0]]
+    at_b = t[np.nonzero(ssp_run["RehabController.e_norm"] <= np.pi / 18)[0][0]]
     assert abs(exit_t - at_b) <= 1.5 * STEP, (exit_t, at_b)
     assert 5.6 < exit_t < 5.8, exit_t
-    assert not ssp_run["supervisor_stop"][t > exit_t].any()
+    assert not ssp_run["RehabController.supervisor_stop"][t > exit_t].any()
 
 
 def test_simulate_ssp_shows_the_paper_mode_sequence(ssp_run, rust_paper):
     names, gs, _ = rust_paper
-    segs = segments(ssp_run["time"], ssp_run["mode"])
+    segs = segments(ssp_run["time"], ssp_run["RehabController.mode"])
     assert [s[0] for s in segs] == [0, 1, 2, 1, 2, 0], segs
     # after the exit the switches come where the Gauss-Seidel run has them (its CSV has a row
     # every 10 ms)
-    ours = switch_times(ssp_run["time"], ssp_run["mode"])[1:]
+    ours = switch_times(ssp_run["time"], ssp_run["RehabController.mode"])[1:]
     theirs = switch_times(gs[:, 0], gs[:, names.index("mode")])[1:]
     assert np.allclose(ours, theirs, atol=0.02), (ours, theirs)
     # and the leg follows it within a few mrad between the exit transient and the push
