@@ -111,3 +111,11 @@ def foreign_legs(tmp_path_factory):
             check=True,
         )
     return {"PyLeg": out / "PyLeg.fmu", "RenamedLeg": out / "RenamedLeg.fmu"}
+
+
+# the containers' fixtures (tests/python/containers.py), for every test module here
+from containers import (  # noqa: E402, F401
+    parallel_container,
+    sequential_container,
+    ssp_container,
+)
