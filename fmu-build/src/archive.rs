@@ -1,6 +1,6 @@
-//! Writing an .fmu: a zip with `modelDescription.xml`, the binary, the documentation and the
-//! resources. Entries are sorted, stamped with the zip epoch and given fixed permissions, so the
-//! same inputs always give the same bytes.
+//! Writing an .fmu: a zip with `modelDescription.xml`, the binary, the documentation, the
+//! terminals and icons, and the resources. Entries are sorted, stamped with the zip epoch and
+//! given fixed permissions, so the same inputs always give the same bytes.
 
 use rehab_fmu::fmi::ModelEntry;
 use std::io::Write;
@@ -79,6 +79,9 @@ fn contents(
             false,
         ),
     ];
+    for (path, bytes) in entry.terminals_and_icons(rehab_fmu::models::terminals::CONTRACT)? {
+        files.push((path, bytes, false));
+    }
     for f in figures {
         files.push((
             format!("documentation/figures/{}", f.file),

@@ -8,7 +8,8 @@
 //! * the FMI state machine, value-reference checks, logging and FMU-state (de)serialization;
 //! * modelDescription.xml ([`model_description`]), the GUID ([`guid`]), a table check
 //!   ([`check_variables`]) and documentation/index.html ([`documentation_html`]), all from the
-//!   same variable table the code uses.
+//!   same variable table the code uses;
+//! * `terminalsAndIcons/` ([`terminals`]): terminals over the table's variables and the icons.
 
 mod boundary;
 pub mod describe;
@@ -21,9 +22,11 @@ mod instantiate;
 pub(crate) mod lasting;
 mod log;
 pub mod model;
+mod png;
 mod registry;
 mod snapshots;
 mod state;
+pub mod terminals;
 pub mod types;
 mod uri;
 mod values;

@@ -5,8 +5,10 @@ use super::describe;
 use super::instance::{AnyInstance, Instance};
 use super::log::Logger;
 use super::model::FmuModel;
+use super::terminals::{self, TerminalGroup};
 use std::path::PathBuf;
 
+type TerminalsAndIcons = fn(&[TerminalGroup]) -> Result<Vec<(String, Vec<u8>)>, String>;
 type Instantiate = fn(Logger, Option<PathBuf>) -> Result<Box<dyn AnyInstance>, String>;
 
 /// One model of the registry, built with [`entry`]. Everything the packager needs is reachable
@@ -16,6 +18,7 @@ pub struct ModelEntry {
     guid: fn() -> &'static str,
     model_description: fn() -> Result<String, String>,
     documentation_html: fn(&str) -> String,
+    terminals_and_icons: TerminalsAndIcons,
     instantiate: Instantiate,
 }
 
@@ -37,6 +40,7 @@ pub const fn entry<M: FmuModel>() -> ModelEntry {
         guid: describe::guid::<M>,
         model_description: describe::model_description::<M>,
         documentation_html: describe::documentation_html::<M>,
+        terminals_and_icons: terminals::terminals_and_icons::<M>,
         instantiate: instantiate::<M>,
     }
 }
@@ -59,6 +63,14 @@ impl ModelEntry {
     /// See [`describe::documentation_html`].
     pub fn documentation_html(&self, prose_html: &str) -> String {
         (self.documentation_html)(prose_html)
+    }
+
+    /// See [`terminals::terminals_and_icons`].
+    pub fn terminals_and_icons(
+        &self,
+        groups: &[TerminalGroup],
+    ) -> Result<Vec<(String, Vec<u8>)>, String> {
+        (self.terminals_and_icons)(groups)
     }
 
     pub(crate) fn instantiate(

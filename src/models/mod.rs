@@ -3,6 +3,7 @@
 pub mod controller;
 pub mod leg;
 mod table;
+pub mod terminals;
 
 use crate::fmi::ModelEntry;
 
