@@ -18,7 +18,14 @@ import pytest
 from fmpy import simulate_fmu
 from fmu_manipulation_toolbox.assembly import Assembly, AssemblyNode
 
-from conftest import STEP, built
+# conftest.py imports this module for its fixtures: take what it has only when it is used
+STEP = 1e-3
+
+
+def built(name):
+    from conftest import built as in_target
+
+    return in_target(name)
 
 CONTROLLER, LEG = "RehabController.fmu", "Leg2Dof.fmu"
 LEG_TO_CONTROLLER = ["q1", "q2", "dq1", "dq2", "Fh_x", "Fh_y"]
