@@ -10,9 +10,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The Rust target, with the glibc version zig links against.
+/// The Rust target, and the same with the glibc version zig links against, as cargo-zigbuild
+/// takes it (it builds into `target/<TRIPLE>/`, without the suffix).
+const TRIPLE: &str = "x86_64-unknown-linux-gnu";
 pub const ZIG_TARGET: &str = "x86_64-unknown-linux-gnu.2.17";
-/// Pinned versions of the two wheels (zig 0.15 is the release cargo-zigbuild 0.24 supports).
+/// Pinned versions of the two wheels, the pair the build is tested with.
 const ZIGLANG: &str = "ziglang==0.15.2";
 const CARGO_ZIGBUILD: &str = "cargo-zigbuild==0.24.1";
 
@@ -27,6 +29,15 @@ fn install_command(dir: &Path) -> String {
     format!(
         "python3 -m pip install --target {} {ZIGLANG} {CARGO_ZIGBUILD}",
         dir.display()
+    )
+}
+
+/// Why the tools are missing, and the one command that installs them.
+fn missing_tools(why: &str, dir: &Path) -> String {
+    format!(
+        "{why}; the shared library is built with zig against glibc 2.17 and needs both tools: \
+         install them with\n    {}\nand run fmu-build again",
+        install_command(dir)
     )
 }
 
@@ -59,13 +70,7 @@ fn tools(target: &Path) -> Result<(PathBuf, PathBuf), String> {
         .arg(&partial)
         .args([ZIGLANG, CARGO_ZIGBUILD])
         .status();
-    let failed = |why: String| {
-        format!(
-            "{why}; the shared library is built with zig against glibc 2.17 and needs both \
-             tools: install them with\n    {}\nand run fmu-build again",
-            install_command(&dir)
-        )
-    };
+    let failed = |why: String| missing_tools(&why, &dir);
     match status {
         Ok(s) if s.success() => {}
         Ok(s) => return Err(failed(format!("pip could not install them ({s})"))),
@@ -117,11 +122,31 @@ pub fn build(root: &Path, target: &Path) -> Result<PathBuf, String> {
     if !status.success() {
         return Err(format!("cargo zigbuild failed ({status})"));
     }
-    // cargo-zigbuild strips the glibc suffix from the target directory's name
-    let triple = ZIG_TARGET.split_once(".2.").map_or(ZIG_TARGET, |(t, _)| t);
-    let lib = target.join(triple).join("release").join("librehab_fmu.so");
+    let lib = target.join(TRIPLE).join("release").join("librehab_fmu.so");
     if !lib.is_file() {
         return Err(format!("{} was not built", lib.display()));
     }
     Ok(lib)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn without_the_tools_the_message_names_the_command_that_installs_them() {
+        let dir = tools_dir(Path::new("/x/target"));
+        let text = missing_tools("cannot run python3: not found", &dir);
+        assert!(text.starts_with("cannot run python3: not found;"), "{text}");
+        let command = format!(
+            "python3 -m pip install --target {} ziglang==0.15.2 cargo-zigbuild==0.24.1",
+            dir.display()
+        );
+        assert!(text.contains(&command), "{text}");
+        // one directory per pair of pinned versions, under the target directory
+        assert_eq!(
+            dir,
+            Path::new("/x/target/tools/zigbuild-ziglang-0.15.2-cargo-zigbuild-0.24.1")
+        );
+    }
 }
