@@ -172,6 +172,15 @@ impl Leg2Dof {
         Ok(())
     }
 
+    /// What a state restored from bytes must hold beyond valid parameters.
+    fn check_state(&self) -> Result<(), String> {
+        self.check()?;
+        if !self.leg.sensor.is_consistent() {
+            return Err("the sensor delay line does not match delay_steps".to_string());
+        }
+        Ok(())
+    }
+
     /// A snapshot's leg, with this instance's resources folder (which is not part of a state).
     fn decode(&self, bytes: &[u8]) -> Result<Leg2Dof, String> {
         let mut m: Leg2Dof = postcard::from_bytes(bytes)
@@ -266,7 +275,7 @@ impl FmuModel for Leg2Dof {
 
     fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
         let m = self.decode(bytes)?;
-        m.check()
+        m.check_state()
             .map_err(|e| format!("Leg2Dof state holds invalid parameters: {e}"))?;
         *self = m;
         Ok(())

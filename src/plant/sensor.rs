@@ -72,12 +72,20 @@ impl Sensor {
         first
     }
 
+    /// The delay line holds `delay + 1` readings (or none before the first reset) and its head
+    /// lies inside it: what a state restored from bytes must show before it is used.
+    pub fn is_consistent(&self) -> bool {
+        self.line.is_empty()
+            || (self.line.len() == self.params.delay.min(MAX_DELAY) + 1
+                && self.head < self.line.len())
+    }
+
     /// The reading a controller sees after the state has become `now`.
     pub fn read(&mut self, now: Reading) -> Reading {
-        let fresh = self.noisy(now);
-        if self.line.is_empty() {
+        if !self.is_consistent() || self.line.is_empty() {
             return self.reset(now);
         }
+        let fresh = self.noisy(now);
         let n = self.line.len();
         // the slot of the oldest reading takes the fresh one; the oldest is now at head + 1
         self.line[self.head] = fresh;
@@ -135,6 +143,22 @@ mod tests {
         assert_eq!(s.reset(at(0.1)), at(0.1));
         assert_eq!(s.read(at(0.2)), at(0.2));
         assert_eq!(s.read(at(0.3)), at(0.3));
+    }
+
+    #[test]
+    fn an_inconsistent_delay_line_starts_over_instead_of_indexing_out_of_it() {
+        let mut s = Sensor::new(SensorParams {
+            delay: 2,
+            ..SensorParams::default()
+        });
+        s.reset(at(0.0));
+        assert!(s.is_consistent());
+        s.head = 7;
+        assert!(!s.is_consistent());
+        assert_eq!(s.read(at(1.0)), at(1.0));
+        assert!(s.is_consistent());
+        s.params.delay = 5;
+        assert!(!s.is_consistent());
     }
 
     #[test]
