@@ -23,7 +23,7 @@ use rehab_fmu::plant::scenario::Scenario;
 use rehab_fmu::report::{Row, COLUMNS};
 use rehab_fmu::sim::{simulate, ClosedLoop};
 use std::hint::black_box;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 const H: f64 = 1e-3;
@@ -48,8 +48,27 @@ fn target_dir() -> PathBuf {
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"))
 }
 
-/// The packaged FMU, refusing one whose binary is not the library `cargo bench` just built:
-/// timing yesterday's code would be worse than no figure.
+/// The newest modification time of the files under `dir`.
+fn newest(dir: &Path) -> std::time::SystemTime {
+    let mut t = std::time::SystemTime::UNIX_EPOCH;
+    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let path = entry.path();
+        let m = if path.is_dir() {
+            newest(&path)
+        } else {
+            entry
+                .metadata()
+                .and_then(|m| m.modified())
+                .unwrap_or(std::time::SystemTime::UNIX_EPOCH)
+        };
+        t = t.max(m);
+    }
+    t
+}
+
+/// The packaged FMU, refusing one older than the sources the in-process figures are built
+/// from (fmu-build packs the library it builds for the glibc baseline, not the one `cargo
+/// bench` builds): timing yesterday's code would be worse than no figure.
 fn packaged(name: &str) -> Fmu {
     let path = target_dir().join("fmu").join(format!("{name}.fmu"));
     assert!(
@@ -58,17 +77,13 @@ fn packaged(name: &str) -> Fmu {
         path.display()
     );
     let fmu = Fmu::unpack(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let built = target_dir().join("release").join(format!(
-        "{}rehab_fmu.{}",
-        std::env::consts::DLL_PREFIX,
-        std::env::consts::DLL_EXTENSION
-    ));
-    if let (Ok(a), Ok(b)) = (std::fs::read(fmu.binary_path()), std::fs::read(&built)) {
+    let packed = std::fs::metadata(&path).and_then(|m| m.modified());
+    let sources = newest(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src"));
+    if let Ok(packed) = packed {
         assert!(
-            a == b,
-            "{} holds an older build than {}: run `cargo run --release -p fmu-build -- --no-cosim` again",
-            path.display(),
-            built.display()
+            packed >= sources,
+            "{} is older than the sources in src/: run `cargo run --release -p fmu-build -- --no-cosim` again",
+            path.display()
         );
     }
     fmu

@@ -203,6 +203,16 @@ impl AdaptParams {
         }
     }
 
+    /// Γ, and the lower and upper bounds, of every parameter, in θ order.
+    fn table(&self, nominal: &Theta) -> (Theta, Theta, Theta) {
+        let (mut gain, mut lo, mut hi) = ([0.0; N], [0.0; N], [0.0; N]);
+        for i in 0..N {
+            gain[i] = self.gain(PARAMETERS[i].0);
+            (lo[i], hi[i]) = self.bounds(i, nominal);
+        }
+        (gain, lo, hi)
+    }
+
     /// [lo, hi] of parameter i around the nominal estimate.
     pub fn bounds(&self, i: usize, nominal: &Theta) -> (f64, f64) {
         match PARAMETERS[i].0 {
@@ -235,13 +245,13 @@ pub fn update(
     p: &AdaptParams,
     nominal: &Theta,
 ) -> u16 {
+    let (gain, lo, hi) = p.table(nominal);
     let mut next = *th;
     let mut at_bound = 0u16;
     for i in 0..N {
         let grad = y.rows[0][i] * s[0] + y.rows[1][i] * s[1];
-        let (lo, hi) = p.bounds(i, nominal);
-        let v = (th[i] + h * p.gain(PARAMETERS[i].0) * grad).clamp(lo, hi);
-        if v <= lo || v >= hi {
+        let v = (th[i] + h * gain[i] * grad).clamp(lo[i], hi[i]);
+        if v <= lo[i] || v >= hi[i] {
             at_bound |= 1 << i;
         }
         next[i] = v;

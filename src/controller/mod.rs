@@ -102,6 +102,9 @@ impl Brake {
             return Vector2::zeros();
         }
         let x = ((t - self.t_stop) / t_brake).clamp(0.0, 1.0);
+        if x >= 1.0 {
+            return self.dq_stop * (t_brake / 2.0);
+        }
         self.dq_stop * (t_brake * (x / 2.0 + (PI * x).sin() / (2.0 * PI)))
     }
 }
@@ -114,18 +117,17 @@ impl Brake {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 struct Hold {
     brake: Brake,
-    /// (t, q) of the first trusted posture of the stop; None while the stop was caused by an
-    /// untrusted reading and no trusted one has come since
+    /// (t, q) of the first trusted posture of the stop, less the brake's travel until then;
+    /// None while the stop was caused by an untrusted reading and no trusted one has come since
     anchor: Option<(f64, Vector2<f64>)>,
 }
 
 impl Hold {
     /// (q̇_ref, q̈_ref) of the hold at the sample x, once anchored.
     fn reference(&self, t: f64, x: &Sample, p: &Params) -> Option<(Vector2<f64>, Vector2<f64>)> {
-        let (t_a, q_a) = self.anchor?;
+        let (_, q_base) = self.anchor?;
         let (v, a) = self.brake.reference(t, p.t_brake);
-        let q_hold =
-            q_a + self.brake.displacement(t, p.t_brake) - self.brake.displacement(t_a, p.t_brake);
+        let q_hold = q_base + self.brake.displacement(t, p.t_brake);
         // q̈_ref from the measured speed, not a difference of q: Λ/t_s amplifies sensor noise
         // on q a thousandfold, Λ alone amplifies noise on q̇.
         Some((
@@ -684,7 +686,7 @@ impl MultiModeController {
                     },
                 };
                 if h.anchor.is_none() && f.posture_trusted {
-                    h.anchor = Some((f.t, x.q));
+                    h.anchor = Some((f.t, x.q - brake.displacement(f.t, p.t_brake)));
                 }
                 hold = Some(h);
                 // not anchored yet: hold the torque of the last trusted posture at rest
@@ -785,5 +787,34 @@ impl MultiModeController {
             regressor,
             dq_ref_path,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The brake's travel is the integral of its reference speed, and its end value the whole
+    /// travel, T_brake·q̇_stop/2 (the hold's posture is the anchor plus that travel).
+    #[test]
+    fn the_brakes_displacement_integrates_its_reference() {
+        let b = Brake {
+            t_stop: 2.0,
+            dq_stop: Vector2::new(0.4, -0.8),
+        };
+        let tb = 0.5;
+        let h = 1e-5;
+        let mut sum = Vector2::zeros();
+        let mut t = b.t_stop;
+        while t < b.t_stop + 0.3 {
+            // midpoint rule
+            sum += b.reference(t + h / 2.0, tb).0 * h;
+            t += h;
+        }
+        assert!((b.displacement(t, tb) - sum).norm() < 1e-9);
+        assert_eq!(b.displacement(b.t_stop, tb), Vector2::zeros());
+        let end = b.dq_stop * (tb / 2.0);
+        assert!((b.displacement(b.t_stop + tb - 1e-12, tb) - end).norm() < 1e-9);
+        assert_eq!(b.displacement(b.t_stop + 7.0, tb), end);
     }
 }
