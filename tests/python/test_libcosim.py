@@ -7,8 +7,9 @@ Jacobi (every simulator steps on the values of the last communication point); be
 step it runs the FMUs' initialization with the connections applied, so the controller's first
 step sees the leg's initial state (unlike fmpy's SSP master, which starts every connector at 0).
 Coupled so, the leg applies each command one step later than in the contract's Gauss-Seidel
-loop: the exit from the initial stop comes earlier (4.418 s, stamped with the step's end), the
-later switches within a few ms of where the Gauss-Seidel run has them.
+loop; the stop's position hold keeps the leg at q0 all the same, so the exit from the initial
+stop comes where the Gauss-Seidel run has it (4.437 s, stamped with the step's end), and the
+later switches within a few ms of where that run has them.
 """
 
 import signal
