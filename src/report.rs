@@ -1,5 +1,5 @@
 //! What a run shows a person: the mode timeline, the per-cycle table, and the CSV of every
-//! contract output (SPEC §2 names). Used by the in-process simulator and by the co-simulation
+//! contract output (the interface contract's names). Used by the in-process simulator and by the co-simulation
 //! of the packaged FMUs, so both print the same thing.
 
 use crate::controller::modes::Mode;

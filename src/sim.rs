@@ -1,5 +1,5 @@
 //! The closed loop in one process: controller + virtual patient + leg, coupled as an FMI master
-//! couples the two FMUs (SPEC §2, Gauss–Seidel): the leg's outputs at t go to the controller,
+//! couples the two FMUs (the interface contract, Gauss–Seidel): the leg's outputs at t go to the controller,
 //! the controller's command for [t, t+h] goes to the leg, then the leg steps.
 
 use crate::controller::params::Params;

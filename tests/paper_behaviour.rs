@@ -1,4 +1,4 @@
-//! The paper's behaviour (SPEC §3) and the fixes of SPEC §5, each shown by running the real
+//! The paper's behaviour (README, "The paper's run") and the fixes of docs/paper-flaws.md, each shown by running the real
 //! controller against the real leg and virtual patient.
 
 use rehab_fmu::controller::modes::Mode;
@@ -171,7 +171,7 @@ fn assistance_and_learning_factor_follow_the_evaluation() {
             flat += 1;
         }
         if c.r_ort.abs() > p.r_ort_max {
-            // falls, unless it already sits on its clamp (SPEC §5 #1)
+            // falls, unless it already sits on its clamp (docs/paper-flaws.md #1)
             let floor = -(1.0 - p.gamma_margin);
             assert!(
                 c.gamma < prev.gamma || (c.gamma == floor && prev.gamma == floor),
@@ -276,7 +276,7 @@ fn gamma_stays_in_its_range_and_l_under_its_bound() {
 
 #[test]
 fn without_the_bound_l_grows_until_the_loop_chatters() {
-    // The literal Eq 14 (SPEC §5 #2): the same weak patient, L unbounded.
+    // The literal Eq 14 (docs/paper-flaws.md #2): the same weak patient, L unbounded.
     let p = Params {
         l_max: 1e9,
         ..Params::default()
@@ -310,7 +310,7 @@ fn leaving_the_stop_is_gentle_and_on_time() {
 
 #[test]
 fn the_literal_exit_jolts() {
-    // With β leaving 1 as Eq 8 says (T_beta = 0) the torque jumps (SPEC §5 #3): the gentle
+    // With β leaving 1 as Eq 8 says (T_beta = 0) the torque jumps (docs/paper-flaws.md #3): the gentle
     // exit of the test above is the product's doing.
     let p = Params {
         t_beta: 0.0,

@@ -1,4 +1,4 @@
-//! The way out of a safety-stop (SPEC §5 #8) and the supervisor's stops, on the real closed loop.
+//! The way out of a safety-stop (docs/paper-flaws.md #8) and the supervisor's stops, on the real closed loop.
 
 use nalgebra::Vector2;
 use rehab_fmu::controller::modes::Mode;

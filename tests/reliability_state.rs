@@ -132,7 +132,7 @@ fn serialized_states_continue_bit_for_bit_in_the_same_and_in_fresh_instances() {
 
 const CHILD_ENV: &str = "REHAB_FMU_RESUME_DIR";
 
-/// SPEC §4: a therapy session resumes where the last one stopped. The controller and the leg
+/// A therapy session resumes where the last one stopped. The controller and the leg
 /// are serialized at t = 140 s of the paper's run; another process deserializes them into
 /// fresh instances and runs on to 280 s; every step of that run equals the uninterrupted one.
 #[test]

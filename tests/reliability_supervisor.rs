@@ -255,7 +255,7 @@ fn a_fault_during_a_stop_is_reported_too() {
     );
 }
 
-/// SPEC §5 #8 through the FMUs: the paper's run ends in the push-stop (from ≈ 273.4 s); the stop
+/// docs/paper-flaws.md #8 through the FMUs: the paper's run ends in the push-stop (from ≈ 273.4 s); the stop
 /// holds without `resume`; with `resume` from 281 s the robot is back in robot-dominant mode
 /// within one cycle, with ‖τ‖ ≤ 120 N·m and ‖q̇‖ ≤ 0.62 rad/s all the way, and on the path.
 #[test]

@@ -82,7 +82,7 @@ fn read_params(m: &Master, c: &Fmu, l: &Fmu) -> Result<Pairs, String> {
     Ok(out)
 }
 
-/// Couple the two FMUs as SPEC §2 says and return every row plus the controller's event lines
+/// Couple the two FMUs as the interface contract says and return every row plus the controller's event lines
 /// and the run's parameters (see [`FIGURE_PARAMS`]). `settings` are `[FMU.]NAME=VALUE`.
 pub fn run(
     controller: &Path,

@@ -1,7 +1,7 @@
 //! The assistance level: L(t) = (1 + η_j)·L_0 with η_j compounding per cycle (Eq 14–15, values
 //! of Eq 57) in robot-dominant mode, and the choice of L in the other modes (Eq 19, 25).
 //!
-//! SPEC §5 #2: Eq 14 has no bound, and a weak patient drives L past the stability limit of a
+//! docs/paper-flaws.md #2: Eq 14 has no bound, and a weak patient drives L past the stability limit of a
 //! sampled loop. η_j is capped so that λ_max(L) ≤ L_max; capping η itself (not only L) means a
 //! patient who improves gets less assistance at once, not after unwinding a huge η.
 

@@ -1,7 +1,7 @@
 //! The per-cycle interaction-force evaluation of Eq 4–5: the mean over one task period of the
 //! force along (r_par) and across (r_ort) the desired end-point velocity.
 //!
-//! SPEC §5 #5: r_j is the mean over the cycle that just ended (t_{j−1}..t_j with t_j the start
+//! docs/paper-flaws.md #5: r_j is the mean over the cycle that just ended (t_{j−1}..t_j with t_j the start
 //! of cycle j); r_1 comes from Table 1. Each sample's force is held over its step (the
 //! controller samples its inputs), so the integral is the exact sum of F·h.
 

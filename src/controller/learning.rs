@@ -27,7 +27,7 @@ pub fn zeta_step(r_ort: f64, p: &Params) -> f64 {
 }
 
 /// γ_j = (1 + ζ)(1 + γ_{j−1}) − 1 (Eq 17), kept inside (−1, 1) as the text under Eq 17
-/// states (SPEC §5 #1): unclamped, ζ = 0.3 leaves the range after three cycles.
+/// states (docs/paper-flaws.md #1): unclamped, ζ = 0.3 leaves the range after three cycles.
 pub fn next_gamma(gamma_prev: f64, r_ort: f64, p: &Params) -> f64 {
     let g = (1.0 + zeta_step(r_ort, p)) * (1.0 + gamma_prev) - 1.0;
     let lim = 1.0 - p.gamma_margin;
@@ -69,7 +69,7 @@ impl Rates {
 }
 
 /// One update of Eq 16 from the value one period earlier. `ed` is e (Eq 16) or ė (the
-/// consistent gradient, SPEC §5 #4) for D's update.
+/// consistent gradient, docs/paper-flaws.md #4) for D's update.
 pub fn update(
     prev: &Learned,
     rates: &Rates,

@@ -313,7 +313,7 @@ impl MultiModeController {
         &self.params
     }
 
-    /// Tunable parameters (SPEC §2: a, b, c, d, the r-bounds, L0) may change between steps;
+    /// Tunable parameters (the interface contract: a, b, c, d, the r-bounds, L0) may change between steps;
     /// the caller validates.
     pub fn params_mut(&mut self) -> &mut Params {
         &mut self.params
@@ -392,7 +392,7 @@ impl MultiModeController {
         // Borrowed, not copied: the parameters are 576 bytes, and nothing below changes them.
         let p = &self.params;
 
-        // Resume (SPEC §5 #8): a rising edge in a stop, with sane inputs.
+        // Resume (docs/paper-flaws.md #8): a rising edge in a stop, with sane inputs.
         let resume_edge = input.resume && !self.resume_before;
         self.resume_before = input.resume;
         let mut resumed = false;
@@ -639,8 +639,8 @@ impl MultiModeController {
         }
     }
 
-    /// Close every cycle that ended before t: r_j from the cycle just ended (Eq 4–5, SPEC §5
-    /// #5), then η_j and γ_j.
+    /// Close every cycle that ended before t: r_j from the cycle just ended (Eq 4–5,
+    /// docs/paper-flaws.md #5), then η_j and γ_j.
     fn advance_cycles(&mut self, t: f64, events: &mut Events) {
         let period = self.params.period;
         while t - self.t0 >= self.cycle as f64 * period - TIME_EPS {

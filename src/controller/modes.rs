@@ -1,5 +1,5 @@
 //! The mode shift factors: β from the tracking error (Eq 8), α from the patient's evaluation
-//! (Eq 9), α's smoothing in time (Eq 10), and β's gentle exit from a stop (SPEC §5 #3).
+//! (Eq 9), α's smoothing in time (Eq 10), and β's gentle exit from a stop (docs/paper-flaws.md #3).
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
@@ -14,7 +14,7 @@ pub enum Mode {
 }
 
 impl Mode {
-    /// SPEC §2: safety-stop when β = 1, else robot-dominant while α ≥ 0.5.
+    /// The interface contract: safety-stop when β = 1, else robot-dominant while α ≥ 0.5.
     pub fn from_factors(alpha: f64, beta: f64) -> Mode {
         if beta >= 1.0 {
             Mode::SafetyStop
@@ -40,7 +40,7 @@ impl fmt::Display for Mode {
     }
 }
 
-/// β of Eq 8. ‖e‖ = a belongs to no interval of the paper; it counts as a stop (SPEC §5 #7).
+/// β of Eq 8. ‖e‖ = a belongs to no interval of the paper; it counts as a stop (docs/paper-flaws.md #7).
 pub fn beta(e_norm: f64, a: f64, b: f64) -> f64 {
     if e_norm >= a || e_norm.is_nan() {
         1.0
@@ -133,7 +133,7 @@ impl AlphaSmoother {
 }
 
 /// β as applied: it rises to 1 at once (a stop is never delayed) but leaves 1 along cos² over
-/// T_β, so q̇_ref = (1 − β)(…) grows gently instead of jumping towards A·e (SPEC §5 #3).
+/// T_β, so q̇_ref = (1 − β)(…) grows gently instead of jumping towards A·e (docs/paper-flaws.md #3).
 /// β_applied = max(β_Eq8, ramp): the first sample with ‖e‖ < a already has β < 1, so the exit
 /// time of Eq 8 is kept.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

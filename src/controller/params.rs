@@ -1,5 +1,5 @@
 //! Every parameter of the controller: Table 1 and Eqs 56–58 as defaults, plus the few the
-//! product adds where the paper is unsafe or silent (SPEC §4–5). `validate` is run before a
+//! product adds where the paper is unsafe or silent (docs/paper-flaws.md). `validate` is run before a
 //! run starts and names the parameter and the rule it breaks.
 
 use super::adaptation::AdaptParams;
@@ -71,18 +71,18 @@ pub struct Params {
     // --- beyond the paper ---
     /// controller sample time t_s, s: the resolution of the learning buffers over one period
     pub sample_time: f64,
-    /// γ_j is kept in [−1 + m, 1 − m] (SPEC §5 #1)
+    /// γ_j is kept in [−1 + m, 1 − m] (docs/paper-flaws.md #1)
     pub gamma_margin: f64,
-    /// upper bound on λ_max(L), N·m·s/rad (SPEC §5 #2)
+    /// upper bound on λ_max(L), N·m·s/rad (docs/paper-flaws.md #2)
     pub l_max: f64,
-    /// time over which β leaves 1 when a stop ends, s (SPEC §5 #3)
+    /// time over which β leaves 1 when a stop ends, s (docs/paper-flaws.md #3)
     pub t_beta: f64,
     /// time over which q̇_ref is brought to zero when a stop begins, s (0: the paper's damping only)
     pub t_brake: f64,
-    /// learn D from s·ėᵀ (the consistent gradient) instead of Eq 16's s·eᵀ (SPEC §5 #4)
+    /// learn D from s·ėᵀ (the consistent gradient) instead of Eq 16's s·eᵀ (docs/paper-flaws.md #4)
     pub d_learning_consistent: bool,
 
-    // --- safety supervisor (SPEC §4) ---
+    // --- safety supervisor ---
     /// per-joint torque limit, N·m
     pub tau_max: f64,
     /// joint range, rad

@@ -1,4 +1,4 @@
-//! The way out of a safety-stop that does not depend on luck (SPEC §5 #8). By Eq 8 a stop ends
+//! The way out of a safety-stop that does not depend on luck (docs/paper-flaws.md #8). By Eq 8 a stop ends
 //! only when ‖q_d(t) − q‖ falls below a; if the leg stopped far from the path, the periodic q_d
 //! may never come back within a. On a rising edge of the `resume` input, with sane inputs, the
 //! controller

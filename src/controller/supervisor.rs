@@ -1,4 +1,4 @@
-//! The safety supervisor (beyond the paper, SPEC §4): every sample, before the command leaves,
+//! The safety supervisor (beyond the paper): every sample, before the command leaves,
 //! anything the controller cannot trust — a non-finite input, a joint outside its range, a
 //! speed or interaction force beyond its limit, a torque demand beyond saturation — ends in
 //! safety-stop at once. A supervisor stop is left only when the inputs are sane again and
@@ -120,7 +120,7 @@ pub struct Sample {
     pub dq: Vector2<f64>,
     /// interaction force at the robot end, N
     pub fh: Vector2<f64>,
-    /// request to leave a safety-stop (SPEC §5 #8)
+    /// request to leave a safety-stop (docs/paper-flaws.md #8)
     pub resume: bool,
 }
 

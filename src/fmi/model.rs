@@ -48,7 +48,7 @@ pub trait FmuModel: Sized + Send + 'static {
     fn instantiate(resources: Option<&Path>) -> Result<Self, String>;
 
     /// Recompute the outputs from the current inputs and parameters (initialization mode:
-    /// outputs are `calculated`, SPEC §2).
+    /// outputs are `calculated`, the interface contract).
     fn refresh_outputs(&mut self);
 
     /// Validate the parameters and prepare for stepping from `start_time`. An `Err` names the

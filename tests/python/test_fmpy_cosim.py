@@ -1,4 +1,4 @@
-"""The two packaged FMUs loaded by fmpy's FMU2Slave and coupled as SPEC §2 says (Gauss-Seidel,
+"""The two packaged FMUs loaded by fmpy's FMU2Slave and coupled as the interface contract says (Gauss-Seidel,
 1 ms, through examples/cosim_fmpy.py): the run equals the Rust harness's paper run (the main
 command's target/fmu/paper.csv) on every column, the controller leaves safety-stop at
 t = 4.435 s and the run shows the paper's mode sequence."""
