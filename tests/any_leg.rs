@@ -271,6 +271,26 @@ fn every_leg_of_the_population_is_held_tracked_and_followed() {
                         .iter()
                         .map(|x| x.cmd.e_norm)
                         .fold(0.0, f64::max);
+                    // the leg follows the patient, not the model error: its true speed is the
+                    // speed patient-dominant mode asks for, q̇_d + q̇_h (Eq 18), within s_min in
+                    // the RMS (Coulomb friction's reversals and sensor noise make short peaks)
+                    let errors: Vec<f64> = st.records[after_eval..]
+                        .iter()
+                        .zip(&st.q[after_eval..])
+                        .filter(|(x, _)| x.cmd.alpha == 0.0 && x.cmd.beta == 0.0)
+                        .map(|(x, q)| {
+                            let want = x.cmd.dq_des + x.cmd.dq_h;
+                            (q[2] - want[0]).hypot(q[3] - want[1])
+                        })
+                        .collect();
+                    let follow = (errors.iter().map(|v| v * v).sum::<f64>()
+                        / errors.len() as f64)
+                        .sqrt();
+                    let follow_peak = errors.iter().copied().fold(0.0, f64::max);
+                    check(
+                        errors.len() > 100_000 && follow < p.s_min,
+                        format!("{n}: strong RMS speed error {follow:.4} rad/s"),
+                    );
 
                     // paper, 280 s: the mode sequence up to the push, then a stop that holds
                     // while the push lasts (it fades out from 279.7 s, and the run ends at 280)
@@ -332,7 +352,7 @@ fn every_leg_of_the_population_is_held_tracked_and_followed() {
                         check(false, format!("{n}: the push-stop at {t_stop} s came too late"));
                     }
                     println!(
-                        "{n:32} hold {:.2} mrad, exit {exit:.3} s, weak RMS {rms:.5} rad, strong max |e| after 12 s {e_pd:.4} rad, paper push-stop at {t_stop:.3} s",
+                        "{n:32} hold {:.2} mrad, exit {exit:.3} s, weak RMS {rms:.5} rad, strong max |e| after 12 s {e_pd:.4} rad and speed error {follow:.4} RMS, {follow_peak:.4} peak (rad/s), paper push-stop at {t_stop:.3} s",
                         1e3 * drift
                     );
                 }

@@ -332,9 +332,8 @@ fn the_literal_exit_jolts() {
 /// and opposed by L·s and by the change of q̇_h it causes, so s settles inside the band where μ
 /// fades it, ‖s‖ < s_min (0.008 rad/s).
 ///
-/// With `adapt` the reference also pulls the leg onto the path the patient leads,
-/// q̇_ref = q̇_d + q̇_h + λ_f·(q_f − q), and the leg converges to that reference; the paper's law
-/// (`adapt = false`) converges to q̇_d + q̇_h itself.
+/// Both with the estimated model and the observer's cancelling of what it misses (`adapt`, the
+/// default) and with the paper's exact reference term (`adapt = false`).
 #[test]
 fn patient_dominant_speed_converges_to_the_modified_reference() {
     let p = Params::default();
@@ -361,12 +360,7 @@ fn patient_dominant_speed_converges_to_the_modified_reference() {
             for r in run.iter().filter(|r| {
                 r.t > start + 3.0 && r.t < end && r.cmd.alpha == 0.0 && r.cmd.beta == 0.0
             }) {
-                let reference = if adapt {
-                    r.cmd.dq_ref
-                } else {
-                    r.cmd.dq_des + r.cmd.dq_h
-                };
-                let err = (r.dq - reference).norm();
+                let err = (r.dq - (r.cmd.dq_des + r.cmd.dq_h)).norm();
                 worst = worst.max(err);
                 checked += 1;
             }
