@@ -485,3 +485,65 @@ fn an_estimate_at_its_bound_is_held_there_and_logged_once() {
         hip.len()
     );
 }
+
+/// A stop caused by untrusted readings holds too: on a leg 20 % heavier than the model,
+/// robot-dominant at 30 s, the angle sensor reads NaN for 10 ms, then a knee angle outside the
+/// joint range for 2 s. The supervisor stops at once; while the angles cannot be trusted the law
+/// takes the leg to be where the brake takes it from the last trusted posture and damps it on
+/// the measured speeds, so the leg comes to rest; then the stop holds the first trusted posture
+/// that comes, and never anchors on a reading it could not trust.
+#[test]
+fn a_stop_on_untrusted_readings_holds_the_first_trusted_posture_after_them() {
+    use rehab_fmu::controller::supervisor::Sample;
+    let mut spec = nominal("masses +20 %");
+    spec.robot.m1 = 9.6;
+    spec.robot.m2 = 9.6;
+    let mut sim = ClosedLoop::with_leg(Params::default(), leg(&spec, "weak"), H).unwrap();
+    sim.run_until(30.0, |_| {});
+    assert_eq!(sim.controller.mode(), Mode::RobotDominant);
+    let speed_before = sim.leg.dq.norm();
+    const UNTRUSTED: usize = 2010;
+    let mut anchor = None;
+    let mut at_first_trusted = 0.0;
+    let mut worst: f64 = 0.0;
+    for k in 0..3000 {
+        let t = sim.time();
+        let read = sim.leg.reading();
+        let mut x = Sample {
+            q: read.q,
+            dq: read.dq,
+            fh: read.fh,
+            resume: false,
+        };
+        if k < 10 {
+            x.q[0] = f64::NAN;
+        } else if k < UNTRUSTED {
+            x.q[1] = 0.5; // beyond q2_max = −5°
+        }
+        let cmd = sim.controller.step(t, H, &x);
+        assert_eq!(cmd.mode, Mode::SafetyStop, "k = {k}");
+        if k == UNTRUSTED {
+            anchor = Some(sim.leg.q);
+            at_first_trusted = sim.leg.dq.norm();
+        }
+        sim.leg.tau = cmd.tau;
+        sim.leg.target.q = cmd.q_des;
+        sim.leg.target.dq = cmd.dq_des;
+        sim.leg.t = t;
+        sim.leg.step(H);
+        sim.k += 1;
+        if let Some(q) = anchor {
+            worst = worst.max((sim.leg.q - q).norm());
+        }
+    }
+    assert!(speed_before > 0.05, "the leg was moving: {speed_before}");
+    // braked and damped on the measured speeds: by the time a reading can be trusted again it
+    // creeps at most (without angles the law's gravity term is an estimate's)
+    assert!(at_first_trusted < 0.02, "{at_first_trusted} rad/s");
+    // and the hold keeps it where the first trusted reading found it
+    assert!(
+        worst < 1e-3,
+        "moved {worst} rad from the first trusted posture"
+    );
+    assert_eq!(sim.controller.mode(), Mode::SafetyStop);
+}

@@ -369,10 +369,21 @@ impl MultiModeController {
         let posture_trusted = input_fault.is_none_or(|f| !f.posture_untrusted());
         let mut x = supervisor::sanitize(input, &self.last_trusted);
         if self.params.adapt && !posture_trusted {
-            // Nothing is known of where the leg is: the law computes with the last trusted
-            // posture, at rest, until a trusted reading comes (docs/paper-flaws.md).
-            x.q = self.last_trusted.q;
-            x.dq = Vector2::zeros();
+            // Where the leg is cannot be trusted: the law takes it to be where the stop's brake
+            // has taken it from the last trusted posture, and damps it towards the brake's
+            // speed with the measured speeds while those are sane (open loop when they are
+            // not), until a trusted reading comes (docs/paper-flaws.md).
+            let p = &self.params;
+            let from = self.last_trusted.dq.map(|v| v.clamp(-p.dq_max, p.dq_max));
+            let brake = self.stop_brake(t, from);
+            x.q = self.last_trusted.q + brake.displacement(t, p.t_brake);
+            let speeds_sane = input
+                .dq
+                .iter()
+                .all(|v| v.is_finite() && v.abs() <= p.dq_max);
+            if !speeds_sane {
+                x.dq = brake.reference(t, p.t_brake).0;
+            }
         }
         if input_fault.is_none() {
             self.last_trusted = x;
@@ -662,6 +673,17 @@ impl MultiModeController {
         }
     }
 
+    /// The brake of a stop at t: the running stop's, or a new one from the speed `from`.
+    fn stop_brake(&self, t: f64, from: Vector2<f64>) -> Brake {
+        match (self.mode, self.brake) {
+            (Mode::SafetyStop, Some(b)) => b,
+            _ => Brake {
+                t_stop: t,
+                dq_stop: from,
+            },
+        }
+    }
+
     /// Eq 3 in the given mode, from the state before this sample.
     fn law(&self, f: &Frame, mode: Mode, p: &Params) -> Law {
         let robot = &p.robot;
@@ -670,13 +692,7 @@ impl MultiModeController {
         let zero = Vector2::zeros();
         let mut hold = None;
         let (dq_ref, ddq_ref, dq_ref_path, brake) = if mode == Mode::SafetyStop {
-            let brake = match (self.mode, self.brake) {
-                (Mode::SafetyStop, Some(b)) => b,
-                _ => Brake {
-                    t_stop: f.t,
-                    dq_stop: f.brake_from,
-                },
-            };
+            let brake = self.stop_brake(f.t, f.brake_from);
             if p.adapt {
                 let mut h = match (self.mode, self.hold) {
                     (Mode::SafetyStop, Some(h)) => h,
@@ -689,8 +705,10 @@ impl MultiModeController {
                     h.anchor = Some((f.t, x.q - brake.displacement(f.t, p.t_brake)));
                 }
                 hold = Some(h);
-                // not anchored yet: hold the torque of the last trusted posture at rest
-                let (v, a) = h.reference(f.t, x, p).unwrap_or((zero, zero));
+                // not anchored yet: the brake, open loop (x follows it, so s = 0)
+                let (v, a) = h
+                    .reference(f.t, x, p)
+                    .unwrap_or_else(|| brake.reference(f.t, p.t_brake));
                 (v, a, zero, Some(brake))
             } else {
                 let (v, a) = brake.reference(f.t, p.t_brake);
