@@ -248,6 +248,14 @@ fn every_leg_of_the_population_is_held_tracked_and_followed() {
                     );
                     let rms = rms_last_cycle(&w, p.period);
                     check(rms <= 0.02, format!("{n}: weak last cycle RMS |e| {rms:.5}"));
+                    // how far the gravity estimates ended from the leg's own (a figure only:
+                    // the lagging patient's effort is in them too)
+                    let truth = adaptation::parameters(&spec.robot);
+                    let last = w.theta.last().unwrap();
+                    let gravity_err = [3, 4]
+                        .map(|i| ((last[i] - truth[i]) / truth[i]).abs())
+                        .into_iter()
+                        .fold(0.0, f64::max);
 
                     // strong, 120 s: patient-dominant after the first evaluation, |e| < a
                     let st = run(spec, "strong", 120.0, p);
@@ -352,8 +360,9 @@ fn every_leg_of_the_population_is_held_tracked_and_followed() {
                         check(false, format!("{n}: the push-stop at {t_stop} s came too late"));
                     }
                     println!(
-                        "{n:32} hold {:.2} mrad, exit {exit:.3} s, weak RMS {rms:.5} rad, strong max |e| after 12 s {e_pd:.4} rad and speed error {follow:.4} RMS, {follow_peak:.4} peak (rad/s), paper push-stop at {t_stop:.3} s",
-                        1e3 * drift
+                        "{n:32} hold {:.2} mrad, exit {exit:.3} s, weak RMS {rms:.5} rad (gravity estimates within {:.1} %), strong max |e| after 12 s {e_pd:.4} rad and speed error {follow:.4} RMS, {follow_peak:.4} peak (rad/s), paper push-stop at {t_stop:.3} s",
+                        1e3 * drift,
+                        100.0 * gravity_err
                     );
                 }
             });
