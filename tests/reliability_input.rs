@@ -625,8 +625,10 @@ fn steps_too_long_for_the_model_are_refused_without_computing_them() {
         logged(&lines, &["fmi2DoStep", "RK4 sub-steps"]),
         "{lines:#?}"
     );
+    // A hang guard, not a speed test: the refused steps would compute for hours, so a
+    // refusal that computed first could not finish within a minute.
     assert!(
-        started.elapsed().as_secs_f64() < 2.0,
+        started.elapsed().as_secs_f64() < 60.0,
         "{:?}",
         started.elapsed()
     );

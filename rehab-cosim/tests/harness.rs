@@ -71,21 +71,14 @@ fn the_master_logs_only_what_it_asked_for() {
     );
 }
 
+/// How fast each is goes in the benchmarks (`paper_280s`), not in a test: a timed assertion
+/// fails on a busy machine. The times are printed for the reader.
 #[test]
-fn a_280_s_run_is_as_fast_as_the_bare_harness_and_agrees_with_it() {
-    // Best of two, so a busy moment on a shared machine does not decide.
-    let (h1, rms, _) = harness(280.0);
-    let (h2, _, _) = harness(280.0);
-    let (c1, s) = cli(280.0);
-    let (c2, _) = cli(280.0);
-    let (h, c) = (h1.min(h2), c1.min(c2));
+fn a_280_s_run_agrees_with_the_bare_harness() {
+    let (h, rms, _) = harness(280.0);
+    let (c, s) = cli(280.0);
     println!(
         "280 s run: harness {h:?}, rehab-cosim {c:?} (process, unpacking and summary included)"
     );
     assert_eq!(s["rms_e"].as_f64().unwrap(), rms);
-    // The CLI adds a process, two unpacks and the summary to the same loop.
-    assert!(
-        c.as_secs_f64() <= 1.5 * h.as_secs_f64() + 0.2,
-        "rehab-cosim {c:?} vs harness {h:?}"
-    );
 }

@@ -345,11 +345,6 @@ impl MultiModeController {
         (t - self.t0) / self.params.period - (f64::from(self.cycle) - 1.0)
     }
 
-    /// Heap bytes held by the learning buffers.
-    pub fn buffer_bytes(&self) -> usize {
-        self.buffer.bytes()
-    }
-
     /// What the next step would command, without changing the state (initialization mode).
     /// The learning buffers are lent out for the copy rather than cloned.
     pub fn preview(&mut self, t: f64, x: &Sample) -> Command {

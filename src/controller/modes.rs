@@ -91,10 +91,6 @@ impl Default for AlphaSmoother {
 }
 
 impl AlphaSmoother {
-    pub fn value(&self) -> f64 {
-        self.value
-    }
-
     pub fn target(&self) -> f64 {
         self.target
     }
@@ -153,10 +149,6 @@ impl Default for BetaExit {
 }
 
 impl BetaExit {
-    pub fn value(&self) -> f64 {
-        self.value
-    }
-
     pub fn update(&mut self, t: f64, beta_eq8: f64, t_beta: f64) -> f64 {
         if beta_eq8 >= 1.0 {
             self.last_stop_time = t;

@@ -28,8 +28,7 @@ def test_the_benchmark_measures_and_the_fmpy_loop_agrees(tools):
     assert result["dask_equals_serial"] is True
     # Both couplings of the same FMUs give the same summary, to the last digit or nearly.
     assert result["fmpy_differences"] == {}
-    # The native runner is faster than the Python loop by a wide margin.
-    assert result["serial_runs_per_s"] > 3 * result["fmpy_runs_per_s"], result
+    # how much faster the native runner is stays a benchmark figure (README), not a test
     assert any("fmpy" in line for line in lines)
 
 

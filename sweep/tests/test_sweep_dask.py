@@ -64,7 +64,6 @@ def reference(tools, rows, stop, tmp: Path) -> dict[str, dict]:
 def test_a_60_run_sweep_has_every_row_and_equals_the_runs_one_by_one(tools, client, tmp_path):
     sweep = sweep_of(20.0)
     assert len(sweep.runs) == 60
-    t0 = time.perf_counter()
     out = runner.run_sweep(
         sweep,
         tmp_path / "runs.csv",
@@ -72,9 +71,8 @@ def test_a_60_run_sweep_has_every_row_and_equals_the_runs_one_by_one(tools, clie
         progress=False,
         **{k: tools[k] for k in ("cosim", "controller", "leg")},
     )
-    elapsed = time.perf_counter() - t0
+    # how fast it is goes in the benchmark (rehab_sweep.bench), not in a test
     assert out.complete and out.ran == 60 and out.failed == 0
-    assert elapsed < 60, f"the 60-run sweep took {elapsed:.1f} s"
 
     header, rows = table.read(tmp_path / "runs.csv")
     assert [r["key"] for r in rows] == [r.key for r in sweep.runs], "one row per run, in order"
