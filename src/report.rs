@@ -79,7 +79,7 @@ impl crate::sim::Record {
             c.tau_c_norm,
             c.dq_h[0],
             c.dq_h[1],
-            0.0,
+            f64::from(u8::from(self.resume)),
         ]
     }
 }

@@ -18,6 +18,8 @@ pub struct Record {
     pub dq: Vector2<f64>,
     pub fh: Vector2<f64>,
     pub x: Vector2<f64>,
+    /// the `resume` input as the master set it for this step
+    pub resume: bool,
     pub cmd: Command,
 }
 
@@ -67,6 +69,7 @@ impl ClosedLoop {
         let cmd = self.controller.step(t, self.h, &sample);
         let rec = Record {
             t,
+            resume: self.resume,
             q: read.q,
             dq: read.dq,
             fh: read.fh,

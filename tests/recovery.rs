@@ -31,6 +31,9 @@ fn resume_after_the_push_stop_returns_to_the_path_gently() {
     sim.resume = true;
     let mut after: Vec<Record> = Vec::new();
     sim.run_until(300.0, |r| after.push(*r));
+    // the CSV's resume column says what the master set
+    let resume = rehab_fmu::report::col("resume");
+    assert!(after.iter().all(|r| r.row()[resume] == 1.0));
     let rd = after
         .iter()
         .find(|r| r.cmd.mode == Mode::RobotDominant)

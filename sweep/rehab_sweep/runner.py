@@ -134,6 +134,21 @@ class IgnoreInterrupt(WorkerPlugin):
     def setup(self, worker: Any) -> None:
         if threading.current_thread() is threading.main_thread():
             signal.signal(signal.SIGINT, signal.SIG_IGN)
+        # When the client closes the cluster, a worker's heartbeat can still be under way
+        # as the scheduler goes: distributed then logs the closed connection with its
+        # traceback. That is the shutdown, not a failed run (those come back as error rows).
+        logging.getLogger("distributed.worker").addFilter(_heartbeat_at_shutdown)
+
+
+def _heartbeat_at_shutdown(record: logging.LogRecord) -> bool:
+    """False (drop the record) for a heartbeat that found the scheduler's connection closed."""
+    from distributed.comm.core import CommClosedError
+
+    exc = record.exc_info[1] if record.exc_info else None
+    closed = isinstance(exc, CommClosedError) or isinstance(
+        getattr(exc, "__cause__", None), CommClosedError
+    )
+    return not ("heartbeat" in record.getMessage() and closed)
 
 
 def run_sweep(

@@ -259,3 +259,24 @@ def test_an_interrupted_sweep_resumes_with_only_the_missing_runs(tools, tmp_path
     # A third run has nothing left to do.
     third = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert third.returncode == 0 and "running 0" in third.stderr, third.stderr
+
+
+def test_a_heartbeat_that_meets_the_closed_scheduler_is_not_logged():
+    import logging
+
+    from distributed.comm.core import CommClosedError
+
+    from rehab_sweep.runner import _heartbeat_at_shutdown
+
+    def record(message, exc):
+        info = (type(exc), exc, None) if exc else None
+        return logging.LogRecord("distributed.worker", logging.ERROR, "w.py", 1, message, (), info)
+
+    closed = CommClosedError("in <TCP (closed) ConnectionPool.heartbeat_worker>: Stream is closed")
+    assert not _heartbeat_at_shutdown(
+        record("Failed to communicate with scheduler during heartbeat.", closed)
+    )
+    # anything else still reaches the log
+    assert _heartbeat_at_shutdown(record("Failed to communicate with scheduler during heartbeat.", OSError("x")))
+    assert _heartbeat_at_shutdown(record("Compute Failed", closed))
+    assert _heartbeat_at_shutdown(record("a plain error", None))
