@@ -10,7 +10,7 @@ use rehab_fmu::dynamics::Robot;
 use rehab_fmu::plant::joints::Joints;
 use rehab_fmu::plant::leg::Leg;
 use rehab_fmu::plant::scenario::Scenario;
-use rehab_fmu::plant::sensor::{Sensor, SensorParams};
+use rehab_fmu::plant::sensor::{Sensor, SensorParams, SplitMix64};
 use rehab_fmu::report::CsvWriter;
 use rehab_fmu::sim::{ClosedLoop, Record};
 
@@ -35,17 +35,12 @@ fn nominal(name: &'static str) -> LegSpec {
     }
 }
 
-/// A small generator for the seeded part of the population (SplitMix64).
-struct Rng(u64);
+/// The seeded part of the population draws from the sensors' generator.
+struct Rng(SplitMix64);
 
 impl Rng {
     fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+        lo + (hi - lo) * self.0.uniform()
     }
 }
 
@@ -108,7 +103,7 @@ fn population() -> Vec<LegSpec> {
         s.sensor.noise_dq = 2e-3;
         s.sensor.delay = 3;
     });
-    let mut rng = Rng(2024);
+    let mut rng = Rng(SplitMix64(2024));
     let names = [
         "seeded 1", "seeded 2", "seeded 3", "seeded 4", "seeded 5", "seeded 6", "seeded 7",
         "seeded 8",

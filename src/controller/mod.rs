@@ -117,15 +117,15 @@ impl Brake {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 struct Hold {
     brake: Brake,
-    /// (t, q) of the first trusted posture of the stop, less the brake's travel until then;
-    /// None while the stop was caused by an untrusted reading and no trusted one has come since
-    anchor: Option<(f64, Vector2<f64>)>,
+    /// the first trusted posture of the stop less the brake's travel until then; None while
+    /// the stop was caused by an untrusted reading and no trusted one has come since
+    anchor: Option<Vector2<f64>>,
 }
 
 impl Hold {
     /// (q̇_ref, q̈_ref) of the hold at the sample x, once anchored.
     fn reference(&self, t: f64, x: &Sample, p: &Params) -> Option<(Vector2<f64>, Vector2<f64>)> {
-        let (_, q_base) = self.anchor?;
+        let q_base = self.anchor?;
         let (v, a) = self.brake.reference(t, p.t_brake);
         let q_hold = q_base + self.brake.displacement(t, p.t_brake);
         // q̈_ref from the measured speed, not a difference of q: Λ/t_s amplifies sensor noise
@@ -208,12 +208,8 @@ struct Law {
     store: bool,
     brake: Option<Brake>,
     hold: Option<Hold>,
-    /// the mode's own L (Eq 14, 19, 25), before the hold's share in a stop's exit
-    l_mode: Matrix2<f64>,
     /// Y and s of the reference term, when the law used the estimated model
     regressor: Option<(Regressor, Vector2<f64>)>,
-    /// (1 − β)·(q̇_d + α·A·e + (1 − α)·q̇_h …): the part of q̇_ref differenced for q̈_ref
-    dq_ref_path: Vector2<f64>,
 }
 
 /// Tolerance for deciding that t has reached a cycle boundary: far below any sample time,
@@ -567,9 +563,9 @@ impl MultiModeController {
             self.buffer.set(slot, law.learned);
         }
         if mode == Mode::RobotDominant {
-            self.l_last = law.l_mode;
+            self.l_last = law.l;
         }
-        self.prev = Some((t, law.dq_ref_path));
+        self.prev = Some((t, law.dq_ref));
         if let Some((y, s)) = law.regressor {
             // Adaptation runs in robot-dominant mode and in a stop that holds a trusted
             // posture, never on untrusted inputs or a saturated command; it is frozen in
@@ -686,7 +682,7 @@ impl MultiModeController {
 
         let zero = Vector2::zeros();
         let mut hold = None;
-        let (dq_ref, ddq_ref, dq_ref_path, brake) = if mode == Mode::SafetyStop {
+        let (dq_ref, ddq_ref, brake) = if mode == Mode::SafetyStop {
             let brake = self.stop_brake(f.t, f.brake_from);
             if p.adapt {
                 let mut h = match (self.mode, self.hold) {
@@ -697,35 +693,35 @@ impl MultiModeController {
                     },
                 };
                 if h.anchor.is_none() && f.posture_trusted {
-                    h.anchor = Some((f.t, x.q - brake.displacement(f.t, p.t_brake)));
+                    h.anchor = Some(x.q - brake.displacement(f.t, p.t_brake));
                 }
                 hold = Some(h);
                 // not anchored yet: the brake, open loop (x follows it, so s = 0)
                 let (v, a) = h
                     .reference(f.t, x, p)
                     .unwrap_or_else(|| brake.reference(f.t, p.t_brake));
-                (v, a, zero, Some(brake))
+                (v, a, Some(brake))
             } else {
                 let (v, a) = brake.reference(f.t, p.t_brake);
-                (v, a, v, Some(brake))
+                (v, a, Some(brake))
             }
         } else {
-            let path =
+            let dq_ref =
                 (f.dq_d + p.a_gain * f.e * f.alpha + self.dq_h * (1.0 - f.alpha)) * (1.0 - f.beta);
             // The difference is taken between samples of this law only: the sample before a
             // stop's end followed the brake, and a stop left mid-brake (a supervisor stop
             // after a one-sample glitch) would turn that jump of reference into hundreds of
             // N·m of M·q̈_ref, and so into a torque fault, sample after sample.
-            let ddq_path = match self.prev {
+            let ddq_ref = match self.prev {
                 Some((tp, vp)) if f.t > tp && self.mode != Mode::SafetyStop => {
-                    (path - vp) / (f.t - tp)
+                    (dq_ref - vp) / (f.t - tp)
                 }
                 _ => zero,
             };
             // Leaving a stop, the hold lets go at once: the path may lead away from the held
             // posture (homing after `resume` does), and the leg is at rest there, so s ≈ 0 and
             // the change of L is no jolt; β's cos² exit (§5 #3) makes q̇_ref gentle.
-            (path, ddq_path, path, None)
+            (dq_ref, ddq_ref, None)
         };
         let s = dq_ref - x.dq;
 
@@ -760,14 +756,11 @@ impl MultiModeController {
             (learned.k * f.e + learned.d * f.de) * f.alpha
         };
 
-        let l_mode = match mode {
-            Mode::RobotDominant => assistance::robot_dominant_gain(self.eta, p),
-            _ => assistance::held_gain(self.cycle, &self.l_last, p),
-        };
         // the hold's own gain in a stop (it holds position, Eq 25's L only damps)
-        let l = match hold {
-            Some(_) => adaptation::mass_at(&self.theta, f.pose.c2) * p.hold_bandwidth,
-            None => l_mode,
+        let l = match (mode, hold) {
+            (_, Some(_)) => adaptation::mass_at(&self.theta, f.pose.c2) * p.hold_bandwidth,
+            (Mode::RobotDominant, None) => assistance::robot_dominant_gain(self.eta, p),
+            _ => assistance::held_gain(self.cycle, &self.l_last, p),
         };
 
         let tau_c = match mode {
@@ -796,9 +789,7 @@ impl MultiModeController {
             store,
             brake,
             hold,
-            l_mode,
             regressor,
-            dq_ref_path,
         }
     }
 }

@@ -27,7 +27,8 @@ fn checksum(bytes: &[u8]) -> u64 {
     h.write(bytes);
     h.finish()
 }
-pub(crate) const FORMAT_VERSION: u32 = 1;
+/// 2: the controller's estimated model, hold and observer, the leg's joints and sensors.
+pub(crate) const FORMAT_VERSION: u32 = 2;
 
 /// What the layer itself must restore, besides the model.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -44,7 +44,7 @@ impl Default for SensorParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Sensor {
     pub params: SensorParams,
-    rng: u64,
+    rng: SplitMix64,
     /// the last `delay + 1` readings, oldest at `head`
     line: Vec<Reading>,
     head: usize,
@@ -54,7 +54,7 @@ impl Sensor {
     pub fn new(params: SensorParams) -> Sensor {
         Sensor {
             params,
-            rng: params.seed,
+            rng: SplitMix64(params.seed),
             line: Vec::new(),
             head: 0,
         }
@@ -63,7 +63,7 @@ impl Sensor {
     /// Start over from the state `now`: the generator from its seed, and a delay line full of
     /// this reading (the leg was at rest there before the run).
     pub fn reset(&mut self, now: Reading) -> Reading {
-        self.rng = self.params.seed;
+        self.rng = SplitMix64(self.params.seed);
         let first = self.noisy(now);
         self.line.clear();
         self.line
@@ -97,29 +97,35 @@ impl Sensor {
         let p = self.params;
         if p.noise_q > 0.0 || p.noise_dq > 0.0 {
             for j in 0..2 {
-                r.q[j] += p.noise_q * self.gaussian();
-                r.dq[j] += p.noise_dq * self.gaussian();
+                r.q[j] += p.noise_q * self.rng.gaussian();
+                r.dq[j] += p.noise_dq * self.rng.gaussian();
             }
         }
         r
     }
+}
 
-    /// SplitMix64: a small generator whose whole state is one u64.
-    fn next_u64(&mut self) -> u64 {
-        self.rng = self.rng.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.rng;
+/// SplitMix64: a small seeded generator whose whole state is one u64 (so it fits an FMU
+/// state, and a seed gives the same numbers everywhere).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^ (z >> 31)
     }
 
     /// A uniform number in (0, 1).
-    fn uniform(&mut self) -> f64 {
+    pub fn uniform(&mut self) -> f64 {
         ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
     }
 
     /// A standard normal number (Box–Muller).
-    fn gaussian(&mut self) -> f64 {
+    pub fn gaussian(&mut self) -> f64 {
         let (u1, u2) = (self.uniform(), self.uniform());
         (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
     }
