@@ -166,184 +166,184 @@
       <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="a" valueReference="32" description="safety-stop threshold on |e| (Eq 8)" causality="parameter" variability="tunable">
-      <Real unit="rad" start="0.2617993877991494"/>
+      <Real unit="rad" min="0" max="3.141592653589793" start="0.2617993877991494"/>
     </ScalarVariable>
     <ScalarVariable name="b" valueReference="33" description="lower edge of beta&apos;s band (Eq 8), b &lt; a" causality="parameter" variability="tunable">
-      <Real unit="rad" start="0.17453292519943295"/>
+      <Real unit="rad" min="0" max="3.141592653589793" start="0.17453292519943295"/>
     </ScalarVariable>
     <ScalarVariable name="c" valueReference="34" description="r_par above which the patient leads (Eq 9)" causality="parameter" variability="tunable">
-      <Real unit="N" start="-0.1"/>
+      <Real unit="N" min="-2000" max="2000" start="-0.1"/>
     </ScalarVariable>
     <ScalarVariable name="d" valueReference="35" description="r_par below which the robot leads fully (Eq 9), d &lt; c" causality="parameter" variability="tunable">
-      <Real unit="N" start="-0.4"/>
+      <Real unit="N" min="-2000" max="2000" start="-0.4"/>
     </ScalarVariable>
     <ScalarVariable name="T_smo" valueReference="36" description="smoothing time of alpha (Eq 10)" causality="parameter" variability="fixed">
-      <Real unit="s" start="1.7"/>
+      <Real unit="s" min="0" start="1.7"/>
     </ScalarVariable>
     <ScalarVariable name="r_par_min" valueReference="37" description="lower r_par bound of Eq 15" causality="parameter" variability="tunable">
-      <Real unit="N" start="-2"/>
+      <Real unit="N" min="-2000" max="2000" start="-2"/>
     </ScalarVariable>
     <ScalarVariable name="r_par_max" valueReference="38" description="upper r_par bound of Eq 15" causality="parameter" variability="tunable">
-      <Real unit="N" start="-1"/>
+      <Real unit="N" min="-2000" max="2000" start="-1"/>
     </ScalarVariable>
     <ScalarVariable name="eta_up" valueReference="39" description="eta when r_par &lt; r_par_min (Eq 57)" causality="parameter" variability="fixed">
-      <Real unit="1" start="0.2"/>
+      <Real unit="1" min="0" max="1" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="eta_down" valueReference="40" description="eta when r_par &gt; r_par_max (Eq 57)" causality="parameter" variability="fixed">
-      <Real unit="1" start="-0.2"/>
+      <Real unit="1" min="-1" max="0" start="-0.2"/>
     </ScalarVariable>
     <ScalarVariable name="r_ort_min" valueReference="41" description="lower |r_ort| bound of Eq 17" causality="parameter" variability="tunable">
-      <Real unit="N" start="0.1"/>
+      <Real unit="N" min="0" max="2000" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="r_ort_max" valueReference="42" description="upper |r_ort| bound of Eq 17" causality="parameter" variability="tunable">
-      <Real unit="N" start="0.5"/>
+      <Real unit="N" min="0" max="2000" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="zeta_up" valueReference="43" description="zeta when |r_ort| &lt; r_ort_min (Eq 58)" causality="parameter" variability="fixed">
-      <Real unit="1" start="0.3"/>
+      <Real unit="1" min="0" max="1" start="0.3"/>
     </ScalarVariable>
     <ScalarVariable name="zeta_down" valueReference="44" description="zeta when |r_ort| &gt; r_ort_max (Eq 58)" causality="parameter" variability="fixed">
-      <Real unit="1" start="-0.3"/>
+      <Real unit="1" min="-1" max="0" start="-0.3"/>
     </ScalarVariable>
     <ScalarVariable name="T" valueReference="45" description="task period" causality="parameter" variability="fixed">
-      <Real unit="s" start="10"/>
+      <Real unit="s" min="0" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="s_min" valueReference="46" description="s_min of Eq 22" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.008"/>
+      <Real unit="rad/s" min="0" start="0.008"/>
     </ScalarVariable>
     <ScalarVariable name="theta_c" valueReference="47" description="theta_c of Eq 23, in (0, pi/2)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.3962634015954636"/>
+      <Real unit="rad" min="0" max="1.5707963267948966" start="1.3962634015954636"/>
     </ScalarVariable>
     <ScalarVariable name="r1_par" valueReference="48" description="r_1^par, the evaluation of cycle 1 (Table 1)" causality="parameter" variability="fixed">
-      <Real unit="N" start="-1"/>
+      <Real unit="N" min="-2000" max="2000" start="-1"/>
     </ScalarVariable>
     <ScalarVariable name="r1_ort" valueReference="49" description="r_1^ort, the evaluation of cycle 1 (Table 1)" causality="parameter" variability="fixed">
-      <Real unit="N" start="0"/>
+      <Real unit="N" min="-2000" max="2000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="m1" valueReference="50" description="thigh mass (reference term model)" causality="parameter" variability="fixed">
-      <Real unit="kg" start="8"/>
+      <Real unit="kg" min="0" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="m2" valueReference="51" description="calf mass (reference term model)" causality="parameter" variability="fixed">
-      <Real unit="kg" start="8"/>
+      <Real unit="kg" min="0" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="l1" valueReference="52" description="thigh length" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.5"/>
+      <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="l2" valueReference="53" description="calf length" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.6"/>
+      <Real unit="m" min="0" start="0.6"/>
     </ScalarVariable>
     <ScalarVariable name="lc1" valueReference="54" description="hip to thigh centre of mass" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.3"/>
+      <Real unit="m" min="0" start="0.3"/>
     </ScalarVariable>
     <ScalarVariable name="lc2" valueReference="55" description="knee to calf centre of mass" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.4"/>
+      <Real unit="m" min="0" start="0.4"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="56" description="acceleration of gravity" causality="parameter" variability="fixed">
-      <Real unit="m/s2" start="9.81"/>
+      <Real unit="m/s2" min="0" start="9.81"/>
     </ScalarVariable>
     <ScalarVariable name="qd_offset1" valueReference="57" description="Eq 56: q_d1 = qd_offset1 - qd_amp1 cos(qd_omega t)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.5235987755982988"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.5235987755982988"/>
     </ScalarVariable>
     <ScalarVariable name="qd_offset2" valueReference="58" description="Eq 56: q_d2 = qd_offset2 + qd_amp2 sin(qd_omega t)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="-1.0471975511965976"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="-1.0471975511965976"/>
     </ScalarVariable>
     <ScalarVariable name="qd_amp1" valueReference="59" description="Eq 56 amplitude, hip" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.2617993877991494"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.2617993877991494"/>
     </ScalarVariable>
     <ScalarVariable name="qd_amp2" valueReference="60" description="Eq 56 amplitude, knee" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.3490658503988659"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.3490658503988659"/>
     </ScalarVariable>
     <ScalarVariable name="qd_omega" valueReference="61" description="Eq 56 angular frequency" causality="parameter" variability="fixed">
       <Real unit="rad/s" start="0.6283185307179586"/>
     </ScalarVariable>
     <ScalarVariable name="ts" valueReference="62" description="controller sample time: resolution of the learning buffers (T must be a whole number of ts)" causality="parameter" variability="fixed">
-      <Real unit="s" start="0.001"/>
+      <Real unit="s" min="0" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="gamma_margin" valueReference="63" description="gamma_j is kept in [-1 + margin, 1 - margin] (beyond the paper)" causality="parameter" variability="fixed">
-      <Real unit="1" start="0.05"/>
+      <Real unit="1" min="0" max="1" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="L_max" valueReference="64" description="bound on lambda_max(L); default m_min/(2 ts) from the smallest inertia (beyond the paper)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" start="55.05448013755076"/>
+      <Real unit="N.m.s/rad" min="0" start="55.05448013755076"/>
     </ScalarVariable>
     <ScalarVariable name="T_beta" valueReference="65" description="time over which beta leaves 1 at the end of a stop (beyond the paper)" causality="parameter" variability="fixed">
-      <Real unit="s" start="2"/>
+      <Real unit="s" min="0" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="T_brake" valueReference="66" description="time over which q_dot_ref is braked to 0 when a stop begins (beyond the paper)" causality="parameter" variability="fixed">
-      <Real unit="s" start="0.5"/>
+      <Real unit="s" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max" valueReference="67" description="supervisor: per-joint torque limit" causality="parameter" variability="tunable">
-      <Real unit="N.m" start="200"/>
+      <Real unit="N.m" min="0" start="200"/>
     </ScalarVariable>
     <ScalarVariable name="q1_min" valueReference="68" description="supervisor: hip range, lower" causality="parameter" variability="fixed">
-      <Real unit="rad" start="-0.5235987755982988"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="-0.5235987755982988"/>
     </ScalarVariable>
     <ScalarVariable name="q1_max" valueReference="69" description="supervisor: hip range, upper" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.9198621771937625"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="1.9198621771937625"/>
     </ScalarVariable>
     <ScalarVariable name="q2_min" valueReference="70" description="supervisor: knee range, lower" causality="parameter" variability="fixed">
-      <Real unit="rad" start="-2.6179938779914944"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="-2.6179938779914944"/>
     </ScalarVariable>
     <ScalarVariable name="q2_max" valueReference="71" description="supervisor: knee range, upper" causality="parameter" variability="fixed">
-      <Real unit="rad" start="-0.08726646259971647"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="-0.08726646259971647"/>
     </ScalarVariable>
     <ScalarVariable name="dq_max" valueReference="72" description="supervisor: per-joint speed limit" causality="parameter" variability="tunable">
-      <Real unit="rad/s" start="3"/>
+      <Real unit="rad/s" min="0" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="Fh_max" valueReference="73" description="supervisor: interaction force limit" causality="parameter" variability="tunable">
-      <Real unit="N" start="150"/>
+      <Real unit="N" min="0" max="2000" start="150"/>
     </ScalarVariable>
     <ScalarVariable name="resume_speed" valueReference="74" description="speed of the return to the path after resume" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.3"/>
+      <Real unit="rad/s" min="0" start="0.3"/>
     </ScalarVariable>
     <ScalarVariable name="I1c" valueReference="75" description="thigh inertia about its centre of mass (reference term model; Eq 55: 0)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0"/>
+      <Real unit="kg.m2" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="I2c" valueReference="76" description="calf inertia about its centre of mass (reference term model; Eq 55: 0)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0"/>
+      <Real unit="kg.m2" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="Gamma_inertia" valueReference="77" description="adaptation gain of the inertial estimates theta_hat1-3 (0: not adapted)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s4/rad3" start="0.5"/>
+      <Real unit="N.m.s4/rad3" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="Gamma_gravity" valueReference="78" description="adaptation gain of the gravity estimates theta_hat4-5" causality="parameter" variability="fixed">
-      <Real unit="N.m/rad" start="800"/>
+      <Real unit="N.m/rad" min="0" start="800"/>
     </ScalarVariable>
     <ScalarVariable name="Gamma_friction" valueReference="79" description="adaptation gain of the viscous friction estimates theta_hat6-7" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad3" start="20"/>
+      <Real unit="N.m.s/rad3" min="0" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="Gamma_stiffness" valueReference="80" description="adaptation gain of the joint stiffness estimates theta_hat8-9" causality="parameter" variability="fixed">
-      <Real unit="N.m/rad3" start="10"/>
+      <Real unit="N.m/rad3" min="0" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="Gamma_offset" valueReference="81" description="adaptation gain of the constant joint torque estimates theta_hat10-11" causality="parameter" variability="fixed">
-      <Real unit="N.m/rad" start="50"/>
+      <Real unit="N.m/rad" min="0" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="theta_ratio_min" valueReference="82" description="theta_hat1-5 stay at or above this ratio of their nominal values, in (0, 1]" causality="parameter" variability="fixed">
-      <Real unit="1" start="0.5"/>
+      <Real unit="1" min="0" max="1" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="theta_ratio_max" valueReference="83" description="theta_hat1-5 stay at or below this ratio of their nominal values, &gt;= 1" causality="parameter" variability="fixed">
-      <Real unit="1" start="2"/>
+      <Real unit="1" min="1" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="friction_max" valueReference="84" description="upper bound of the viscous friction estimates (lower bound 0)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" start="5"/>
+      <Real unit="N.m.s/rad" min="0" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="stiffness_max" valueReference="85" description="upper bound of the joint stiffness estimates (lower bound 0)" causality="parameter" variability="fixed">
-      <Real unit="N.m/rad" start="50"/>
+      <Real unit="N.m/rad" min="0" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="offset_max" valueReference="86" description="bound on the magnitude of the constant joint torque estimates" causality="parameter" variability="fixed">
-      <Real unit="N.m" start="30"/>
+      <Real unit="N.m" min="0" start="30"/>
     </ScalarVariable>
     <ScalarVariable name="hold_lambda" valueReference="87" description="position gain of the stop&apos;s hold: q_dot_ref = q_dot_brake + hold_lambda (q_hold - q)" causality="parameter" variability="fixed">
-      <Real unit="1/s" start="40"/>
+      <Real unit="1/s" min="0" start="40"/>
     </ScalarVariable>
     <ScalarVariable name="hold_bandwidth" valueReference="88" description="speed-loop bandwidth of the hold: L = hold_bandwidth * M_hat(q) in a stop; &gt; hold_lambda, &lt;= 1/(4 ts)" causality="parameter" variability="fixed">
-      <Real unit="1/s" start="100"/>
+      <Real unit="1/s" min="0" start="100"/>
     </ScalarVariable>
     <ScalarVariable name="observer_gain" valueReference="89" description="bandwidth of the momentum observer of the torque the estimated model does not explain (cancelled in patient-dominant mode), &lt;= 1/(2 ts)" causality="parameter" variability="fixed">
-      <Real unit="1/s" start="30"/>
+      <Real unit="1/s" min="0" start="30"/>
     </ScalarVariable>
     <ScalarVariable name="release_force" valueReference="90" description="with adapt, no safety-stop is left while |Fh| exceeds this (a push that caused it goes on)" causality="parameter" variability="tunable">
-      <Real unit="N" start="20"/>
+      <Real unit="N" min="0" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="stop_hysteresis" valueReference="91" description="with adapt, a stop of Eq 8 begins at |e| &gt;= a + stop_hysteresis (and ends at |e| &lt; a), so that sensor noise cannot flicker it" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.001"/>
+      <Real unit="rad" min="0" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="L0_11" valueReference="92" description="L0, initial sliding gain (Table 1), symmetric positive definite" causality="parameter" variability="tunable">
       <Real unit="N.m.s/rad" start="4"/>

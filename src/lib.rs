@@ -10,14 +10,20 @@
 //! | [`plant`] | the leg, the virtual patient, scenario files |
 //! | [`sim`] | the closed loop in one process |
 //! | [`report`] | mode timeline, per-cycle table, CSV |
-//! | [`fmi`] | the FMI 2.0 Co-Simulation export layer |
-//! | [`models`] | the exported models and the registry `fmi2Instantiate` searches by GUID |
+//! | [`models`] | the exported models (their variable tables) and the registry `fmi2Instantiate` searches by GUID |
+//!
+//! The FMI 2.0 Co-Simulation API itself is the generic `fmi-export` crate's, exported here for
+//! the models of [`models::REGISTRY`].
 
 pub mod controller;
 pub mod dynamics;
-pub mod fmi;
 pub mod models;
 pub mod plant;
 pub mod report;
 pub mod sim;
 pub mod trajectory;
+
+fmi_export::export_fmi2!(models::REGISTRY);
+
+/// The file name of this crate's shared library on Linux, the FMUs' binary.
+pub const SHARED_LIBRARY: &str = concat!("lib", env!("CARGO_CRATE_NAME"), ".so");

@@ -8,7 +8,7 @@
 mod alloc_ffi;
 
 use alloc_ffi::{allocations, Fmu, CONTROLLER_TO_LEG, LEG_TO_CONTROLLER};
-use rehab_fmu::fmi::types::{fmi2False, fmi2True, Fmi2Status};
+use fmi_export::types::{fmi2False, fmi2True, Fmi2Status};
 
 const H: f64 = 1e-3;
 const MODES: [&str; 3] = ["safety-stop", "robot-dominant", "patient-dominant"];

@@ -8,7 +8,7 @@
 mod alloc_ffi;
 
 use alloc_ffi::{live_bytes, take_peak_bytes, Fmu, CONTROLLER_TO_LEG, LEG_TO_CONTROLLER};
-use rehab_fmu::fmi::functions as f;
+use fmi_export::functions as f;
 use std::ptr;
 
 const H: f64 = 1e-3;

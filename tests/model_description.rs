@@ -1,7 +1,7 @@
 //! The committed modelDescription/ files are the generated ones (one source of truth: the
 //! variable tables). Regenerate with `UPDATE_MODEL_DESCRIPTIONS=1 cargo test --test model_description`.
 
-use rehab_fmu::models::registry;
+use rehab_fmu::models::REGISTRY;
 use std::path::Path;
 
 #[test]
@@ -9,7 +9,7 @@ fn committed_model_descriptions_are_the_generated_ones() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription");
     let update = std::env::var_os("UPDATE_MODEL_DESCRIPTIONS").is_some();
     let mut stale = Vec::new();
-    for entry in registry() {
+    for entry in REGISTRY {
         let xml = entry.model_description().expect("the table is consistent");
         let path = dir.join(format!("{}.xml", entry.identifier()));
         if update {
@@ -47,7 +47,7 @@ fn the_contract_names_are_declared() {
         ),
     ];
     for (id, names) in contract {
-        let entry = registry().iter().find(|e| e.identifier() == id).unwrap();
+        let entry = REGISTRY.iter().find(|e| e.identifier() == id).unwrap();
         let xml = entry.model_description().unwrap();
         for n in names {
             assert!(xml.contains(&format!("name=\"{n}\"")), "{id} lacks {n}");
@@ -57,6 +57,6 @@ fn the_contract_names_are_declared() {
 
 #[test]
 fn the_variable_tables_pass_every_check() {
-    rehab_fmu::fmi::check_variables::<rehab_fmu::models::controller::RehabController>().unwrap();
-    rehab_fmu::fmi::check_variables::<rehab_fmu::models::leg::Leg2Dof>().unwrap();
+    fmi_export::check_variables::<rehab_fmu::models::controller::RehabController>().unwrap();
+    fmi_export::check_variables::<rehab_fmu::models::leg::Leg2Dof>().unwrap();
 }

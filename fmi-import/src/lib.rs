@@ -31,7 +31,8 @@
 //! [`ECHO_ENV_VAR`] also echoes them to stderr.
 
 mod error;
-pub mod ffi;
+/// The FMI 2.0 C types and signatures, shared with the exporter.
+pub use fmi_sys::fmi2 as ffi;
 mod fmu;
 mod instance;
 mod library;

@@ -90,101 +90,7 @@ pub struct ScalarVariable {
     pub declared_type: Option<String>,
 }
 
-/// The type element of a `ScalarVariable`, which decides the `fmi2Get*`/`fmi2Set*` family.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum VarType {
-    /// `Real`: `fmi2GetReal`/`fmi2SetReal`.
-    Real,
-    /// `Integer`: `fmi2GetInteger`/`fmi2SetInteger`.
-    Integer,
-    /// `Boolean`: `fmi2GetBoolean`/`fmi2SetBoolean`.
-    Boolean,
-    /// `String`: `fmi2GetString`/`fmi2SetString`.
-    String,
-    /// `Enumeration`: accessed through `fmi2GetInteger`/`fmi2SetInteger`.
-    Enumeration,
-}
-
-/// `causality`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Causality {
-    /// `parameter`
-    Parameter,
-    /// `calculatedParameter`
-    CalculatedParameter,
-    /// `input`
-    Input,
-    /// `output`
-    Output,
-    /// `local`
-    Local,
-    /// `independent`
-    Independent,
-}
-
-/// `variability`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Variability {
-    /// `constant`
-    Constant,
-    /// `fixed`
-    Fixed,
-    /// `tunable`
-    Tunable,
-    /// `discrete`
-    Discrete,
-    /// `continuous`
-    Continuous,
-}
-
-/// `initial`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Initial {
-    /// `exact`
-    Exact,
-    /// `approx`
-    Approx,
-    /// `calculated`
-    Calculated,
-}
-
-macro_rules! keyword_enum {
-    ($ty:ident { $($text:literal => $variant:ident,)* }) => {
-        impl FromStr for $ty {
-            type Err = String;
-            fn from_str(s: &str) -> Result<Self, String> {
-                match s {
-                    $($text => Ok($ty::$variant),)*
-                    other => Err(format!(
-                        concat!("unknown ", stringify!($ty), " {:?}"),
-                        other
-                    )),
-                }
-            }
-        }
-    };
-}
-
-keyword_enum!(Causality {
-    "parameter" => Parameter,
-    "calculatedParameter" => CalculatedParameter,
-    "input" => Input,
-    "output" => Output,
-    "local" => Local,
-    "independent" => Independent,
-});
-keyword_enum!(Variability {
-    "constant" => Constant,
-    "fixed" => Fixed,
-    "tunable" => Tunable,
-    "discrete" => Discrete,
-    "continuous" => Continuous,
-});
-keyword_enum!(Initial {
-    "exact" => Exact,
-    "approx" => Approx,
-    "calculated" => Calculated,
-});
+pub use fmi_sys::{Causality, Initial, VarType, Variability};
 
 impl ModelDescription {
     /// Parses the text of a `modelDescription.xml`.
@@ -767,15 +673,15 @@ mod tests {
             ),
             (
                 full_with("causality=\"input\"", "causality=\"inputs\""),
-                "unknown Causality",
+                "unknown causality",
             ),
             (
                 full_with("variability=\"fixed\"", "variability=\"frozen\""),
-                "unknown Variability",
+                "unknown variability",
             ),
             (
                 full_with("initial=\"approx\"", "initial=\"guess\""),
-                "unknown Initial",
+                "unknown initial",
             ),
             (
                 full_with("name=\"tau\" valueReference=\"1\"", "name=\"tau\""),

@@ -2,7 +2,7 @@
 //! terminals and icons, and the resources. Entries are sorted, stamped with the zip epoch and
 //! given fixed permissions, so the same inputs always give the same bytes.
 
-use rehab_fmu::fmi::ModelEntry;
+use fmi_export::ModelEntry;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;

@@ -122,7 +122,10 @@ pub fn build(root: &Path, target: &Path) -> Result<PathBuf, String> {
     if !status.success() {
         return Err(format!("cargo zigbuild failed ({status})"));
     }
-    let lib = target.join(TRIPLE).join("release").join("librehab_fmu.so");
+    let lib = target
+        .join(TRIPLE)
+        .join("release")
+        .join(rehab_fmu::SHARED_LIBRARY);
     if !lib.is_file() {
         return Err(format!("{} was not built", lib.display()));
     }

@@ -102,17 +102,23 @@ fn run() -> Result<(), String> {
         .unwrap_or_else(|| target_dir(&root).join("fmu"));
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let so = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
-    let registry = rehab_fmu::models::registry();
     let mut fmus = Vec::new();
-    for entry in registry {
+    for entry in rehab_fmu::models::REGISTRY {
         let path = archive::write_fmu(entry, &so, &root, &out, &[])?;
         eprintln!("fmu-build: wrote {}", path.display());
         fmus.push(path);
     }
+    // By name, not by the registry's order: the paper run couples these two.
+    let model = |id: &str| {
+        rehab_fmu::models::find(id).ok_or_else(|| format!("the registry has no model {id}"))
+    };
+    let (controller, leg) = (model(ssp::CONTROLLER)?, model(ssp::LEG)?);
+    let controller_fmu = out.join(format!("{}.fmu", controller.identifier()));
+    let leg_fmu = out.join(format!("{}.fmu", leg.identifier()));
     if args.cosim {
         cosim::paper(
-            &fmus[0],
-            &fmus[1],
+            &controller_fmu,
+            &leg_fmu,
             &out,
             args.stop,
             args.every,
@@ -121,14 +127,14 @@ fn run() -> Result<(), String> {
     }
     if let Some(py) = python {
         let figs = figures::render(&py, &root, &out.join("paper.csv"), &out.join("figures"))?;
-        archive::write_fmu(&registry[0], &so, &root, &out, &figs)?;
+        archive::write_fmu(controller, &so, &root, &out, &figs)?;
         eprintln!(
             "fmu-build: wrote {} figures into {}",
             figs.len(),
-            fmus[0].display()
+            controller_fmu.display()
         );
     }
-    let xc = crosscheck::write(&fmus[0], &out)?;
+    let xc = crosscheck::write(&controller_fmu, &out)?;
     eprintln!("fmu-build: wrote the cross-check files in {}", xc.display());
     let system = ssp::write(&out)?;
     eprintln!("fmu-build: wrote {}", system.display());

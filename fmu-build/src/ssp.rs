@@ -257,9 +257,7 @@ pub fn write(out: &Path) -> Result<PathBuf, String> {
     let c_fmu = read(out.join(format!("{CONTROLLER}.fmu")))?;
     let l_fmu = read(out.join(format!("{LEG}.fmu")))?;
     let xml = |id: &str| -> Result<String, String> {
-        rehab_fmu::models::registry()
-            .iter()
-            .find(|e| e.identifier() == id)
+        rehab_fmu::models::find(id)
             .ok_or_else(|| format!("no model {id}"))?
             .model_description()
     };
@@ -287,9 +285,7 @@ mod tests {
 
     fn models() -> (String, String) {
         let xml = |id: &str| {
-            rehab_fmu::models::registry()
-                .iter()
-                .find(|e| e.identifier() == id)
+            rehab_fmu::models::find(id)
                 .unwrap()
                 .model_description()
                 .unwrap()

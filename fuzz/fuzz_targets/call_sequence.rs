@@ -10,8 +10,8 @@ mod common;
 
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
-use rehab_fmu::fmi::functions::*;
-use rehab_fmu::fmi::types::{fmi2Component, fmi2FMUstate, fmi2String, Fmi2Status};
+use fmi_export::functions::*;
+use fmi_export::types::{fmi2Component, fmi2FMUstate, fmi2String, Fmi2Status};
 use std::ffi::CString;
 use std::ptr;
 

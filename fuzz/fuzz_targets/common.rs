@@ -1,8 +1,8 @@
 //! What both fuzz targets share: the callbacks an importer passes, instantiation of either
 //! model by its GUID, and the check every answer must pass.
 
-use rehab_fmu::fmi::functions::{fmi2FreeInstance, fmi2Instantiate};
-use rehab_fmu::fmi::types::{
+use fmi_export::functions::{fmi2FreeInstance, fmi2Instantiate};
+use fmi_export::types::{
     fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2ComponentEnvironment, fmi2String,
     Fmi2Status,
 };
@@ -34,17 +34,17 @@ unsafe extern "C" fn free(p: *mut c_void) {
 fn callbacks() -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {
         logger: Some(logger),
-        allocateMemory: Some(allocate),
-        freeMemory: Some(free),
-        stepFinished: None,
-        componentEnvironment: ptr::null_mut(),
+        allocate_memory: Some(allocate),
+        free_memory: Some(free),
+        step_finished: None,
+        component_environment: ptr::null_mut(),
     }
 }
 
 /// A new instance of model `which` (0 the controller, 1 the leg), with debug logging as given
 /// so that the formatting of every log line is exercised too.
 pub fn instantiate(which: usize, logging: bool) -> fmi2Component {
-    let models = rehab_fmu::models::registry();
+    let models = rehab_fmu::models::REGISTRY;
     let entry = &models[which % models.len()];
     let guid = CString::new(entry.guid()).unwrap();
     let callbacks = callbacks();
@@ -58,6 +58,7 @@ pub fn instantiate(which: usize, logging: bool) -> fmi2Component {
             &callbacks,
             0,
             i32::from(logging),
+            rehab_fmu::models::REGISTRY,
         )
     };
     assert!(

@@ -9,8 +9,8 @@
 mod common;
 
 use libfuzzer_sys::fuzz_target;
-use rehab_fmu::fmi::functions::*;
-use rehab_fmu::fmi::types::Fmi2Status;
+use fmi_export::functions::*;
+use fmi_export::types::Fmi2Status;
 use std::ptr;
 
 const MAGIC: &[u8; 8] = b"RHBFMUST";
@@ -53,7 +53,7 @@ fuzz_target!(|data: &[u8]| {
     let which = usize::from(mode >> 1 & 1);
     let logging = mode & 4 != 0;
     let c = common::instantiate(which, logging);
-    let guid = rehab_fmu::models::registry()[which].guid();
+    let guid = rehab_fmu::models::REGISTRY[which].guid();
     let bytes = if mode & 1 != 0 {
         wrap(guid, rest)
     } else {

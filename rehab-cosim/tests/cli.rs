@@ -323,10 +323,7 @@ fn bad_parameters_are_refused_with_a_clear_message() {
     assert_eq!(code, 2);
     assert!(e.contains("no-such-patient") && e.contains("paper"), "{e}");
     let (_, e) = run(&["--set", "a=-1"]);
-    assert!(
-        e.contains("parameter a: must be a finite number > 0"),
-        "{e}"
-    );
+    assert!(e.contains("parameter a: must lie in (0, 3.14"), "{e}");
     let dir = scratch("badparams");
     let p = dir.join("p.toml");
     std::fs::write(&p, "[plant]\nx = 1\n").unwrap();

@@ -47,7 +47,13 @@ fn parse() -> Result<Args, String> {
 
 fn run() -> Result<(), String> {
     let args = parse()?;
-    let scenario = Scenario::find(&args.scenario, None)?;
+    // A path to a file, or a built-in name.
+    let path = std::path::Path::new(&args.scenario);
+    let scenario = if path.is_file() {
+        Scenario::load(path)?
+    } else {
+        Scenario::find(&args.scenario, None)?
+    };
     let stop = args.stop.unwrap_or(scenario.duration);
     let mut params = Params::default();
     params.sample_time = args.step;

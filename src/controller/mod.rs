@@ -18,6 +18,7 @@ pub mod events;
 pub mod learning;
 pub mod modes;
 pub mod observer;
+pub mod param_table;
 pub mod params;
 pub mod recovery;
 pub mod supervisor;

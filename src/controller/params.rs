@@ -3,6 +3,7 @@
 //! run starts and names the parameter and the rule it breaks.
 
 use super::adaptation::AdaptParams;
+use super::param_table::REAL_PARAMS;
 use crate::dynamics::{max_eigenvalue, min_eigenvalue, Robot};
 use crate::trajectory::Trajectory;
 use nalgebra::Matrix2;
@@ -207,38 +208,6 @@ fn fail(name: &'static str, rule: String) -> Result<(), ParamError> {
     Err(ParamError { name, rule })
 }
 
-fn positive(name: &'static str, v: f64) -> Result<(), ParamError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        fail(name, format!("must be a finite number > 0, is {v}"))
-    }
-}
-
-fn non_negative(name: &'static str, v: f64) -> Result<(), ParamError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        fail(name, format!("must be a finite number >= 0, is {v}"))
-    }
-}
-
-fn finite(name: &'static str, v: f64) -> Result<(), ParamError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        fail(name, format!("must be finite, is {v}"))
-    }
-}
-
-fn in_open(name: &'static str, v: f64, lo: f64, hi: f64) -> Result<(), ParamError> {
-    if v > lo && v < hi {
-        Ok(())
-    } else {
-        fail(name, format!("must lie in ({lo}, {hi}), is {v}"))
-    }
-}
-
 fn spd(name: &'static str, m: &Matrix2<f64>) -> Result<(), ParamError> {
     if m.iter().any(|v| !v.is_finite()) {
         return fail(name, format!("must be finite, is {m:?}"));
@@ -270,23 +239,22 @@ impl Params {
         (self.period / self.sample_time).round() as usize
     }
 
-    /// Check every rule; the first broken one is reported.
+    /// Check every rule; the first broken one is reported. First each parameter against its
+    /// own range (the table of [`super::param_table`]), then the rules that tie several
+    /// together.
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("a", self.a)?;
-        positive("b", self.b)?;
+        for spec in REAL_PARAMS {
+            let v = (spec.get)(self);
+            if !spec.range.contains(v) {
+                fail(spec.name, format!("{}, is {v}", spec.range))?;
+            }
+        }
         if self.b >= self.a {
             fail("b", format!("must be < a = {}, is {}", self.a, self.b))?;
         }
-        finite("c", self.c)?;
-        finite("d", self.d)?;
         if self.d >= self.c {
             fail("d", format!("must be < c = {}, is {}", self.c, self.d))?;
         }
-        non_negative("T_smo", self.t_smo)?;
-
-        spd("L0", &self.l0)?;
-        finite("r_par_min", self.r_par_min)?;
-        finite("r_par_max", self.r_par_max)?;
         if self.r_par_min > self.r_par_max {
             fail(
                 "r_par_min",
@@ -296,14 +264,6 @@ impl Params {
                 ),
             )?;
         }
-        in_open("eta_up", self.eta_up, 0.0, 1.0)?;
-        in_open("eta_down", self.eta_down, -1.0, 0.0)?;
-
-        spd("Q_K", &self.q_k)?;
-        spd("Q_D", &self.q_d)?;
-        spd("Q_tauc", &self.q_tc)?;
-        non_negative("r_ort_min", self.r_ort_min)?;
-        finite("r_ort_max", self.r_ort_max)?;
         if self.r_ort_min > self.r_ort_max {
             fail(
                 "r_ort_min",
@@ -313,11 +273,6 @@ impl Params {
                 ),
             )?;
         }
-        in_open("zeta_up", self.zeta_up, 0.0, 1.0)?;
-        in_open("zeta_down", self.zeta_down, -1.0, 0.0)?;
-
-        positive("T", self.period)?;
-        positive("ts", self.sample_time)?;
         let n = self.period / self.sample_time;
         if (n - n.round()).abs() > 1e-6 * n.max(1.0) || n.round() < 1.0 {
             fail(
@@ -328,7 +283,6 @@ impl Params {
                 ),
             )?;
         }
-
         if n.round() > MAX_SAMPLES_PER_PERIOD as f64 {
             fail(
                 "T",
@@ -339,35 +293,13 @@ impl Params {
                 ),
             )?;
         }
-
+        spd("L0", &self.l0)?;
+        spd("Q_K", &self.q_k)?;
+        spd("Q_D", &self.q_d)?;
+        spd("Q_tauc", &self.q_tc)?;
         spd("M_im", &self.m_im)?;
         spd("B_im", &self.b_im)?;
-        positive("s_min", self.s_min)?;
-        in_open("theta_c", self.theta_c, 0.0, PI / 2.0)?;
-        finite("r1_par", self.r1_par)?;
-        finite("r1_ort", self.r1_ort)?;
         spd("A", &self.a_gain)?;
-
-        let r = &self.robot;
-        positive("m1", r.m1)?;
-        positive("m2", r.m2)?;
-        positive("l1", r.l1)?;
-        positive("l2", r.l2)?;
-        positive("lc1", r.lc1)?;
-        positive("lc2", r.lc2)?;
-        non_negative("g", r.g)?;
-        non_negative("I1c", r.i1c)?;
-        non_negative("I2c", r.i2c)?;
-
-        let tr = &self.trajectory;
-        finite("qd_offset1", tr.offset[0])?;
-        finite("qd_offset2", tr.offset[1])?;
-        finite("qd_amp1", tr.amplitude[0])?;
-        finite("qd_amp2", tr.amplitude[1])?;
-        finite("qd_omega", tr.omega)?;
-
-        in_open("gamma_margin", self.gamma_margin, 0.0, 1.0)?;
-        positive("L_max", self.l_max)?;
         let l0_max = max_eigenvalue(&self.l0);
         if self.l_max < l0_max {
             fail(
@@ -375,13 +307,7 @@ impl Params {
                 format!("must be >= lambda_max(L0) = {l0_max}, is {}", self.l_max),
             )?;
         }
-        non_negative("T_beta", self.t_beta)?;
-        non_negative("T_brake", self.t_brake)?;
-
-        positive("tau_max", self.tau_max)?;
         for (i, name_lo, name_hi) in [(0, "q1_min", "q1_max"), (1, "q2_min", "q2_max")] {
-            finite(name_lo, self.q_min[i])?;
-            finite(name_hi, self.q_max[i])?;
             if self.q_min[i] >= self.q_max[i] {
                 fail(
                     name_lo,
@@ -392,33 +318,6 @@ impl Params {
                 )?;
             }
         }
-        positive("dq_max", self.dq_max)?;
-        positive("Fh_max", self.fh_max)?;
-        positive("resume_speed", self.resume_speed)?;
-
-        let ad = &self.adaptation;
-        non_negative("Gamma_inertia", ad.gain_inertia)?;
-        non_negative("Gamma_gravity", ad.gain_gravity)?;
-        non_negative("Gamma_friction", ad.gain_friction)?;
-        non_negative("Gamma_stiffness", ad.gain_stiffness)?;
-        non_negative("Gamma_offset", ad.gain_offset)?;
-        if !(ad.ratio_min > 0.0 && ad.ratio_min <= 1.0) {
-            fail(
-                "theta_ratio_min",
-                format!("must lie in (0, 1], is {}", ad.ratio_min),
-            )?;
-        }
-        if !(ad.ratio_max >= 1.0 && ad.ratio_max.is_finite()) {
-            fail(
-                "theta_ratio_max",
-                format!("must be a finite number >= 1, is {}", ad.ratio_max),
-            )?;
-        }
-        non_negative("friction_max", ad.friction_max)?;
-        non_negative("stiffness_max", ad.stiffness_max)?;
-        non_negative("offset_max", ad.offset_max)?;
-        positive("hold_lambda", self.hold_lambda)?;
-        positive("hold_bandwidth", self.hold_bandwidth)?;
         // L = κ·M̂ shrinks the speed error by (1 − κ·ts) per sample in every direction;
         // a quarter of the oscillation limit leaves room for a few samples of delay.
         if self.hold_bandwidth * self.sample_time > 0.25 {
@@ -442,7 +341,6 @@ impl Params {
                 ),
             )?;
         }
-        non_negative("observer_gain", self.observer_gain)?;
         // r follows the torque by (1 − K_o·ts) per sample; a quarter of the limit of 2
         if self.observer_gain * self.sample_time > 0.5 {
             fail(
@@ -454,8 +352,6 @@ impl Params {
                 ),
             )?;
         }
-        non_negative("stop_hysteresis", self.stop_hysteresis)?;
-        positive("release_force", self.release_force)?;
         Ok(())
     }
 }
@@ -502,7 +398,7 @@ mod tests {
             ("L0", Box::new(|p| p.l0[(0, 1)] = 1.0)),
             ("Q_K", Box::new(|p| p.q_k = Matrix2::zeros())),
             ("Q_D", Box::new(|p| p.q_d[(1, 1)] = 0.0)),
-            ("Q_tauc", Box::new(|p| p.q_tc[(0, 0)] = f64::NAN)),
+            ("Q_tauc_11", Box::new(|p| p.q_tc[(0, 0)] = f64::NAN)),
             ("M_im", Box::new(|p| p.m_im = diag(1.0, -1.0))),
             (
                 "B_im",

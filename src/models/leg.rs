@@ -3,12 +3,11 @@
 
 use super::table::{self, continuous, fixed_int, fixed_real, out_real, real_input};
 use crate::dynamics::Robot;
-use crate::fmi::lasting::Lasting;
-use crate::fmi::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
-use crate::fmi::variables::{Access, Causality, Variability, Variable};
 use crate::plant::leg::{Leg, Q0};
 use crate::plant::scenario::Scenario;
 use crate::plant::sensor::MAX_DELAY;
+use fmi_export::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
+use fmi_export::variables::{Access, Causality, Variability, Variable};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -20,6 +19,10 @@ pub struct Leg2Dof {
     q0: [f64; 2],
     #[serde(skip)]
     resources: Option<PathBuf>,
+    /// The name of the scenario `leg.scenario` was loaded as, so that a file is read once per
+    /// name and not on every set during initialization.
+    #[serde(skip)]
+    loaded: Option<String>,
 }
 
 /// Sub-steps per communication step: 250 s of simulated time at the default max_substep,
@@ -50,23 +53,24 @@ macro_rules! robot_par {
     };
 }
 
-fn table() -> Vec<Variable<Leg2Dof>> {
-    let state: Option<&'static [&'static str]> = Some(&[]);
-    let v: Vec<Variable<Leg2Dof>> = vec![
+/// The leg's outputs depend on its state only, on no input within a step.
+const STATE: Option<&'static [&'static str]> = Some(&[]);
+
+const TABLE: &[Variable<Leg2Dof>] = &[
         real_input("tau1", "N.m", "actuation torque, hip", |m| m.leg.tau[0], |m, x| m.leg.tau[0] = x),
         real_input("tau2", "N.m", "actuation torque, knee", |m| m.leg.tau[1], |m, x| m.leg.tau[1] = x),
         real_input("q_des1", "rad", "target hip angle the virtual patient sees", |m| m.leg.target.q[0], |m, x| m.leg.target.q[0] = x),
         real_input("q_des2", "rad", "target knee angle the virtual patient sees", |m| m.leg.target.q[1], |m, x| m.leg.target.q[1] = x),
         real_input("dq_des1", "rad/s", "target hip speed the virtual patient sees", |m| m.leg.target.dq[0], |m, x| m.leg.target.dq[0] = x),
         real_input("dq_des2", "rad/s", "target knee speed the virtual patient sees", |m| m.leg.target.dq[1], |m, x| m.leg.target.dq[1] = x),
-        continuous(out_real("q1", "rad", "measured hip angle from the horizontal (Eq 55), with the sensor noise and delay", |m| m.leg.reading().q[0], state)),
-        continuous(out_real("q2", "rad", "measured knee angle relative to the thigh (Eq 55), with the sensor noise and delay", |m| m.leg.reading().q[1], state)),
-        continuous(out_real("dq1", "rad/s", "measured hip speed, with the sensor noise and delay", |m| m.leg.reading().dq[0], state)),
-        continuous(out_real("dq2", "rad/s", "measured knee speed, with the sensor noise and delay", |m| m.leg.reading().dq[1], state)),
-        out_real("Fh_x", "N", "interaction force of the patient at the robot end, x; sampled at each communication point and held over the step (delayed with the joint sensors)", |m| m.leg.reading().fh[0], state),
-        out_real("Fh_y", "N", "interaction force of the patient at the robot end, y; sampled at each communication point and held over the step (delayed with the joint sensors)", |m| m.leg.reading().fh[1], state),
-        continuous(out_real("x", "m", "end point x = l1 cos q1 + l2 cos(q1+q2)", |m| m.leg.end_point()[0], state)),
-        continuous(out_real("y", "m", "end point y = l1 sin q1 + l2 sin(q1+q2)", |m| m.leg.end_point()[1], state)),
+        continuous(out_real("q1", "rad", "measured hip angle from the horizontal (Eq 55), with the sensor noise and delay", |m| m.leg.reading().q[0], STATE)),
+        continuous(out_real("q2", "rad", "measured knee angle relative to the thigh (Eq 55), with the sensor noise and delay", |m| m.leg.reading().q[1], STATE)),
+        continuous(out_real("dq1", "rad/s", "measured hip speed, with the sensor noise and delay", |m| m.leg.reading().dq[0], STATE)),
+        continuous(out_real("dq2", "rad/s", "measured knee speed, with the sensor noise and delay", |m| m.leg.reading().dq[1], STATE)),
+        out_real("Fh_x", "N", "interaction force of the patient at the robot end, x; sampled at each communication point and held over the step (delayed with the joint sensors)", |m| m.leg.reading().fh[0], STATE),
+        out_real("Fh_y", "N", "interaction force of the patient at the robot end, y; sampled at each communication point and held over the step (delayed with the joint sensors)", |m| m.leg.reading().fh[1], STATE),
+        continuous(out_real("x", "m", "end point x = l1 cos q1 + l2 cos(q1+q2)", |m| m.leg.end_point()[0], STATE)),
+        continuous(out_real("y", "m", "end point y = l1 sin q1 + l2 sin(q1+q2)", |m| m.leg.end_point()[1], STATE)),
         robot_par!("m1", "kg", "thigh mass", m1),
         robot_par!("m2", "kg", "calf mass", m2),
         robot_par!("l1", "m", "thigh length", l1),
@@ -104,9 +108,7 @@ fn table() -> Vec<Variable<Leg2Dof>> {
             depends_on: None,
             access: Access::String(|m| m.scenario.as_str(), Some(|m, s| m.scenario = s.to_string())),
         },
-    ];
-    v
-}
+];
 
 impl Leg2Dof {
     fn check(&self) -> Result<(), String> {
@@ -172,6 +174,15 @@ impl Leg2Dof {
         Ok(())
     }
 
+    /// Loads the scenario the parameter names, unless it is the one loaded already.
+    fn load_scenario(&mut self) -> Result<(), String> {
+        if self.loaded.as_deref() != Some(self.scenario.as_str()) {
+            self.leg.scenario = Scenario::find(&self.scenario, self.resources.as_deref())?;
+            self.loaded = Some(self.scenario.clone());
+        }
+        Ok(())
+    }
+
     /// What a state restored from bytes must hold beyond valid parameters.
     fn check_state(&self) -> Result<(), String> {
         self.check()?;
@@ -200,14 +211,8 @@ impl Leg2Dof {
 }
 
 impl FmuModel for Leg2Dof {
-    fn info() -> &'static ModelInfo {
-        &INFO
-    }
-
-    fn variables() -> &'static [Variable<Self>] {
-        static VARS: Lasting<Vec<Variable<Leg2Dof>>> = Lasting::new();
-        VARS.get_or_init(table)
-    }
+    const INFO: &'static ModelInfo = &INFO;
+    const VARIABLES: &'static [Variable<Self>] = TABLE;
 
     fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
         let scenario = Scenario::built_in("paper").expect("the paper scenario is built in");
@@ -216,21 +221,22 @@ impl FmuModel for Leg2Dof {
             scenario: "paper".into(),
             q0: Q0,
             resources: resources.map(Path::to_path_buf),
+            loaded: None,
         })
     }
 
     fn refresh_outputs(&mut self) {
         if self.check().is_ok() {
-            if let Ok(s) = Scenario::find(&self.scenario, self.resources.as_deref()) {
-                self.leg.scenario = s;
-            }
+            // An unknown name is refused at exit_initialization; until then the outputs
+            // follow the last scenario that loaded.
+            let _ = self.load_scenario();
             self.place(self.leg.t);
         }
     }
 
     fn exit_initialization(&mut self, start_time: f64) -> Result<(), String> {
         self.check()?;
-        self.leg.scenario = Scenario::find(&self.scenario, self.resources.as_deref())
+        self.load_scenario()
             .map_err(|e| format!("parameter scenario: {e}"))?;
         self.place(start_time);
         Ok(())

@@ -5,13 +5,15 @@ pub mod leg;
 mod table;
 pub mod terminals;
 
-use crate::fmi::ModelEntry;
+use fmi_export::{entry, ModelEntry};
 
-/// Every model the shared library serves. Each entry is `crate::fmi::entry::<Model>()`.
-pub fn registry() -> &'static [ModelEntry] {
-    static REGISTRY: &[ModelEntry] = &[
-        crate::fmi::entry::<controller::RehabController>(),
-        crate::fmi::entry::<leg::Leg2Dof>(),
-    ];
-    REGISTRY
+/// Every model the shared library serves, by the identifier that names its FMU.
+pub static REGISTRY: &[ModelEntry] = &[
+    entry::<controller::RehabController>(),
+    entry::<leg::Leg2Dof>(),
+];
+
+/// The registry entry of the model whose FMU is `identifier`.
+pub fn find(identifier: &str) -> Option<&'static ModelEntry> {
+    REGISTRY.iter().find(|m| m.identifier() == identifier)
 }

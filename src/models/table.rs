@@ -1,7 +1,7 @@
 //! Pieces both variable tables use: the units of `UnitDefinitions` and constructors for the
 //! common kinds of rows.
 
-use crate::fmi::variables::{Access, Causality, Initial, Unit, Variability, Variable};
+use fmi_export::variables::{Access, Causality, Initial, Unit, Variability, Variable};
 
 /// Every unit either model declares, with its SI base-unit exponents.
 pub const UNITS: &[Unit] = &[
@@ -142,7 +142,7 @@ pub const UNITS: &[Unit] = &[
 
 /// A fixed parameter row with no unit, bounds or dependencies; the constructors below change
 /// what differs.
-fn row<M>(name: &'static str, description: &'static str, access: Access<M>) -> Variable<M> {
+const fn row<M>(name: &'static str, description: &'static str, access: Access<M>) -> Variable<M> {
     Variable {
         name,
         causality: Causality::Parameter,
@@ -158,7 +158,7 @@ fn row<M>(name: &'static str, description: &'static str, access: Access<M>) -> V
 }
 
 /// A continuous Real input; its start value is what the getter reads from a new instance.
-pub fn real_input<M>(
+pub const fn real_input<M>(
     name: &'static str,
     unit: &'static str,
     description: &'static str,
@@ -175,7 +175,7 @@ pub fn real_input<M>(
 
 /// An output calculated from the inputs in initialization mode; discrete, as the sampled
 /// controller's outputs change only at communication points.
-fn output<M>(
+const fn output<M>(
     name: &'static str,
     description: &'static str,
     access: Access<M>,
@@ -191,7 +191,7 @@ fn output<M>(
 }
 
 /// A Real output (see [`output`]).
-pub fn out_real<M>(
+pub const fn out_real<M>(
     name: &'static str,
     unit: &'static str,
     description: &'static str,
@@ -205,7 +205,7 @@ pub fn out_real<M>(
 }
 
 /// An Integer output (see [`output`]).
-pub fn out_int<M>(
+pub const fn out_int<M>(
     name: &'static str,
     description: &'static str,
     get: fn(&M) -> i32,
@@ -215,13 +215,13 @@ pub fn out_int<M>(
 }
 
 /// The same row, declared continuous (a plant's state outputs).
-pub fn continuous<M>(mut v: Variable<M>) -> Variable<M> {
+pub const fn continuous<M>(mut v: Variable<M>) -> Variable<M> {
     v.variability = Variability::Continuous;
     v
 }
 
 /// A fixed Real parameter.
-pub fn fixed_real<M>(
+pub const fn fixed_real<M>(
     name: &'static str,
     unit: &'static str,
     description: &'static str,
@@ -235,21 +235,11 @@ pub fn fixed_real<M>(
 }
 
 /// A fixed Integer parameter.
-pub fn fixed_int<M>(
+pub const fn fixed_int<M>(
     name: &'static str,
     description: &'static str,
     get: fn(&M) -> i32,
     set: fn(&mut M, i32),
 ) -> Variable<M> {
     row(name, description, Access::Integer(get, Some(set)))
-}
-
-/// A fixed Boolean parameter.
-pub fn fixed_bool<M>(
-    name: &'static str,
-    description: &'static str,
-    get: fn(&M) -> bool,
-    set: fn(&mut M, bool),
-) -> Variable<M> {
-    row(name, description, Access::Boolean(get, Some(set)))
 }

@@ -2,7 +2,7 @@
 //! the other, so that a tool connects the controller to any leg that follows the contract with
 //! three plugs instead of twelve wires.
 
-use crate::fmi::terminals::TerminalGroup;
+use fmi_export::terminals::TerminalGroup;
 
 /// What the leg reports and the controller reads: its joint state and the interaction force;
 /// what the controller commands and the leg reads.
@@ -31,11 +31,11 @@ pub const CONTRACT: &[TerminalGroup] = &[
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::models::registry;
+    use crate::models::REGISTRY;
 
     #[test]
     fn every_model_places_the_contract_terminals() {
-        for entry in registry() {
+        for entry in REGISTRY {
             let files = entry.terminals_and_icons(CONTRACT).unwrap();
             let xml = String::from_utf8(files[0].1.clone()).unwrap();
             for g in CONTRACT {
@@ -52,7 +52,7 @@ mod tests {
 
     #[test]
     fn a_terminal_over_a_missing_or_mixed_variable_is_refused() {
-        let c = &registry()[0];
+        let c = &REGISTRY[0];
         let missing = [TerminalGroup {
             name: "bad",
             description: "",

@@ -102,7 +102,9 @@ impl Scenario {
             .map(|(_, text)| Self::parse(text).expect("shipped scenarios parse"))
     }
 
-    /// A built-in scenario by name, or a file in `dir` named `<name>.toml`.
+    /// A built-in scenario by name, a file in `dir` (an FMU's resources) named `<name>.toml`,
+    /// or a file given by its absolute path. A relative path is not searched: an FMU must not
+    /// depend on the directory its importer happens to run in.
     pub fn find(name: &str, dir: Option<&Path>) -> Result<Scenario, String> {
         if let Some(dir) = dir {
             let path = dir.join(format!("{name}.toml"));
@@ -113,9 +115,9 @@ impl Scenario {
         if let Some(s) = Self::built_in(name) {
             return Ok(s);
         }
-        let p = Path::new(name);
-        if p.is_file() {
-            return Self::load(p);
+        let path = Path::new(name);
+        if path.is_absolute() && path.is_file() {
+            return Self::load(path);
         }
         let known: Vec<&str> = BUILT_IN.iter().map(|(n, _)| *n).collect();
         Err(format!(
@@ -237,5 +239,17 @@ mod tests {
         assert!(Scenario::find("nonexistent", None)
             .unwrap_err()
             .contains("paper"));
+        // A path relative to the working directory (the tests run in the crate's root, where
+        // this file exists) is not looked up; a resources folder and an absolute path are.
+        assert!(Path::new("scenarios/weak.toml").is_file());
+        assert!(Scenario::find("scenarios/weak.toml", None).is_err());
+        let here = std::env::temp_dir().join(format!("scenario-{}", std::process::id()));
+        std::fs::create_dir_all(&here).unwrap();
+        let file = here.join("local.toml");
+        std::fs::write(&file, BUILT_IN[0].1).unwrap();
+        assert!(Scenario::find("local", Some(&here)).is_ok());
+        assert!(Scenario::find("local", None).is_err());
+        assert!(Scenario::find(file.to_str().unwrap(), None).is_ok());
+        std::fs::remove_dir_all(&here).unwrap();
     }
 }

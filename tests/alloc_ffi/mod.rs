@@ -9,12 +9,12 @@
 //! deterministic.
 #![allow(dead_code)]
 
-use fmi_import::ModelDescription;
-use rehab_fmu::fmi::functions as f;
-use rehab_fmu::fmi::types::{
+use fmi_export::functions as f;
+use fmi_export::types::{
     fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2False, fmi2True, Fmi2Status,
 };
-use rehab_fmu::models::registry;
+use fmi_import::ModelDescription;
+use rehab_fmu::models::REGISTRY;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -166,7 +166,7 @@ fn check(status: Fmi2Status, what: &str, log: &Log) {
 impl Fmu {
     /// `identifier` is the modelIdentifier (`RehabController`, `Leg2Dof`).
     pub fn instantiate(identifier: &str, logging_on: bool) -> Fmu {
-        let entry = registry()
+        let entry = REGISTRY
             .iter()
             .find(|e| e.identifier() == identifier)
             .unwrap_or_else(|| panic!("no model {identifier}"));
@@ -181,14 +181,9 @@ impl Fmu {
         });
         // fmi-import's callbacks give the C logger and calloc/free; the environment is ours.
         let theirs = fmi_import::LogSink::new().callbacks();
-        // SAFETY: both structs are the C fmi2CallbackFunctions (repr(C), five pointer-sized
-        // fields in the same order), and the logger's C signature is the same type.
-        let mut callbacks: Box<fmi2CallbackFunctions> = Box::new(unsafe {
-            std::mem::transmute::<fmi_import::ffi::fmi2CallbackFunctions, fmi2CallbackFunctions>(
-                theirs,
-            )
-        });
-        callbacks.componentEnvironment = (&*log as *const Log).cast_mut().cast();
+        // One declaration of the C struct serves both sides.
+        let mut callbacks: Box<fmi2CallbackFunctions> = Box::new(theirs);
+        callbacks.component_environment = (&*log as *const Log).cast_mut().cast();
         let name = CString::new(identifier).unwrap();
         let guid = CString::new(md.guid.clone()).unwrap();
         let before = live_bytes();
@@ -203,6 +198,7 @@ impl Fmu {
                 &*callbacks,
                 fmi2False,
                 if logging_on { fmi2True } else { fmi2False },
+                rehab_fmu::models::REGISTRY,
             )
         };
         let (instantiate_bytes, instantiate_peak) =

@@ -1,0 +1,475 @@
+//! One FMU instance: the FMI state machine around a model value. Value access lives in
+//! `values.rs`, FMU states in `snapshots.rs`; both are further `impl` blocks of [`Instance`].
+//!
+//! Error policy: every call answered fmi2Error puts the instance in the `Error` state (see
+//! `state.rs` for what is still allowed there), and no refused call changes a value, the
+//! time or the model: each call checks everything before it writes anything.
+
+use super::describe::guid;
+use super::log::Logger;
+use super::model::{FmuModel, StepOutcome};
+use super::snapshots::SavedState;
+use super::state::{Call, FmiState};
+use super::types::{
+    fmi2DoStepStatus, fmi2FMUstate, fmi2False, fmi2LastSuccessfulTime, fmi2Terminated, Fmi2Status,
+};
+use super::values::{GetValues, SetValues};
+use libc::c_int;
+use std::collections::HashMap;
+use std::ffi::{CStr, CString};
+use std::fmt::Display;
+use std::path::PathBuf;
+
+/// How far a communication point may lie from where the last step ended and still count as
+/// the same instant. Masters compute points as `start + k·h` or by summing `h`; either way
+/// the value differs from ours by a few ulps (≈ 2e-16 relative) per step, and since each
+/// step adopts the master's own `t`, errors do not accumulate on our side. 1e-9 relative
+/// (absolute below 1 s) leaves six orders of magnitude for that rounding, even for a master
+/// that sums 10⁶ steps independently, and is still far below any step a master could skip
+/// by mistake (at t = 280 s: 2.8e-7 s against h = 1e-3 s).
+pub(crate) fn time_tolerance(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+/// Where the value of fmi2GetStatus & co. goes; `None` is a NULL pointer from the master.
+pub(crate) enum StatusOut<'a> {
+    Status(Option<&'a mut c_int>),
+    Real(Option<&'a mut f64>),
+    /// No Integer or String status kind exists, so these never write.
+    Integer,
+    Boolean(Option<&'a mut c_int>),
+    String,
+}
+
+/// The object-safe face of `Instance<M>` that the extern functions call through. Slices and
+/// references stand for the master's arrays and out-parameters; `None` means the master
+/// passed NULL where something was needed, which the instance reports after its state check.
+pub(crate) trait AnyInstance {
+    fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Fmi2Status;
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Fmi2Status;
+    fn enter_initialization_mode(&mut self) -> Fmi2Status;
+    fn exit_initialization_mode(&mut self) -> Fmi2Status;
+    fn terminate(&mut self) -> Fmi2Status;
+    fn reset(&mut self) -> Fmi2Status;
+    /// True when fmi2FreeInstance is allowed; the caller then drops the instance.
+    fn may_free(&mut self) -> bool;
+    fn get_values(
+        &mut self,
+        call: Call,
+        vr: Option<&[u32]>,
+        out: Option<GetValues<'_>>,
+    ) -> Fmi2Status;
+    fn set_values(
+        &mut self,
+        call: Call,
+        vr: Option<&[u32]>,
+        values: Option<SetValues<'_>>,
+    ) -> Fmi2Status;
+    fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status;
+    fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Fmi2Status;
+    fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status;
+    fn serialized_fmu_state_size(
+        &mut self,
+        state: fmi2FMUstate,
+        size: Option<&mut usize>,
+    ) -> Fmi2Status;
+    fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: Option<&mut [u8]>) -> Fmi2Status;
+    fn deserialize_fmu_state(
+        &mut self,
+        bytes: Option<&[u8]>,
+        state: Option<&mut fmi2FMUstate>,
+    ) -> Fmi2Status;
+    /// Directional derivatives, input/output derivatives, asynchronous steps.
+    fn unsupported(&mut self, call: Call) -> Fmi2Status;
+    fn do_step(&mut self, t: f64, h: f64) -> Fmi2Status;
+    fn get_status(&mut self, call: Call, kind: c_int, out: StatusOut<'_>) -> Fmi2Status;
+    /// A panic escaped the model: log it and refuse everything but fmi2FreeInstance.
+    fn panicked(&mut self, call: Call, message: &str);
+    /// Where the instance is in the FMI state machine: read-only, it changes nothing. The C
+    /// API has no call that tells it, so only the layer's own state-machine tests read it.
+    #[allow(dead_code)]
+    fn state(&self) -> FmiState;
+}
+
+pub(crate) struct Instance<M: FmuModel> {
+    pub(super) log: Logger,
+    resources: Option<PathBuf>,
+    pub(super) state: FmiState,
+    pub(super) start_time: f64,
+    pub(super) stop_time: Option<f64>,
+    /// Where the next step must start.
+    pub(super) time: f64,
+    /// The first step size, enforced for models that cannot vary it.
+    pub(super) step_size: Option<f64>,
+    pub(super) model: M,
+    /// Backing store of the pointers fmi2GetString handed out; cleared by the next
+    /// fmi2GetString, so they outlive the "until the next call" the standard asks for.
+    pub(super) strings: Vec<CString>,
+    /// Saved FMU states, keyed by the address handed to the master as `fmi2FMUstate`. Owning
+    /// them here means a pointer is only ever looked up, never dereferenced: a stale or
+    /// foreign pointer is refused instead of read, and fmi2FreeInstance frees what the
+    /// master forgot.
+    pub(super) saved: HashMap<usize, Box<SavedState>>,
+}
+
+impl<M: FmuModel> Instance<M> {
+    pub(crate) fn new(log: Logger, resources: Option<PathBuf>) -> Result<Self, String> {
+        let model = M::instantiate(resources.as_deref())?;
+        log.trace(|| {
+            format!(
+                "fmi2Instantiate: {} (GUID {}), resources {}",
+                M::INFO.model_identifier,
+                guid::<M>(),
+                resources
+                    .as_deref()
+                    .map_or("none".to_string(), |p| p.display().to_string())
+            )
+        });
+        Ok(Instance {
+            log,
+            resources,
+            state: FmiState::Instantiated,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            step_size: None,
+            model,
+            strings: Vec::new(),
+            saved: HashMap::new(),
+        })
+    }
+
+    /// The state check every call starts with.
+    pub(super) fn enter(&mut self, call: Call) -> bool {
+        self.log.trace(|| call.name());
+        if call.allowed_in(self.state) {
+            return true;
+        }
+        let message = format!(
+            "illegal call sequence: {} in state {}",
+            call.name(),
+            self.state.name()
+        );
+        self.log.error(&message);
+        self.enter_error();
+        false
+    }
+
+    fn enter_error(&mut self) {
+        if self.state != FmiState::Fatal {
+            self.state = FmiState::Error;
+        }
+    }
+
+    /// Logs `message` under the function's name and answers fmi2Error.
+    pub(super) fn fail(&mut self, call: Call, message: impl Display) -> Fmi2Status {
+        self.log.error(&format!("{}: {message}", call.name()));
+        self.enter_error();
+        Fmi2Status::Error
+    }
+
+    fn null(&mut self, call: Call, argument: &str) -> Fmi2Status {
+        self.fail(call, format_args!("{argument} is NULL"))
+    }
+}
+
+impl<M: FmuModel> AnyInstance for Instance<M> {
+    fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Fmi2Status {
+        let call = Call::SetDebugLogging;
+        if !self.enter(call) {
+            return Fmi2Status::Error;
+        }
+        let Some(categories) = categories else {
+            return self.null(call, "categories[] with nCategories > 0");
+        };
+        let mut names = Vec::with_capacity(categories.len());
+        for (i, c) in categories.iter().enumerate() {
+            match c.map(|c| c.to_str()) {
+                None => return self.null(call, &format!("categories[{i}]")),
+                Some(Err(_)) => {
+                    return self.fail(call, format_args!("categories[{i}] is not UTF-8"))
+                }
+                Some(Ok(name)) => names.push(name),
+            }
+        }
+        match self.log.set_debug_logging(on, &names) {
+            Ok(()) => Fmi2Status::Ok,
+            Err(message) => self.fail(call, message),
+        }
+    }
+
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Fmi2Status {
+        let call = Call::SetupExperiment;
+        if !self.enter(call) {
+            return Fmi2Status::Error;
+        }
+        if !start_time.is_finite() {
+            return self.fail(call, format_args!("startTime = {start_time} is not finite"));
+        }
+        if let Some(stop) = stop_time {
+            if !stop.is_finite() || stop < start_time {
+                return self.fail(
+                    call,
+                    format_args!("stopTime = {stop} must be finite and ≥ startTime = {start_time}"),
+                );
+            }
+        }
+        self.start_time = start_time;
+        self.time = start_time;
+        self.stop_time = stop_time;
+        Fmi2Status::Ok
+    }
+
+    fn enter_initialization_mode(&mut self) -> Fmi2Status {
+        if !self.enter(Call::EnterInitializationMode) {
+            return Fmi2Status::Error;
+        }
+        self.state = FmiState::InitializationMode;
+        self.model.refresh_outputs();
+        Fmi2Status::Ok
+    }
+
+    fn exit_initialization_mode(&mut self) -> Fmi2Status {
+        let call = Call::ExitInitializationMode;
+        if !self.enter(call) {
+            return Fmi2Status::Error;
+        }
+        // On Err the instance goes to Error, not back to InitializationMode: the standard
+        // allows nothing but reading, a saved state, reset or free after fmi2Error. A master
+        // that wants to retry resets (start values back) or restores a state it saved in
+        // initialization mode, fixes the parameter and exits again.
+        match self.model.exit_initialization(self.start_time) {
+            Ok(()) => {
+                self.state = FmiState::StepComplete;
+                self.time = self.start_time;
+                Fmi2Status::Ok
+            }
+            Err(message) => self.fail(call, message),
+        }
+    }
+
+    fn terminate(&mut self) -> Fmi2Status {
+        if !self.enter(Call::Terminate) {
+            return Fmi2Status::Error;
+        }
+        self.state = FmiState::Terminated;
+        Fmi2Status::Ok
+    }
+
+    fn reset(&mut self) -> Fmi2Status {
+        let call = Call::Reset;
+        if !self.enter(call) {
+            return Fmi2Status::Error;
+        }
+        match M::instantiate(self.resources.as_deref()) {
+            Ok(model) => {
+                self.model = model;
+                self.state = FmiState::Instantiated;
+                self.start_time = 0.0;
+                self.time = 0.0;
+                self.stop_time = None;
+                self.step_size = None;
+                self.strings.clear();
+                Fmi2Status::Ok
+            }
+            Err(message) => self.fail(call, message),
+        }
+    }
+
+    fn may_free(&mut self) -> bool {
+        self.enter(Call::FreeInstance)
+    }
+
+    fn get_values(
+        &mut self,
+        call: Call,
+        vr: Option<&[u32]>,
+        out: Option<GetValues<'_>>,
+    ) -> Fmi2Status {
+        Instance::get_values(self, call, vr, out)
+    }
+
+    fn set_values(
+        &mut self,
+        call: Call,
+        vr: Option<&[u32]>,
+        values: Option<SetValues<'_>>,
+    ) -> Fmi2Status {
+        Instance::set_values(self, call, vr, values)
+    }
+
+    fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status {
+        Instance::get_fmu_state(self, state)
+    }
+
+    fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Fmi2Status {
+        Instance::set_fmu_state(self, state)
+    }
+
+    fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status {
+        Instance::free_fmu_state(self, state)
+    }
+
+    fn serialized_fmu_state_size(
+        &mut self,
+        state: fmi2FMUstate,
+        size: Option<&mut usize>,
+    ) -> Fmi2Status {
+        Instance::serialized_fmu_state_size(self, state, size)
+    }
+
+    fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: Option<&mut [u8]>) -> Fmi2Status {
+        Instance::serialize_fmu_state(self, state, out)
+    }
+
+    fn deserialize_fmu_state(
+        &mut self,
+        bytes: Option<&[u8]>,
+        state: Option<&mut fmi2FMUstate>,
+    ) -> Fmi2Status {
+        Instance::deserialize_fmu_state(self, bytes, state)
+    }
+
+    fn unsupported(&mut self, call: Call) -> Fmi2Status {
+        if !self.enter(call) {
+            return Fmi2Status::Error;
+        }
+        let why = match call {
+            Call::GetDirectionalDerivative => {
+                "not supported: this FMU provides no directional derivatives \
+                 (providesDirectionalDerivative = false)"
+            }
+            Call::SetRealInputDerivatives => {
+                "not supported: this FMU cannot interpolate inputs (canInterpolateInputs = false)"
+            }
+            Call::GetRealOutputDerivatives => {
+                "not supported: this FMU provides no output derivatives \
+                 (maxOutputDerivativeOrder = 0)"
+            }
+            Call::CancelStep => {
+                "not supported: steps are synchronous, there is nothing to cancel \
+                 (canRunAsynchronuously = false)"
+            }
+            _ => "not supported by this FMU",
+        };
+        self.fail(call, why)
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Fmi2Status {
+        let call = Call::DoStep;
+        if !self.enter(call) {
+            return Fmi2Status::Error;
+        }
+        if !t.is_finite() {
+            return self.fail(
+                call,
+                format_args!("currentCommunicationPoint = {t} is not finite"),
+            );
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return self.fail(
+                call,
+                format_args!("communicationStepSize = {h} must be finite and > 0"),
+            );
+        }
+        if (t - self.time).abs() > time_tolerance(self.time) {
+            let expected = self.time;
+            return self.fail(
+                call,
+                format_args!(
+                    "currentCommunicationPoint = {t} is not where the last step ended \
+                     ({expected}); every step must start where the previous one ended"
+                ),
+            );
+        }
+        if !M::INFO.can_handle_variable_communication_step_size {
+            if let Some(h0) = self.step_size {
+                if (h - h0).abs() > 1e-9 * h0 {
+                    return self.fail(
+                        call,
+                        format_args!(
+                            "communicationStepSize = {h} differs from the first step's {h0}; \
+                             this FMU needs a constant step size \
+                             (canHandleVariableCommunicationStepSize = false)"
+                        ),
+                    );
+                }
+            }
+        }
+        let end = t + h;
+        if let Some(stop) = self.stop_time {
+            if end > stop + time_tolerance(stop) {
+                return self.fail(
+                    call,
+                    format_args!(
+                        "the step would end at {end}, past stopTime = {stop} \
+                         given to fmi2SetupExperiment"
+                    ),
+                );
+            }
+        }
+        let status = match self.model.do_step(t, h, &mut self.log) {
+            StepOutcome::Ok => Fmi2Status::Ok,
+            StepOutcome::Warning => Fmi2Status::Warning,
+            StepOutcome::Error(message) => return self.fail(call, message),
+        };
+        self.time = end;
+        self.step_size.get_or_insert(h);
+        status
+    }
+
+    fn get_status(&mut self, call: Call, kind: c_int, out: StatusOut<'_>) -> Fmi2Status {
+        if !self.enter(call) {
+            return Fmi2Status::Error;
+        }
+        match (out, kind) {
+            (StatusOut::Status(value), k) if k == fmi2DoStepStatus => {
+                // Every step is synchronous, so the last one is always finished and fine.
+                let Some(value) = value else {
+                    return self.null(call, "value");
+                };
+                *value = Fmi2Status::Ok as c_int;
+                Fmi2Status::Ok
+            }
+            (StatusOut::Real(value), k) if k == fmi2LastSuccessfulTime => {
+                let Some(value) = value else {
+                    return self.null(call, "value");
+                };
+                *value = self.time;
+                Fmi2Status::Ok
+            }
+            (StatusOut::Boolean(value), k) if k == fmi2Terminated => {
+                let Some(value) = value else {
+                    return self.null(call, "value");
+                };
+                *value = fmi2False;
+                Fmi2Status::Ok
+            }
+            _ => {
+                // fmi2Discard: "the information is not available", which is not an error and
+                // leaves the state as it is.
+                self.log.line(
+                    Fmi2Status::Discard,
+                    super::variables::LogCategory::StatusWarning,
+                    &format!(
+                        "{}: status kind {kind} is not available here (the FMU steps synchronously)",
+                        call.name()
+                    ),
+                );
+                Fmi2Status::Discard
+            }
+        }
+    }
+
+    fn panicked(&mut self, call: Call, message: &str) {
+        self.state = FmiState::Fatal;
+        self.log.fatal(&format!(
+            "{}: internal error: {message}; the instance can only be freed",
+            call.name()
+        ));
+    }
+
+    fn state(&self) -> FmiState {
+        self.state
+    }
+}

@@ -1,0 +1,103 @@
+//! fmi2Instantiate: check what the importer passed, pick the model by GUID, build the
+//! instance. Refusals answer NULL and, when there is a logger to tell, say why.
+
+use super::boundary::c_str;
+use super::log::Logger;
+use super::registry::{self, ModelEntry};
+use super::types::*;
+use super::uri::resource_path;
+use libc::{c_char, c_int};
+use std::ptr;
+
+/// The logger an instance would use, if the importer gave one.
+pub(super) unsafe fn logger_from(
+    name: *const c_char,
+    functions: *const fmi2CallbackFunctions,
+    logging_on: bool,
+) -> Option<Logger> {
+    // SAFETY: `functions` is NULL or points to the importer's callback struct.
+    let callbacks = unsafe { functions.as_ref() }?;
+    // SAFETY: NULL or NUL-terminated, by the functions module's contract.
+    let name = unsafe { c_str(name) }.map(|n| n.to_string_lossy().into_owned());
+    Some(Logger::new(
+        name.as_deref().unwrap_or(""),
+        callbacks.logger?,
+        callbacks.component_environment,
+        logging_on,
+    ))
+}
+
+pub(super) unsafe fn instantiate(
+    instance_name: fmi2String,
+    fmu_type: c_int,
+    guid: fmi2String,
+    resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    logging_on: bool,
+    models: &'static [ModelEntry],
+) -> fmi2Component {
+    // Without a logger nothing can be reported; NULL is the whole answer.
+    // SAFETY: forwarded contract of fmi2Instantiate's arguments.
+    let Some(log) = (unsafe { logger_from(instance_name, functions, logging_on) }) else {
+        return ptr::null_mut();
+    };
+    let refuse = |message: &str| {
+        log.error(&format!("fmi2Instantiate: {message}"));
+        ptr::null_mut()
+    };
+    // SAFETY: logger_from succeeded, so `functions` is non-NULL; the struct is copied, since
+    // the importer need not keep it alive.
+    let callbacks = unsafe { *functions };
+    // SAFETY: NULL or NUL-terminated (contract), as for every string below.
+    match unsafe { c_str(instance_name) } {
+        None => return refuse("instanceName is NULL"),
+        Some(n) if n.to_string_lossy().trim().is_empty() => return refuse("instanceName is empty"),
+        Some(_) => {}
+    }
+    if callbacks.allocate_memory.is_none() || callbacks.free_memory.is_none() {
+        return refuse("functions->allocateMemory and functions->freeMemory must not be NULL");
+    }
+    if fmu_type != fmi2CoSimulation {
+        return if fmu_type == fmi2ModelExchange {
+            refuse("this FMU supports Co-Simulation only, not fmuType = fmi2ModelExchange")
+        } else {
+            refuse(&format!("unknown fmuType {fmu_type}"))
+        };
+    }
+    // SAFETY: as above.
+    let Some(guid) = (unsafe { c_str(guid) }) else {
+        return refuse("fmuGUID is NULL");
+    };
+    let guid = guid.to_string_lossy();
+    let Some(entry) = registry::find(models, &guid) else {
+        let known: Vec<String> = models
+            .iter()
+            .map(|m| format!("{} {}", m.identifier(), m.guid()))
+            .collect();
+        let known = if known.is_empty() {
+            "none".to_string()
+        } else {
+            known.join(", ")
+        };
+        return refuse(&format!(
+            "unknown GUID {guid}; the models of this binary are: {known}"
+        ));
+    };
+    // SAFETY: as above.
+    let resources = match unsafe { c_str(resource_location) } {
+        None => None,
+        Some(uri) => match resource_path(&uri.to_string_lossy()) {
+            Ok(path) => Some(path),
+            Err(message) => {
+                log.warning(&format!(
+                    "fmi2Instantiate: {message}; continuing without the resources folder"
+                ));
+                None
+            }
+        },
+    };
+    match entry.instantiate(log.clone(), resources) {
+        Ok(instance) => Box::into_raw(Box::new(instance)).cast(),
+        Err(message) => refuse(&format!("{}: {message}", entry.identifier())),
+    }
+}

@@ -1,0 +1,45 @@
+//! The FMI 2.0 Co-Simulation export layer, generic over [`model::FmuModel`]. It knows nothing
+//! of the models it exports.
+//!
+//! A model adapter implements [`model::FmuModel`] (its variable table and life-cycle hooks);
+//! the product crate lists its models with [`entry`] in a `static` slice and invokes
+//! [`export_fmi2!`] with it once. The layer then provides:
+//!
+//! * the exported C API ([`export_fmi2!`], bodies in [`functions`]), dispatching to the model
+//!   whose GUID the importer passes to `fmi2Instantiate` — one shared library serves every
+//!   listed model;
+//! * the FMI state machine, value-reference checks, logging and FMU-state (de)serialization;
+//! * modelDescription.xml ([`model_description`]), the GUID ([`guid`]), a table check
+//!   ([`check_variables`]) and documentation/index.html ([`documentation_html`]), all from the
+//!   same variable table the code uses;
+//! * `terminalsAndIcons/` ([`terminals`]): terminals over the table's variables and the icons.
+
+mod boundary;
+pub mod describe;
+mod documentation;
+mod export;
+mod fmu_state;
+pub mod functions;
+mod hash;
+mod instance;
+mod instantiate;
+mod log;
+pub mod model;
+mod png;
+mod registry;
+mod snapshots;
+mod state;
+pub mod terminals;
+pub mod types;
+mod uri;
+mod values;
+pub mod variables;
+
+#[cfg(test)]
+mod tests;
+
+/// The FMI 2.0 C types, shared with importers.
+pub use fmi_sys::fmi2;
+
+pub use describe::{check_variables, documentation_html, guid, model_description};
+pub use registry::{entry, ModelEntry};

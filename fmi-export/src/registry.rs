@@ -1,0 +1,90 @@
+//! The models a binary serves, as the product crate lists them for
+//! [`export_fmi2!`](crate::export_fmi2). One shared library may carry several FMUs, so
+//! fmi2Instantiate picks the model by the GUID the importer read from the archive's
+//! modelDescription.xml.
+
+use super::describe;
+use super::instance::{AnyInstance, Instance};
+use super::log::Logger;
+use super::model::FmuModel;
+use super::terminals::{self, TerminalGroup};
+use std::path::PathBuf;
+
+type TerminalsAndIcons = fn(&[TerminalGroup]) -> Result<Vec<(String, Vec<u8>)>, String>;
+type Instantiate = fn(Logger, Option<PathBuf>) -> Result<Box<dyn AnyInstance>, String>;
+
+/// One model of the registry, built with [`entry`]. Everything the packager needs is reachable
+/// from here without naming the model type.
+pub struct ModelEntry {
+    identifier: fn() -> &'static str,
+    guid: fn() -> &'static str,
+    model_description: fn() -> Result<String, String>,
+    documentation_html: fn(&str) -> String,
+    terminals_and_icons: TerminalsAndIcons,
+    instantiate: Instantiate,
+}
+
+fn model_identifier<M: FmuModel>() -> &'static str {
+    M::INFO.model_identifier
+}
+
+fn instantiate<M: FmuModel>(
+    log: Logger,
+    resources: Option<PathBuf>,
+) -> Result<Box<dyn AnyInstance>, String> {
+    Ok(Box::new(Instance::<M>::new(log, resources)?))
+}
+
+/// The registry entry of `M`; `const` so the registry can be a plain `static` array.
+pub const fn entry<M: FmuModel>() -> ModelEntry {
+    ModelEntry {
+        identifier: model_identifier::<M>,
+        guid: describe::guid::<M>,
+        model_description: describe::model_description::<M>,
+        documentation_html: describe::documentation_html::<M>,
+        terminals_and_icons: terminals::terminals_and_icons::<M>,
+        instantiate: instantiate::<M>,
+    }
+}
+
+impl ModelEntry {
+    /// `modelIdentifier`: the archive's name and the name of the binary inside it.
+    pub fn identifier(&self) -> &'static str {
+        (self.identifier)()
+    }
+
+    pub fn guid(&self) -> &'static str {
+        (self.guid)()
+    }
+
+    /// See [`describe::model_description`].
+    pub fn model_description(&self) -> Result<String, String> {
+        (self.model_description)()
+    }
+
+    /// See [`describe::documentation_html`].
+    pub fn documentation_html(&self, prose_html: &str) -> String {
+        (self.documentation_html)(prose_html)
+    }
+
+    /// See [`terminals::terminals_and_icons`].
+    pub fn terminals_and_icons(
+        &self,
+        groups: &[TerminalGroup],
+    ) -> Result<Vec<(String, Vec<u8>)>, String> {
+        (self.terminals_and_icons)(groups)
+    }
+
+    pub(crate) fn instantiate(
+        &self,
+        log: Logger,
+        resources: Option<PathBuf>,
+    ) -> Result<Box<dyn AnyInstance>, String> {
+        (self.instantiate)(log, resources)
+    }
+}
+
+/// The model of `models` whose GUID is `guid`.
+pub(crate) fn find(models: &'static [ModelEntry], guid: &str) -> Option<&'static ModelEntry> {
+    models.iter().find(|m| m.guid() == guid)
+}

@@ -1,0 +1,413 @@
+//! Drives the real extern "C" functions in-process, the way an importer does, with a logger
+//! that records every line.
+
+use crate::functions::*;
+use crate::guid;
+use crate::instance::AnyInstance;
+use crate::state::{Call, FmiState};
+use crate::tests::fixture::{Gain, Lag};
+use crate::types::*;
+use libc::{c_char, c_int, c_void, size_t};
+use std::ffi::{CStr, CString};
+use std::ptr;
+use std::sync::Mutex;
+
+#[derive(Debug, Clone)]
+pub(crate) struct Line {
+    pub(crate) instance: String,
+    pub(crate) status: c_int,
+    pub(crate) category: String,
+    pub(crate) format: String,
+    pub(crate) message: String,
+}
+
+#[derive(Default)]
+pub(crate) struct Recorder {
+    lines: Mutex<Vec<Line>>,
+}
+
+impl Recorder {
+    pub(crate) fn messages(&self) -> Vec<String> {
+        self.lines
+            .lock()
+            .unwrap()
+            .iter()
+            .map(|l| l.message.clone())
+            .collect()
+    }
+}
+
+unsafe fn text(p: *const c_char) -> String {
+    if p.is_null() {
+        "<NULL>".to_string()
+    } else {
+        // SAFETY: the FMU passes NUL-terminated strings to the logger.
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+    }
+}
+
+/// The logger, written as a plain function because stable Rust cannot define a variadic one.
+/// The FMU always calls it with the format "%s" and exactly one variadic argument, the
+/// message. On x86_64 System V and on AAPCS64 (Linux) the first variadic integer argument
+/// travels in the same register as a sixth fixed pointer parameter would, so reading it as
+/// `message` is what a C `va_arg(ap, const char*)` would see. (Apple's arm64 ABI passes
+/// variadic arguments on the stack; the tests are not built there.)
+extern "C" fn record(
+    env: fmi2ComponentEnvironment,
+    instance: fmi2String,
+    status: c_int,
+    category: fmi2String,
+    format: fmi2String,
+    message: fmi2String,
+) {
+    // SAFETY: `env` is the Recorder the test put in componentEnvironment, alive for the
+    // instance's whole life; the strings come from the FMU.
+    let recorder = unsafe { &*env.cast::<Recorder>() };
+    // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+    let line = unsafe {
+        Line {
+            instance: text(instance),
+            status,
+            category: text(category),
+            format: text(format),
+            message: text(message),
+        }
+    };
+    recorder.lines.lock().unwrap().push(line);
+}
+
+extern "C" fn allocate(nobj: size_t, size: size_t) -> *mut c_void {
+    // SAFETY: plain calloc; the FMU does not use it (canNotUseMemoryManagementFunctions).
+    unsafe { libc::calloc(nobj, size) }
+}
+
+extern "C" fn free(obj: *mut c_void) {
+    // SAFETY: only ever given what `allocate` returned.
+    unsafe { libc::free(obj) }
+}
+
+pub(crate) fn logger() -> fmi2CallbackLogger {
+    let f: extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        c_int,
+        fmi2String,
+        fmi2String,
+        fmi2String,
+    ) = record;
+    // SAFETY: same size (function pointers); the call-compatibility argument is on `record`.
+    unsafe { std::mem::transmute(f) }
+}
+
+pub(crate) fn callbacks(recorder: &Recorder) -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
+        logger: Some(logger()),
+        allocate_memory: Some(allocate),
+        free_memory: Some(free),
+        step_finished: None,
+        component_environment: (recorder as *const Recorder).cast_mut().cast(),
+    }
+}
+
+pub(crate) fn lag_guid() -> &'static str {
+    guid::<Lag>()
+}
+
+pub(crate) fn gain_guid() -> &'static str {
+    guid::<Gain>()
+}
+
+/// One instance and its log.
+pub(crate) struct Fmu {
+    pub(crate) c: fmi2Component,
+    pub(crate) recorder: Box<Recorder>,
+}
+
+impl Fmu {
+    pub(crate) fn try_new(guid: &str, resources: Option<&str>, logging_on: bool) -> Fmu {
+        let recorder = Box::<Recorder>::default();
+        let functions = callbacks(&recorder);
+        let name = CString::new("inst").unwrap();
+        let guid = CString::new(guid).unwrap();
+        let resources = resources.map(|r| CString::new(r).unwrap());
+        // SAFETY: valid strings and callbacks, as an importer passes them.
+        let c = unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                fmi2CoSimulation,
+                guid.as_ptr(),
+                resources.as_ref().map_or(ptr::null(), |r| r.as_ptr()),
+                &functions,
+                fmi2False,
+                c_int::from(logging_on),
+                crate::tests::fixture::registry(),
+            )
+        };
+        Fmu { c, recorder }
+    }
+
+    pub(crate) fn new(guid: &str) -> Fmu {
+        let f = Fmu::try_new(guid, None, true);
+        assert!(!f.c.is_null(), "instantiate failed: {:?}", f.lines());
+        f
+    }
+
+    pub(crate) fn lag() -> Fmu {
+        Fmu::new(lag_guid())
+    }
+
+    /// A Lag instance in StepComplete at t = 0.
+    pub(crate) fn lag_running() -> Fmu {
+        let f = Fmu::lag();
+        f.ok(f.setup(0.0, None));
+        f.ok(f.enter_init());
+        f.ok(f.exit_init());
+        f
+    }
+
+    pub(crate) fn lines(&self) -> Vec<Line> {
+        self.recorder.lines.lock().unwrap().clone()
+    }
+
+    pub(crate) fn clear_log(&self) {
+        self.recorder.lines.lock().unwrap().clear();
+    }
+
+    pub(crate) fn logged(&self, needle: &str) -> bool {
+        self.lines().iter().any(|l| l.message.contains(needle))
+    }
+
+    /// Asserts OK and shows the log otherwise.
+    pub(crate) fn ok(&self, status: Fmi2Status) {
+        assert_eq!(status, Fmi2Status::Ok, "log: {:#?}", self.lines());
+    }
+
+    pub(crate) fn any(&mut self) -> &mut dyn AnyInstance {
+        assert!(!self.c.is_null());
+        // SAFETY: a live component made by fmi2Instantiate.
+        unsafe { &mut **self.c.cast::<Box<dyn AnyInstance>>() }
+    }
+
+    pub(crate) fn state(&mut self) -> FmiState {
+        self.any().state()
+    }
+
+    pub(crate) fn setup(&self, start: f64, stop: Option<f64>) -> Fmi2Status {
+        let defined = c_int::from(stop.is_some());
+        // SAFETY: live component (every call below likewise).
+        unsafe { fmi2SetupExperiment(self.c, fmi2False, 0.0, start, defined, stop.unwrap_or(0.0)) }
+    }
+
+    pub(crate) fn enter_init(&self) -> Fmi2Status {
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        unsafe { fmi2EnterInitializationMode(self.c) }
+    }
+
+    pub(crate) fn exit_init(&self) -> Fmi2Status {
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        unsafe { fmi2ExitInitializationMode(self.c) }
+    }
+
+    pub(crate) fn step(&self, t: f64, h: f64) -> Fmi2Status {
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        unsafe { fmi2DoStep(self.c, t, h, fmi2True) }
+    }
+
+    pub(crate) fn get_real(&self, vr: u32) -> f64 {
+        let mut v = f64::NAN;
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        let status = unsafe { fmi2GetReal(self.c, &vr, 1, &mut v) };
+        self.ok(status);
+        v
+    }
+
+    pub(crate) fn get_int(&self, vr: u32) -> i32 {
+        let mut v = i32::MIN;
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        let status = unsafe { fmi2GetInteger(self.c, &vr, 1, &mut v) };
+        self.ok(status);
+        v
+    }
+
+    pub(crate) fn get_bool(&self, vr: u32) -> fmi2Boolean {
+        let mut v = -1;
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        let status = unsafe { fmi2GetBoolean(self.c, &vr, 1, &mut v) };
+        self.ok(status);
+        v
+    }
+
+    pub(crate) fn get_string(&self, vr: u32) -> String {
+        let mut p: fmi2String = ptr::null();
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        let status = unsafe { fmi2GetString(self.c, &vr, 1, &mut p) };
+        self.ok(status);
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        unsafe { text(p) }
+    }
+
+    pub(crate) fn set_reals(&self, vrs: &[u32], values: &[f64]) -> Fmi2Status {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
+    pub(crate) fn set_real(&self, vr: u32, value: f64) -> Fmi2Status {
+        self.set_reals(&[vr], &[value])
+    }
+
+    pub(crate) fn set_int(&self, vr: u32, value: i32) -> Fmi2Status {
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        unsafe { fmi2SetInteger(self.c, &vr, 1, &value) }
+    }
+
+    pub(crate) fn set_bool(&self, vr: u32, value: fmi2Boolean) -> Fmi2Status {
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        unsafe { fmi2SetBoolean(self.c, &vr, 1, &value) }
+    }
+
+    pub(crate) fn set_string(&self, vr: u32, value: &str) -> Fmi2Status {
+        let value = CString::new(value).unwrap();
+        let p = value.as_ptr();
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        unsafe { fmi2SetString(self.c, &vr, 1, &p) }
+    }
+
+    pub(crate) fn last_time(&self) -> f64 {
+        let mut t = f64::NAN;
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        let status = unsafe { fmi2GetRealStatus(self.c, fmi2LastSuccessfulTime, &mut t) };
+        self.ok(status);
+        t
+    }
+
+    pub(crate) fn get_state(&self) -> fmi2FMUstate {
+        let mut s: fmi2FMUstate = ptr::null_mut();
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        self.ok(unsafe { fmi2GetFMUstate(self.c, &mut s) });
+        assert!(!s.is_null());
+        s
+    }
+
+    pub(crate) fn set_state(&self, s: fmi2FMUstate) -> Fmi2Status {
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        unsafe { fmi2SetFMUstate(self.c, s) }
+    }
+
+    pub(crate) fn serialize(&self, s: fmi2FMUstate) -> Vec<u8> {
+        let mut size = 0;
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        self.ok(unsafe { fmi2SerializedFMUstateSize(self.c, s, &mut size) });
+        let mut bytes = vec![0u8; size];
+        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+        self.ok(unsafe {
+            fmi2SerializeFMUstate(self.c, s, bytes.as_mut_ptr().cast(), bytes.len())
+        });
+        bytes
+    }
+
+    pub(crate) fn deserialize(&self, bytes: &[u8]) -> (Fmi2Status, fmi2FMUstate) {
+        let mut s: fmi2FMUstate = ptr::null_mut();
+        let status =
+            // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
+            unsafe { fmi2DeSerializeFMUstate(self.c, bytes.as_ptr().cast(), bytes.len(), &mut s) };
+        (status, s)
+    }
+
+    /// Calls `call` with arguments a well-behaved master would pass (value references of
+    /// the right type, the saved state `saved`, its serialized `bytes`). FreeInstance is the
+    /// caller's business, since it ends the instance.
+    pub(crate) fn invoke(&self, call: Call, saved: fmi2FMUstate, bytes: &[u8]) -> Fmi2Status {
+        use crate::tests::fixture::vr;
+        let c = self.c;
+        // SAFETY: live component; every pointer below points into locals of this frame.
+        unsafe {
+            let mut real = 0.0;
+            let mut int = 0;
+            let mut boolean = 0;
+            let mut string: fmi2String = ptr::null();
+            match call {
+                Call::SetDebugLogging => fmi2SetDebugLogging(c, fmi2True, 0, ptr::null()),
+                Call::FreeInstance => panic!("FreeInstance is not invoked generically"),
+                Call::SetupExperiment => {
+                    fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0)
+                }
+                Call::EnterInitializationMode => fmi2EnterInitializationMode(c),
+                Call::ExitInitializationMode => fmi2ExitInitializationMode(c),
+                Call::Terminate => fmi2Terminate(c),
+                Call::Reset => fmi2Reset(c),
+                Call::GetReal => fmi2GetReal(c, &vr::U, 1, &mut real),
+                Call::GetInteger => fmi2GetInteger(c, &vr::COUNT, 1, &mut int),
+                Call::GetBoolean => fmi2GetBoolean(c, &vr::ENABLED, 1, &mut boolean),
+                Call::GetString => fmi2GetString(c, &vr::LABEL, 1, &mut string),
+                Call::SetReal => fmi2SetReal(c, &vr::U, 1, &1.0),
+                Call::SetInteger => fmi2SetInteger(c, &vr::N_SUB, 1, &2),
+                Call::SetBoolean => fmi2SetBoolean(c, &vr::ENABLED, 1, &fmi2True),
+                Call::SetString => {
+                    let s = c"text".as_ptr();
+                    fmi2SetString(c, &vr::LABEL, 1, &s)
+                }
+                Call::GetFMUstate => {
+                    let mut s = ptr::null_mut();
+                    fmi2GetFMUstate(c, &mut s)
+                }
+                Call::SetFMUstate => fmi2SetFMUstate(c, saved),
+                Call::FreeFMUstate => {
+                    let mut s = saved;
+                    fmi2FreeFMUstate(c, &mut s)
+                }
+                Call::SerializedFMUstateSize => {
+                    let mut size = 0;
+                    fmi2SerializedFMUstateSize(c, saved, &mut size)
+                }
+                Call::SerializeFMUstate => {
+                    let mut out = vec![0u8; bytes.len()];
+                    fmi2SerializeFMUstate(c, saved, out.as_mut_ptr().cast(), out.len())
+                }
+                Call::DeSerializeFMUstate => {
+                    let mut s = ptr::null_mut();
+                    fmi2DeSerializeFMUstate(c, bytes.as_ptr().cast(), bytes.len(), &mut s)
+                }
+                Call::GetDirectionalDerivative => fmi2GetDirectionalDerivative(
+                    c,
+                    ptr::null(),
+                    0,
+                    ptr::null(),
+                    0,
+                    ptr::null(),
+                    ptr::null_mut(),
+                ),
+                Call::SetRealInputDerivatives => {
+                    fmi2SetRealInputDerivatives(c, ptr::null(), 0, ptr::null(), ptr::null())
+                }
+                Call::GetRealOutputDerivatives => {
+                    fmi2GetRealOutputDerivatives(c, ptr::null(), 0, ptr::null(), ptr::null_mut())
+                }
+                Call::DoStep => fmi2DoStep(c, 0.0, 0.01, fmi2True),
+                Call::CancelStep => fmi2CancelStep(c),
+                Call::GetStatus => fmi2GetStatus(c, fmi2DoStepStatus, &mut int),
+                Call::GetRealStatus => fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut real),
+                Call::GetIntegerStatus => fmi2GetIntegerStatus(c, fmi2DoStepStatus, &mut int),
+                Call::GetBooleanStatus => fmi2GetBooleanStatus(c, fmi2Terminated, &mut boolean),
+                Call::GetStringStatus => fmi2GetStringStatus(c, fmi2PendingStatus, &mut string),
+            }
+        }
+    }
+
+    pub(crate) fn free(&mut self) {
+        if !self.c.is_null() {
+            // SAFETY: live component, freed once.
+            unsafe { fmi2FreeInstance(self.c) };
+            self.c = ptr::null_mut();
+        }
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        if self.c.is_null() {
+            return;
+        }
+        self.free();
+    }
+}

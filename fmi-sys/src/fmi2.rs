@@ -1,0 +1,380 @@
+//! The FMI 2.0 C types and function signatures, exactly as `fmi2FunctionTypes.h`
+//! and `fmi2TypesPlatform.h` declare them for the standard platforms. Both sides of the
+//! boundary use them: the exporter's `extern "C"` functions are checked against the
+//! `…TYPE` signatures below, and the importer calls through them.
+//!
+//! C enums (`fmi2Status`, `fmi2Type`, `fmi2StatusKind`) are passed as
+//! [`c_int`] rather than as Rust enums: an FMU returning an out-of-range value
+//! would otherwise be undefined behaviour on the Rust side.
+
+#![allow(non_camel_case_types, non_upper_case_globals)]
+
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr};
+
+/// `fmi2Component`: the FMU's opaque instance pointer.
+pub type fmi2Component = *mut c_void;
+/// `fmi2ComponentEnvironment`: the importer's opaque pointer handed back to callbacks.
+pub type fmi2ComponentEnvironment = *mut c_void;
+/// `fmi2FMUstate`: an opaque saved state owned by the FMU.
+pub type fmi2FMUstate = *mut c_void;
+/// `fmi2ValueReference`.
+pub type fmi2ValueReference = c_uint;
+/// `fmi2Real`.
+pub type fmi2Real = f64;
+/// `fmi2Integer`.
+pub type fmi2Integer = c_int;
+/// `fmi2Boolean`: `fmi2True` is 1, `fmi2False` is 0.
+pub type fmi2Boolean = c_int;
+/// `fmi2Char`.
+pub type fmi2Char = c_char;
+/// `fmi2String`: a NUL-terminated string owned by whoever passed it.
+pub type fmi2String = *const fmi2Char;
+/// `fmi2Byte`.
+pub type fmi2Byte = c_char;
+/// `fmi2Status` (`fmi2OK` = 0 … `fmi2Pending` = 5).
+pub type fmi2Status = c_int;
+/// `fmi2Type` (`fmi2ModelExchange` = 0, `fmi2CoSimulation` = 1).
+pub type fmi2Type = c_int;
+/// `fmi2StatusKind` (`fmi2DoStepStatus` = 0 … `fmi2Terminated` = 3).
+pub type fmi2StatusKind = c_int;
+
+/// `fmi2True`.
+pub const fmi2True: fmi2Boolean = 1;
+/// `fmi2False`.
+pub const fmi2False: fmi2Boolean = 0;
+/// `fmi2ModelExchange`.
+pub const fmi2ModelExchange: fmi2Type = 0;
+/// `fmi2CoSimulation`.
+pub const fmi2CoSimulation: fmi2Type = 1;
+/// `fmi2OK`.
+pub const fmi2OK: fmi2Status = 0;
+/// `fmi2Warning`.
+pub const fmi2Warning: fmi2Status = 1;
+/// `fmi2Discard`.
+pub const fmi2Discard: fmi2Status = 2;
+/// `fmi2Error`.
+pub const fmi2Error: fmi2Status = 3;
+/// `fmi2Fatal`.
+pub const fmi2Fatal: fmi2Status = 4;
+/// `fmi2Pending`.
+pub const fmi2Pending: fmi2Status = 5;
+
+/// `fmi2DoStepStatus`.
+pub const fmi2DoStepStatus: fmi2StatusKind = 0;
+/// `fmi2PendingStatus`.
+pub const fmi2PendingStatus: fmi2StatusKind = 1;
+/// `fmi2LastSuccessfulTime`.
+pub const fmi2LastSuccessfulTime: fmi2StatusKind = 2;
+/// `fmi2Terminated`.
+pub const fmi2Terminated: fmi2StatusKind = 3;
+
+/// `fmi2CallbackLogger`: C-variadic; the message is a `printf` format string.
+pub type fmi2CallbackLogger = unsafe extern "C" fn(
+    component_environment: fmi2ComponentEnvironment,
+    instance_name: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    message: fmi2String,
+    ...
+);
+/// `fmi2CallbackAllocateMemory`: `calloc`-like.
+pub type fmi2CallbackAllocateMemory = unsafe extern "C" fn(nobj: usize, size: usize) -> *mut c_void;
+/// `fmi2CallbackFreeMemory`: `free`-like.
+pub type fmi2CallbackFreeMemory = unsafe extern "C" fn(obj: *mut c_void);
+/// `fmi2StepFinished`: only used by FMUs that run `fmi2DoStep` asynchronously.
+pub type fmi2StepFinished =
+    unsafe extern "C" fn(component_environment: fmi2ComponentEnvironment, status: fmi2Status);
+
+/// `fmi2CallbackFunctions`, passed by pointer to `fmi2Instantiate`.
+///
+/// Some FMUs keep the pointer rather than copying the struct, so it must stay
+/// at a fixed address for the lifetime of the instance.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct fmi2CallbackFunctions {
+    /// Receives every log message of the instance.
+    pub logger: Option<fmi2CallbackLogger>,
+    /// Memory the FMU allocates on the importer's behalf.
+    pub allocate_memory: Option<fmi2CallbackAllocateMemory>,
+    /// Frees what `allocate_memory` returned.
+    pub free_memory: Option<fmi2CallbackFreeMemory>,
+    /// May be NULL; this importer never runs steps asynchronously.
+    pub step_finished: Option<fmi2StepFinished>,
+    /// Handed back unchanged as the first argument of `logger` and `step_finished`.
+    pub component_environment: fmi2ComponentEnvironment,
+}
+
+/// `fmi2GetTypesPlatform`.
+pub type fmi2GetTypesPlatformTYPE = unsafe extern "C" fn() -> *const c_char;
+/// `fmi2GetVersion`.
+pub type fmi2GetVersionTYPE = unsafe extern "C" fn() -> *const c_char;
+/// `fmi2SetDebugLogging`.
+pub type fmi2SetDebugLoggingTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    n_categories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status;
+/// `fmi2Instantiate`.
+pub type fmi2InstantiateTYPE = unsafe extern "C" fn(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    fmu_guid: fmi2String,
+    fmu_resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component;
+/// `fmi2FreeInstance`.
+pub type fmi2FreeInstanceTYPE = unsafe extern "C" fn(c: fmi2Component);
+/// `fmi2SetupExperiment`.
+pub type fmi2SetupExperimentTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    tolerance_defined: fmi2Boolean,
+    tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status;
+/// `fmi2EnterInitializationMode`.
+pub type fmi2EnterInitializationModeTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
+/// `fmi2ExitInitializationMode`.
+pub type fmi2ExitInitializationModeTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
+/// `fmi2Terminate`.
+pub type fmi2TerminateTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
+/// `fmi2Reset`.
+pub type fmi2ResetTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
+/// `fmi2GetReal`.
+pub type fmi2GetRealTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status;
+/// `fmi2GetInteger`.
+pub type fmi2GetIntegerTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status;
+/// `fmi2GetBoolean`.
+pub type fmi2GetBooleanTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status;
+/// `fmi2GetString`.
+pub type fmi2GetStringTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status;
+/// `fmi2SetReal`.
+pub type fmi2SetRealTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status;
+/// `fmi2SetInteger`.
+pub type fmi2SetIntegerTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status;
+/// `fmi2SetBoolean`.
+pub type fmi2SetBooleanTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status;
+/// `fmi2SetString`.
+pub type fmi2SetStringTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status;
+/// `fmi2GetFMUstate`.
+pub type fmi2GetFMUstateTYPE =
+    unsafe extern "C" fn(c: fmi2Component, fmu_state: *mut fmi2FMUstate) -> fmi2Status;
+/// `fmi2SetFMUstate`.
+pub type fmi2SetFMUstateTYPE =
+    unsafe extern "C" fn(c: fmi2Component, fmu_state: fmi2FMUstate) -> fmi2Status;
+/// `fmi2FreeFMUstate`.
+pub type fmi2FreeFMUstateTYPE =
+    unsafe extern "C" fn(c: fmi2Component, fmu_state: *mut fmi2FMUstate) -> fmi2Status;
+/// `fmi2SerializedFMUstateSize`.
+pub type fmi2SerializedFMUstateSizeTYPE =
+    unsafe extern "C" fn(c: fmi2Component, fmu_state: fmi2FMUstate, size: *mut usize) -> fmi2Status;
+/// `fmi2SerializeFMUstate`.
+pub type fmi2SerializeFMUstateTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    fmu_state: fmi2FMUstate,
+    serialized_state: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status;
+/// `fmi2DeSerializeFMUstate`.
+pub type fmi2DeSerializeFMUstateTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    serialized_state: *const fmi2Byte,
+    size: usize,
+    fmu_state: *mut fmi2FMUstate,
+) -> fmi2Status;
+/// `fmi2GetDirectionalDerivative`.
+pub type fmi2GetDirectionalDerivativeTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    v_unknown_ref: *const fmi2ValueReference,
+    n_unknown: usize,
+    v_known_ref: *const fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const fmi2Real,
+    dv_unknown: *mut fmi2Real,
+) -> fmi2Status;
+/// `fmi2SetRealInputDerivatives`.
+pub type fmi2SetRealInputDerivativesTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> fmi2Status;
+/// `fmi2GetRealOutputDerivatives`.
+pub type fmi2GetRealOutputDerivativesTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
+) -> fmi2Status;
+/// `fmi2DoStep`.
+pub type fmi2DoStepTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    current_communication_point: fmi2Real,
+    communication_step_size: fmi2Real,
+    no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+) -> fmi2Status;
+/// `fmi2CancelStep`.
+pub type fmi2CancelStepTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
+/// `fmi2GetStatus`.
+pub type fmi2GetStatusTYPE =
+    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status;
+/// `fmi2GetRealStatus`.
+pub type fmi2GetRealStatusTYPE =
+    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status;
+/// `fmi2GetIntegerStatus`.
+pub type fmi2GetIntegerStatusTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status;
+/// `fmi2GetBooleanStatus`.
+pub type fmi2GetBooleanStatusTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status;
+/// `fmi2GetStringStatus`.
+pub type fmi2GetStringStatusTYPE =
+    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;
+
+macro_rules! function_table {
+    ($($field:ident: $ty:ident = $name:literal,)*) => {
+        /// Every function of the FMI 2.0 common and Co-Simulation API, resolved
+        /// from one shared library.
+        ///
+        /// Calling any of them is `unsafe`: the pointers are only as good as the
+        /// FMU behind them, and the arguments must follow the FMI 2.0 rules.
+        #[derive(Debug, Clone, Copy)]
+        pub struct Functions {
+            $(
+                #[doc = concat!("`", $name, "`")]
+                pub $field: $ty,
+            )*
+        }
+
+        /// The C names of every function in [`Functions`], in declaration order.
+        pub const FUNCTION_NAMES: &[&str] = &[$($name),*];
+
+        impl Functions {
+            /// Builds the table from `lookup`, which maps a symbol name to its
+            /// address or to null when the library lacks it. Every missing name
+            /// is reported, not just the first, so a broken FMU is diagnosed in
+            /// one go.
+            ///
+            /// # Safety
+            ///
+            /// Every non-null address `lookup` returns must be a function with
+            /// the FMI 2.0 signature of the name it was asked for, and must stay
+            /// valid for as long as the table is used.
+            pub unsafe fn resolve(
+                mut lookup: impl FnMut(&CStr) -> *mut c_void,
+            ) -> Result<Self, Vec<&'static str>> {
+                let mut missing = Vec::new();
+                $(
+                    let name = CStr::from_bytes_with_nul(concat!($name, "\0").as_bytes())
+                        .expect("FMI function names contain no NUL");
+                    let $field = lookup(name);
+                    if $field.is_null() {
+                        missing.push($name);
+                    }
+                )*
+                if !missing.is_empty() {
+                    return Err(missing);
+                }
+                Ok(Functions {
+                    $(
+                        // SAFETY: the address is non-null (checked above) and,
+                        // by this function's contract, points to a function of
+                        // exactly this type; data and function pointers have the
+                        // same size and representation on every platform that
+                        // has dlsym.
+                        $field: unsafe { std::mem::transmute::<*mut c_void, $ty>($field) },
+                    )*
+                })
+            }
+        }
+    };
+}
+
+function_table! {
+    get_types_platform: fmi2GetTypesPlatformTYPE = "fmi2GetTypesPlatform",
+    get_version: fmi2GetVersionTYPE = "fmi2GetVersion",
+    set_debug_logging: fmi2SetDebugLoggingTYPE = "fmi2SetDebugLogging",
+    instantiate: fmi2InstantiateTYPE = "fmi2Instantiate",
+    free_instance: fmi2FreeInstanceTYPE = "fmi2FreeInstance",
+    setup_experiment: fmi2SetupExperimentTYPE = "fmi2SetupExperiment",
+    enter_initialization_mode: fmi2EnterInitializationModeTYPE = "fmi2EnterInitializationMode",
+    exit_initialization_mode: fmi2ExitInitializationModeTYPE = "fmi2ExitInitializationMode",
+    terminate: fmi2TerminateTYPE = "fmi2Terminate",
+    reset: fmi2ResetTYPE = "fmi2Reset",
+    get_real: fmi2GetRealTYPE = "fmi2GetReal",
+    get_integer: fmi2GetIntegerTYPE = "fmi2GetInteger",
+    get_boolean: fmi2GetBooleanTYPE = "fmi2GetBoolean",
+    get_string: fmi2GetStringTYPE = "fmi2GetString",
+    set_real: fmi2SetRealTYPE = "fmi2SetReal",
+    set_integer: fmi2SetIntegerTYPE = "fmi2SetInteger",
+    set_boolean: fmi2SetBooleanTYPE = "fmi2SetBoolean",
+    set_string: fmi2SetStringTYPE = "fmi2SetString",
+    get_fmu_state: fmi2GetFMUstateTYPE = "fmi2GetFMUstate",
+    set_fmu_state: fmi2SetFMUstateTYPE = "fmi2SetFMUstate",
+    free_fmu_state: fmi2FreeFMUstateTYPE = "fmi2FreeFMUstate",
+    serialized_fmu_state_size: fmi2SerializedFMUstateSizeTYPE = "fmi2SerializedFMUstateSize",
+    serialize_fmu_state: fmi2SerializeFMUstateTYPE = "fmi2SerializeFMUstate",
+    deserialize_fmu_state: fmi2DeSerializeFMUstateTYPE = "fmi2DeSerializeFMUstate",
+    get_directional_derivative: fmi2GetDirectionalDerivativeTYPE = "fmi2GetDirectionalDerivative",
+    set_real_input_derivatives: fmi2SetRealInputDerivativesTYPE = "fmi2SetRealInputDerivatives",
+    get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE = "fmi2GetRealOutputDerivatives",
+    do_step: fmi2DoStepTYPE = "fmi2DoStep",
+    cancel_step: fmi2CancelStepTYPE = "fmi2CancelStep",
+    get_status: fmi2GetStatusTYPE = "fmi2GetStatus",
+    get_real_status: fmi2GetRealStatusTYPE = "fmi2GetRealStatus",
+    get_integer_status: fmi2GetIntegerStatusTYPE = "fmi2GetIntegerStatus",
+    get_boolean_status: fmi2GetBooleanStatusTYPE = "fmi2GetBooleanStatus",
+    get_string_status: fmi2GetStringStatusTYPE = "fmi2GetStringStatus",
+}
