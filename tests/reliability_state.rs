@@ -285,12 +285,12 @@ fn damaged_foreign_and_other_version_bytes_are_refused_and_change_nothing() {
         longer.push(0);
         cases.push(("one byte too many".into(), longer, ""));
         let mut version = good.clone();
-        version[layout.version.clone()].copy_from_slice(&3u32.to_le_bytes());
+        version[layout.version.clone()].copy_from_slice(&99u32.to_le_bytes());
         reseal(&mut version);
         cases.push((
-            "format version 3".into(),
+            "format version 99".into(),
             version,
-            "FMU state format version 3 is not supported",
+            "FMU state format version 99 is not supported",
         ));
         cases.push((
             "the other model's state".into(),

@@ -28,7 +28,8 @@ fn checksum(bytes: &[u8]) -> u64 {
     h.finish()
 }
 /// 2: the controller's estimated model, hold and observer, the leg's joints and sensors.
-pub(crate) const FORMAT_VERSION: u32 = 2;
+/// 3: the controller's stop, brake, hold, fault and homing as one state (controller/stop.rs).
+pub(crate) const FORMAT_VERSION: u32 = 3;
 
 /// What the layer itself must restore, besides the model.
 #[derive(Debug, Clone, Copy, PartialEq)]

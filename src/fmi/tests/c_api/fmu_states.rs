@@ -103,7 +103,7 @@ fn damaged_or_foreign_bytes_are_refused_and_change_nothing() {
     };
     let other_model = fmu_state::encode(gain_guid(), &layer, &[0; 8]);
     let mut foreign_version = bytes.clone();
-    foreign_version[8..12].copy_from_slice(&3u32.to_le_bytes());
+    foreign_version[8..12].copy_from_slice(&99u32.to_le_bytes());
     let mut corrupted = bytes.clone();
     // Inside the model's part, past every header field.
     let model_byte = bytes.len() - 20;
@@ -119,7 +119,7 @@ fn damaged_or_foreign_bytes_are_refused_and_change_nothing() {
         (
             "foreign version",
             foreign_version,
-            "format version 3 is not supported",
+            "format version 99 is not supported",
         ),
         ("other model", other_model, "belongs to the model with GUID"),
         (

@@ -1,0 +1,142 @@
+//! The first stage of a step: the inputs checked by the supervisor and made into the sample
+//! the law computes with.
+
+use super::params::Params;
+use super::stop::StopState;
+use super::supervisor::{self, Fault, Sample};
+use nalgebra::Vector2;
+
+/// The sample of one step, as the law may use it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Supervised {
+    /// the inputs, sanitised; an untrusted posture replaced by the brake's estimate
+    pub x: Sample,
+    /// what the supervisor could not trust in the inputs, if anything
+    pub fault: Option<Fault>,
+    /// the measured posture can be trusted this sample
+    pub posture_trusted: bool,
+    /// the speed a stop brakes from: the measured one when it can be trusted, else the last
+    /// trusted one, within ±dq_max (a glitch must not become a braking reference)
+    pub brake_from: Vector2<f64>,
+}
+
+/// Check the inputs before anything uses them, and make them a sample the law can use.
+/// `last_trusted` is the last sample without a fault, `stop` the state before this sample.
+pub fn supervise(
+    t: f64,
+    input: &Sample,
+    last_trusted: &Sample,
+    stop: &StopState,
+    p: &Params,
+) -> Supervised {
+    let fault = supervisor::check_inputs(input, p);
+    let posture_trusted = fault.is_none_or(|f| !f.posture_untrusted());
+    let mut x = supervisor::sanitize(input, last_trusted);
+    if p.adapt && !posture_trusted {
+        // Where the leg is cannot be trusted: the law takes it to be where the stop's brake
+        // has taken it from the last trusted posture, and damps it towards the brake's
+        // speed with the measured speeds while those are sane (open loop when they are
+        // not), until a trusted reading comes (docs/paper-flaws.md).
+        let from = last_trusted.dq.map(|v| v.clamp(-p.dq_max, p.dq_max));
+        let brake = stop.brake_at(t, from);
+        x.q = last_trusted.q + brake.displacement(t, p.t_brake);
+        let speeds_sane = input
+            .dq
+            .iter()
+            .all(|v| v.is_finite() && v.abs() <= p.dq_max);
+        if !speeds_sane {
+            x.dq = brake.reference(t, p.t_brake).0;
+        }
+    }
+    let brake_from = if fault.is_some() {
+        last_trusted.dq
+    } else {
+        x.dq
+    }
+    .map(|v| v.clamp(-p.dq_max, p.dq_max));
+    Supervised {
+        x,
+        fault,
+        posture_trusted,
+        brake_from,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::stop::{Brake, Braking};
+    use super::*;
+
+    fn last() -> Sample {
+        Sample {
+            q: Vector2::new(0.6, -1.1),
+            dq: Vector2::new(0.3, -0.2),
+            fh: Vector2::zeros(),
+            resume: false,
+        }
+    }
+
+    fn stopped_at(t_stop: f64) -> StopState {
+        StopState::Stopped {
+            braking: Braking::Open(Brake {
+                t_stop,
+                dq_stop: Vector2::new(0.4, -0.4),
+            }),
+            fault: None,
+            homing: None,
+        }
+    }
+
+    #[test]
+    fn sane_inputs_pass_as_they_are() {
+        let p = Params::default();
+        let mut x = last();
+        x.q[0] = 0.7;
+        let s = supervise(1.0, &x, &last(), &stopped_at(0.0), &p);
+        assert_eq!((s.x, s.fault, s.posture_trusted), (x, None, true));
+        assert_eq!(s.brake_from, x.dq);
+    }
+
+    /// An untrusted posture (adapt): the leg is taken to be where the running stop's brake has
+    /// taken it from the last trusted posture; speeds beyond dq_max are the brake's.
+    #[test]
+    fn an_untrusted_posture_is_the_brakes_estimate() {
+        let p = Params::default();
+        let mut x = last();
+        x.q[1] = f64::NAN;
+        x.dq[0] = 2.0 * p.dq_max;
+        let stop = stopped_at(1.0);
+        let t = 1.0 + p.t_brake / 2.0;
+        let s = supervise(t, &x, &last(), &stop, &p);
+        assert!(!s.posture_trusted);
+        assert!(matches!(s.fault, Some(Fault::NonFinite { input: 1 })));
+        let brake = stop.braking().brake().unwrap();
+        assert_eq!(s.x.q, last().q + brake.displacement(t, p.t_brake));
+        assert_eq!(s.x.dq, brake.reference(t, p.t_brake).0);
+        assert_eq!(s.brake_from, last().dq, "the last trusted speed");
+        // the paper's law only sanitises: the last trusted angle, the measured speed
+        let off = Params {
+            adapt: false,
+            ..Params::default()
+        };
+        let s = supervise(t, &x, &last(), &stop, &off);
+        assert_eq!(s.x.q, Vector2::new(last().q[0], last().q[1]));
+        assert_eq!(s.x.dq[0], 2.0 * p.dq_max);
+    }
+
+    /// A force fault leaves the posture trusted; the speed it brakes from is the last trusted
+    /// one, within ±dq_max.
+    #[test]
+    fn a_force_fault_keeps_the_posture() {
+        let p = Params::default();
+        let mut x = last();
+        x.fh = Vector2::new(p.fh_max * 2.0, 0.0);
+        let mut before = last();
+        before.dq[0] = 10.0 * p.dq_max;
+        let s = supervise(3.0, &x, &before, &StopState::START, &p);
+        assert!(s.posture_trusted);
+        assert!(matches!(s.fault, Some(Fault::Force { .. })));
+        assert_eq!(s.x.q, x.q);
+        assert_eq!(s.brake_from, Vector2::new(p.dq_max, before.dq[1]));
+    }
+}
