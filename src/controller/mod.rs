@@ -250,8 +250,10 @@ impl MultiModeController {
 
     /// One sample at time t; the command is held over [t, t + h]. The stages run in the
     /// order of ARCHITECTURE.md (inside the controller): supervise, observe, close cycles,
-    /// reference, factors, law, saturate, transition; only the last commits the new state,
-    /// apart from the cycle's evaluation, the observer's sample and the resume's re-anchoring.
+    /// reference, factors, law, saturate, transition. The law reads the state as it was before
+    /// the sample, so only the transition commits the new one; the stages before the law
+    /// commit what the law must already see (the last trusted sample, the observer's sample,
+    /// the cycles' evaluations, and a resume's re-anchored phase and cleared q̇_h).
     pub fn step(&mut self, t: f64, h: f64, input: &Sample) -> Command {
         let mut events = Events::default();
 
