@@ -78,11 +78,16 @@ fn packaged(name: &str) -> Fmu {
     );
     let fmu = Fmu::unpack(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let packed = std::fs::metadata(&path).and_then(|m| m.modified());
-    let sources = newest(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src"));
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let sources = ["src", "fmi-export/src", "fmi-sys/src"]
+        .iter()
+        .map(|d| newest(&root.join(d)))
+        .max()
+        .unwrap_or(std::time::SystemTime::UNIX_EPOCH);
     if let Ok(packed) = packed {
         assert!(
             packed >= sources,
-            "{} is older than the sources in src/: run `cargo run --release -p fmu-build -- --no-cosim` again",
+            "{} is older than its sources: run `cargo run --release -p fmu-build -- --no-cosim` again",
             path.display()
         );
     }

@@ -8,7 +8,8 @@
 mod alloc_ffi;
 
 use alloc_ffi::{allocations, Fmu, CONTROLLER_TO_LEG, LEG_TO_CONTROLLER};
-use fmi_export::types::{fmi2False, fmi2True, Fmi2Status};
+use fmi_import::ffi::{fmi2False, fmi2True};
+use fmi_import::Status;
 
 const H: f64 = 1e-3;
 const MODES: [&str; 3] = ["safety-stop", "robot-dominant", "patient-dominant"];
@@ -33,7 +34,7 @@ struct Loop {
 struct Step {
     mode: i32,
     allocations: u64,
-    status: Fmi2Status,
+    status: Status,
 }
 
 impl Loop {
@@ -102,7 +103,7 @@ impl Loop {
         self.ctrl.get_integer(&self.ints, &mut ints);
         self.ctrl.get_boolean(&self.stop_flag, &mut flag);
         self.leg.set_real(&self.leg_in, &u);
-        self.leg.do_step(t, H);
+        let _ = self.leg.do_step(t, H); // checked inside
         let allocations = allocations() - before;
         self.k += 1;
         Step {
@@ -133,7 +134,7 @@ impl Tally {
             self.switches += 1;
             *previous_mode = s.mode;
         }
-        if s.status == Fmi2Status::Warning {
+        if s.status == Status::Warning {
             self.warnings += 1;
         }
         if lines_after > lines_before {

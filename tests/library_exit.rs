@@ -5,11 +5,10 @@
 //! what can go wrong happens after `main` returns: an exit handler the library left registered
 //! would run after the library was unmapped and kill the child with SIGSEGV.
 
-#[path = "reliability_support.rs"]
-mod support;
+mod common;
 
+use common::reliability::*;
 use std::process::Command;
-use support::*;
 
 /// Set in the child to the case it runs.
 const CASE: &str = "REHAB_FMU_EXIT_CASE";

@@ -8,7 +8,6 @@
 mod alloc_ffi;
 
 use alloc_ffi::{live_bytes, take_peak_bytes, Fmu, CONTROLLER_TO_LEG, LEG_TO_CONTROLLER};
-use fmi_export::functions as f;
 use std::ptr;
 
 const H: f64 = 1e-3;
@@ -76,12 +75,12 @@ fn state_size(fmu: &Fmu) -> usize {
     let mut size = 0;
     // SAFETY: a live instance; the state is made, measured and freed here.
     unsafe {
-        assert_eq!(f::fmi2GetFMUstate(fmu.c, &mut state) as i32, 0);
+        assert_eq!((fmu.fx().get_fmu_state)(fmu.c(), &mut state) as i32, 0);
         assert_eq!(
-            f::fmi2SerializedFMUstateSize(fmu.c, state, &mut size) as i32,
+            (fmu.fx().serialized_fmu_state_size)(fmu.c(), state, &mut size) as i32,
             0
         );
-        assert_eq!(f::fmi2FreeFMUstate(fmu.c, &mut state) as i32, 0);
+        assert_eq!((fmu.fx().free_fmu_state)(fmu.c(), &mut state) as i32, 0);
     }
     size
 }
@@ -111,10 +110,10 @@ fn nothing_grows_with_the_length_of_a_run() {
             let t = k as f64 * H;
             leg.get_real(&leg_out, &mut x);
             ctrl.set_real(&ctrl_in, &x);
-            ctrl.do_step(t, H);
+            let _ = ctrl.do_step(t, H); // checked inside
             ctrl.get_real(&ctrl_out, &mut u);
             leg.set_real(&leg_in, &u);
-            leg.do_step(t, H);
+            let _ = leg.do_step(t, H); // checked inside
             k += 1;
         }
         *seen = (live_bytes() - held, (state_size(&ctrl), state_size(&leg)));

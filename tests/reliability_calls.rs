@@ -4,85 +4,25 @@
 //! what they should; forbidden ones answer fmi2Error with an "illegal call sequence" line and
 //! leave an instance that can still be read, reset and freed. fmi2Reset restores the defaults.
 
-#[path = "reliability_support.rs"]
-mod support;
+mod common;
 
+use common::reliability::*;
 use fmi_import::{ffi, Causality, Instance, Status, VarType};
 use std::ffi::{c_int, CStr, CString};
 use std::ptr;
-use support::*;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Call {
-    SetDebugLogging,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-}
+/// An FMI function, by its C name.
+type Call = &'static str;
 
-const CALLS: [Call; 30] = [
-    Call::SetDebugLogging,
-    Call::SetupExperiment,
-    Call::EnterInitializationMode,
-    Call::ExitInitializationMode,
-    Call::Terminate,
-    Call::Reset,
-    Call::GetReal,
-    Call::GetInteger,
-    Call::GetBoolean,
-    Call::GetString,
-    Call::SetReal,
-    Call::SetInteger,
-    Call::SetBoolean,
-    Call::SetString,
-    Call::GetFMUstate,
-    Call::SetFMUstate,
-    Call::FreeFMUstate,
-    Call::SerializedFMUstateSize,
-    Call::SerializeFMUstate,
-    Call::DeSerializeFMUstate,
-    Call::GetDirectionalDerivative,
-    Call::SetRealInputDerivatives,
-    Call::GetRealOutputDerivatives,
-    Call::DoStep,
-    Call::CancelStep,
-    Call::GetStatus,
-    Call::GetRealStatus,
-    Call::GetIntegerStatus,
-    Call::GetBooleanStatus,
-    Call::GetStringStatus,
-];
-
-impl Call {
-    fn name(self) -> String {
-        format!("fmi2{self:?}")
-    }
+/// Every function of the FMI 2.0 API, from the one declaration of it the importer and the
+/// exporter share, except those that take no instance or make or end one.
+fn calls() -> impl Iterator<Item = Call> {
+    ffi::FUNCTION_NAMES.iter().copied().filter(|name| {
+        !matches!(
+            *name,
+            "fmi2GetTypesPlatform" | "fmi2GetVersion" | "fmi2Instantiate" | "fmi2FreeInstance"
+        )
+    })
 }
 
 /// The states an instance of a synchronous FMU can be driven to by real calls.
@@ -125,29 +65,30 @@ impl State {
 /// free (and this FMU also lets it change logging and handle its saved states).
 fn allowed(call: Call, state: State) -> bool {
     let row = match call {
-        Call::SetDebugLogging => "yyyyy",
-        Call::Reset => "yyyyy",
-        Call::SetupExperiment | Call::EnterInitializationMode => "y....",
-        Call::ExitInitializationMode => ".y...",
-        Call::Terminate => "..y..",
-        Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => ".yyyy",
-        Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => "yyy..",
-        Call::GetFMUstate => "yyyy.",
-        Call::SetFMUstate
-        | Call::FreeFMUstate
-        | Call::SerializedFMUstateSize
-        | Call::SerializeFMUstate
-        | Call::DeSerializeFMUstate => "yyyyy",
-        Call::GetDirectionalDerivative => ".yyyy",
-        Call::SetRealInputDerivatives => "yyy..",
-        Call::GetRealOutputDerivatives => "..yyy",
-        Call::DoStep => "..y..",
-        Call::CancelStep => ".....",
-        Call::GetStatus
-        | Call::GetRealStatus
-        | Call::GetIntegerStatus
-        | Call::GetBooleanStatus
-        | Call::GetStringStatus => "..yy.",
+        "fmi2SetDebugLogging" => "yyyyy",
+        "fmi2Reset" => "yyyyy",
+        "fmi2SetupExperiment" | "fmi2EnterInitializationMode" => "y....",
+        "fmi2ExitInitializationMode" => ".y...",
+        "fmi2Terminate" => "..y..",
+        "fmi2GetReal" | "fmi2GetInteger" | "fmi2GetBoolean" | "fmi2GetString" => ".yyyy",
+        "fmi2SetReal" | "fmi2SetInteger" | "fmi2SetBoolean" | "fmi2SetString" => "yyy..",
+        "fmi2GetFMUstate" => "yyyy.",
+        "fmi2SetFMUstate"
+        | "fmi2FreeFMUstate"
+        | "fmi2SerializedFMUstateSize"
+        | "fmi2SerializeFMUstate"
+        | "fmi2DeSerializeFMUstate" => "yyyyy",
+        "fmi2GetDirectionalDerivative" => ".yyyy",
+        "fmi2SetRealInputDerivatives" => "yyy..",
+        "fmi2GetRealOutputDerivatives" => "..yyy",
+        "fmi2DoStep" => "..y..",
+        "fmi2CancelStep" => ".....",
+        "fmi2GetStatus"
+        | "fmi2GetRealStatus"
+        | "fmi2GetIntegerStatus"
+        | "fmi2GetBooleanStatus"
+        | "fmi2GetStringStatus" => "..yy.",
+        other => panic!("the matrix has no row for {other}"),
     };
     let column = match state {
         State::Instantiated | State::AfterReset => 0,
@@ -163,11 +104,11 @@ fn allowed(call: Call, state: State) -> bool {
 fn answer(call: Call) -> Status {
     match call {
         // the capabilities the XML declares false
-        Call::GetDirectionalDerivative
-        | Call::SetRealInputDerivatives
-        | Call::GetRealOutputDerivatives => Status::Error,
+        "fmi2GetDirectionalDerivative"
+        | "fmi2SetRealInputDerivatives"
+        | "fmi2GetRealOutputDerivatives" => Status::Error,
         // status kinds a synchronous FMU does not have
-        Call::GetIntegerStatus | Call::GetStringStatus => Status::Discard,
+        "fmi2GetIntegerStatus" | "fmi2GetStringStatus" => Status::Discard,
         _ => Status::Ok,
     }
 }
@@ -178,11 +119,11 @@ fn after(call: Call, state: State, status: Status) -> &'static str {
         return "Error";
     }
     match call {
-        Call::EnterInitializationMode => "InitializationMode",
-        Call::ExitInitializationMode | Call::DoStep => "StepComplete",
-        Call::Terminate => "Terminated",
+        "fmi2EnterInitializationMode" => "InitializationMode",
+        "fmi2ExitInitializationMode" | "fmi2DoStep" => "StepComplete",
+        "fmi2Terminate" => "Terminated",
         // the saved state comes from Instantiated
-        Call::Reset | Call::SetFMUstate => "Instantiated",
+        "fmi2Reset" | "fmi2SetFMUstate" => "Instantiated",
         _ => state.fmi_name(),
     }
 }
@@ -275,53 +216,53 @@ fn invoke(f: &Fmus, m: Model, s: &mut Subject, call: Call, state: State) -> Stat
     // every out-pointer points to a local, and `s.saved` is a live state of this instance.
     let raw = unsafe {
         match call {
-            Call::SetDebugLogging => (fx.set_debug_logging)(c, ffi::fmi2True, 0, ptr::null()),
-            Call::SetupExperiment => (fx.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0),
-            Call::EnterInitializationMode => (fx.enter_initialization_mode)(c),
-            Call::ExitInitializationMode => (fx.exit_initialization_mode)(c),
-            Call::Terminate => (fx.terminate)(c),
-            Call::Reset => (fx.reset)(c),
-            Call::GetReal => {
+            "fmi2SetDebugLogging" => (fx.set_debug_logging)(c, ffi::fmi2True, 0, ptr::null()),
+            "fmi2SetupExperiment" => (fx.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0),
+            "fmi2EnterInitializationMode" => (fx.enter_initialization_mode)(c),
+            "fmi2ExitInitializationMode" => (fx.exit_initialization_mode)(c),
+            "fmi2Terminate" => (fx.terminate)(c),
+            "fmi2Reset" => (fx.reset)(c),
+            "fmi2GetReal" => {
                 let vr = vrs(readable(f, m, VarType::Real));
                 let mut v = vec![0.0; vr.len()];
                 (fx.get_real)(c, vr.as_ptr(), vr.len(), v.as_mut_ptr())
             }
-            Call::GetInteger => {
+            "fmi2GetInteger" => {
                 let vr = vrs(readable(f, m, VarType::Integer));
                 let mut v = vec![0; vr.len()];
                 (fx.get_integer)(c, vr.as_ptr(), vr.len(), v.as_mut_ptr())
             }
-            Call::GetBoolean => {
+            "fmi2GetBoolean" => {
                 let vr = vrs(readable(f, m, VarType::Boolean));
                 let mut v = vec![0; vr.len()];
                 (fx.get_boolean)(c, vr.as_ptr(), vr.len(), v.as_mut_ptr())
             }
-            Call::GetString => {
+            "fmi2GetString" => {
                 let vr = vrs(readable(f, m, VarType::String));
                 let mut v = vec![ptr::null(); vr.len()];
                 (fx.get_string)(c, vr.as_ptr(), vr.len(), v.as_mut_ptr())
             }
-            Call::SetReal => {
+            "fmi2SetReal" => {
                 let vr = vrs(settable(f, m, VarType::Real, state));
                 let v = vec![0.5; vr.len()];
                 (fx.set_real)(c, vr.as_ptr(), vr.len(), v.as_ptr())
             }
-            Call::SetInteger => {
+            "fmi2SetInteger" => {
                 let vr = vrs(settable(f, m, VarType::Integer, state));
                 let v = vec![1; vr.len()];
                 (fx.set_integer)(c, vr.as_ptr(), vr.len(), v.as_ptr())
             }
-            Call::SetBoolean => {
+            "fmi2SetBoolean" => {
                 let vr = vrs(settable(f, m, VarType::Boolean, state));
                 let v = vec![ffi::fmi2False; vr.len()];
                 (fx.set_boolean)(c, vr.as_ptr(), vr.len(), v.as_ptr())
             }
-            Call::SetString => {
+            "fmi2SetString" => {
                 let vr = vrs(settable(f, m, VarType::String, state));
                 let v = vec![scenario.as_ptr(); vr.len()];
                 (fx.set_string)(c, vr.as_ptr(), vr.len(), v.as_ptr())
             }
-            Call::GetFMUstate => {
+            "fmi2GetFMUstate" => {
                 let mut st = ptr::null_mut();
                 let r = (fx.get_fmu_state)(c, &mut st);
                 if r == ffi::fmi2OK {
@@ -329,15 +270,15 @@ fn invoke(f: &Fmus, m: Model, s: &mut Subject, call: Call, state: State) -> Stat
                 }
                 r
             }
-            Call::SetFMUstate => (fx.set_fmu_state)(c, s.saved),
-            Call::FreeFMUstate => {
+            "fmi2SetFMUstate" => (fx.set_fmu_state)(c, s.saved),
+            "fmi2FreeFMUstate" => {
                 let r = (fx.free_fmu_state)(c, &mut s.saved);
                 if r == ffi::fmi2OK {
                     assert!(s.saved.is_null(), "fmi2FreeFMUstate leaves NULL");
                 }
                 r
             }
-            Call::SerializedFMUstateSize => {
+            "fmi2SerializedFMUstateSize" => {
                 let mut n = 0;
                 let r = (fx.serialized_fmu_state_size)(c, s.saved, &mut n);
                 if r == ffi::fmi2OK {
@@ -345,7 +286,7 @@ fn invoke(f: &Fmus, m: Model, s: &mut Subject, call: Call, state: State) -> Stat
                 }
                 r
             }
-            Call::SerializeFMUstate => {
+            "fmi2SerializeFMUstate" => {
                 let mut out = vec![0u8; s.bytes.len()];
                 let r = (fx.serialize_fmu_state)(c, s.saved, out.as_mut_ptr().cast(), out.len());
                 if r == ffi::fmi2OK {
@@ -353,11 +294,11 @@ fn invoke(f: &Fmus, m: Model, s: &mut Subject, call: Call, state: State) -> Stat
                 }
                 r
             }
-            Call::DeSerializeFMUstate => {
+            "fmi2DeSerializeFMUstate" => {
                 let mut st = ptr::null_mut();
                 (fx.deserialize_fmu_state)(c, s.bytes.as_ptr().cast(), s.bytes.len(), &mut st)
             }
-            Call::GetDirectionalDerivative => {
+            "fmi2GetDirectionalDerivative" => {
                 let (unknown, known) = (
                     f.vrs(m, Causality::Output, VarType::Real)[0],
                     f.vrs(m, Causality::Input, VarType::Real)[0],
@@ -374,18 +315,18 @@ fn invoke(f: &Fmus, m: Model, s: &mut Subject, call: Call, state: State) -> Stat
                     out.as_mut_ptr(),
                 )
             }
-            Call::SetRealInputDerivatives => {
+            "fmi2SetRealInputDerivatives" => {
                 let vr = f.vrs(m, Causality::Input, VarType::Real)[0];
                 (fx.set_real_input_derivatives)(c, &vr, 1, &1, &0.0)
             }
-            Call::GetRealOutputDerivatives => {
+            "fmi2GetRealOutputDerivatives" => {
                 let vr = f.vrs(m, Causality::Output, VarType::Real)[0];
                 let mut out = 0.0;
                 (fx.get_real_output_derivatives)(c, &vr, 1, &1, &mut out)
             }
-            Call::DoStep => (fx.do_step)(c, s.t, H, ffi::fmi2True),
-            Call::CancelStep => (fx.cancel_step)(c),
-            Call::GetStatus => {
+            "fmi2DoStep" => (fx.do_step)(c, s.t, H, ffi::fmi2True),
+            "fmi2CancelStep" => (fx.cancel_step)(c),
+            "fmi2GetStatus" => {
                 let mut v: c_int = -1;
                 let r = (fx.get_status)(c, 0, &mut v);
                 if r == ffi::fmi2OK {
@@ -393,7 +334,7 @@ fn invoke(f: &Fmus, m: Model, s: &mut Subject, call: Call, state: State) -> Stat
                 }
                 r
             }
-            Call::GetRealStatus => {
+            "fmi2GetRealStatus" => {
                 let mut v = -1.0;
                 let r = (fx.get_real_status)(c, 2, &mut v);
                 if r == ffi::fmi2OK {
@@ -401,11 +342,11 @@ fn invoke(f: &Fmus, m: Model, s: &mut Subject, call: Call, state: State) -> Stat
                 }
                 r
             }
-            Call::GetIntegerStatus => {
+            "fmi2GetIntegerStatus" => {
                 let mut v = 0;
                 (fx.get_integer_status)(c, 1, &mut v)
             }
-            Call::GetBooleanStatus => {
+            "fmi2GetBooleanStatus" => {
                 let mut v = -1;
                 let r = (fx.get_boolean_status)(c, 3, &mut v);
                 if r == ffi::fmi2OK {
@@ -413,10 +354,11 @@ fn invoke(f: &Fmus, m: Model, s: &mut Subject, call: Call, state: State) -> Stat
                 }
                 r
             }
-            Call::GetStringStatus => {
+            "fmi2GetStringStatus" => {
                 let mut v = ptr::null();
                 (fx.get_string_status)(c, 1, &mut v)
             }
+            other => panic!("no call written for {other}"),
         }
     };
     Status::from_raw(raw)
@@ -442,14 +384,14 @@ fn every_function_in_every_state_answers_as_the_standard_says() {
     let mut checked = 0;
     for m in Model::BOTH {
         for state in STATES {
-            for call in CALLS {
+            for call in calls() {
                 let mut s = drive(&f, m, state);
-                let context = format!("{}: {} in {state:?}", m.identifier(), call.name());
+                let context = format!("{}: {} in {state:?}", m.identifier(), call);
                 let status = invoke(&f, m, &mut s, call, state);
                 let lines = s.inst.take_log();
                 let illegal = format!(
                     "illegal call sequence: {} in state {}",
-                    call.name(),
+                    call,
                     state.fmi_name()
                 );
                 if allowed(call, state) {
@@ -493,7 +435,7 @@ fn every_function_in_every_state_answers_as_the_standard_says() {
             }
         }
     }
-    assert_eq!(checked, 2 * STATES.len() * CALLS.len());
+    assert_eq!(checked, 2 * STATES.len() * calls().count());
 }
 
 #[test]

@@ -5,9 +5,9 @@
 //! caught), every fmi2Error comes with a logged reason, nothing hangs, and afterwards the
 //! instance resets to a working one and frees.
 
-#[path = "reliability_support.rs"]
-mod support;
+mod common;
 
+use common::reliability::*;
 use fmi_import::{ffi, Instance, LogLine, Status};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
@@ -15,7 +15,6 @@ use std::cell::Cell;
 use std::ffi::CString;
 use std::ptr;
 use std::time::Instant;
-use support::*;
 
 /// Cases per property; each is one instance and one sequence of calls.
 const CALL_CASES: u32 = 10_000;

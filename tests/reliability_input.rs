@@ -4,14 +4,13 @@
 //! and bad arguments to fmi2Instantiate. Each answers fmi2Error (or NULL) with a message that
 //! names the problem; none crashes, and the instance can be reset and used again.
 
-#[path = "reliability_support.rs"]
-mod support;
+mod common;
 
+use common::reliability::*;
 use fmi_import::{ffi, Causality, Instance, LogSink, Status, VarType};
 use std::ffi::{c_int, CString};
 use std::ptr;
 use std::time::Instant;
-use support::*;
 
 fn initialized(f: &Fmus, m: Model) -> Instance {
     let inst = f.instance(m, "bad input");

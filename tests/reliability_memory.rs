@@ -3,11 +3,10 @@
 //! loading and unloading the library again and again. The ignored test is the 20 s
 //! co-simulation that `scripts/valgrind.sh` runs under memcheck.
 
-#[path = "reliability_support.rs"]
-mod support;
+mod common;
 
+use common::reliability::*;
 use fmi_import::Status;
-use support::*;
 
 /// Resident set size of this process, bytes (Linux: /proc/self/statm, in pages).
 fn resident_bytes() -> u64 {

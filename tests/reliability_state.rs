@@ -2,13 +2,12 @@
 //! on is saved (rollback and resume are bit-identical), the format is versioned and checked,
 //! and damaged or foreign bytes are refused without touching the instance.
 
-#[path = "reliability_support.rs"]
-mod support;
+mod common;
 
+use common::reliability::*;
 use fmi_import::{ffi, Status};
 use std::sync::mpsc;
 use std::time::Duration;
-use support::*;
 
 #[test]
 fn both_models_declare_fmu_states_in_their_xml() {

@@ -4,11 +4,10 @@
 //! ‖e‖ ≤ b; the commanded torque never exceeds tau_max; `resume` brings the robot back to the
 //! path after the push-stop of the paper's run.
 
-#[path = "reliability_support.rs"]
-mod support;
+mod common;
 
+use common::reliability::*;
 use fmi_import::{Instance, LogLine, Status};
-use support::*;
 
 const STOP: i32 = 0;
 const ROBOT_DOMINANT: i32 = 1;

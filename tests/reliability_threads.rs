@@ -1,12 +1,11 @@
 //! Instances are independent: eight co-simulations on eight threads through one loaded shared
 //! library give, step for step and bit for bit, what the same eight give one after another.
 
-#[path = "reliability_support.rs"]
-mod support;
+mod common;
 
+use common::reliability::*;
 use fmi_import::Instance;
 use std::sync::Barrier;
-use support::*;
 
 /// Eight different sessions: each scenario of the virtual patient, with the paper's
 /// parameters and with a stiffer initial assistance and a lower torque limit.

@@ -60,12 +60,13 @@ impl Instance {
         guid: &str,
         resource_uri: Option<&str>,
         logging_on: bool,
+        callbacks: Option<ffi::fmi2CallbackFunctions>,
     ) -> Result<Instance, Error> {
         let name_c = CString::new(instance_name)?;
         let guid_c = CString::new(guid)?;
         let resource_c = resource_uri.map(CString::new).transpose()?;
         let sink = LogSink::new();
-        let callbacks = Box::new(sink.callbacks());
+        let callbacks = Box::new(callbacks.unwrap_or_else(|| sink.callbacks()));
         // SAFETY: every string is NUL-terminated and, like the callbacks
         // (which point at the boxed sink), kept alive in the returned Instance
         // for as long as the component exists.

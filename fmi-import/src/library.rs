@@ -23,6 +23,7 @@ pub struct Library {
 
 #[derive(Debug)]
 struct Inner {
+    /// NULL for the functions of this very process ([`Library::in_process`]).
     handle: *mut c_void,
     functions: Functions,
     path: PathBuf,
@@ -42,6 +43,9 @@ unsafe impl Sync for Inner {}
 
 impl Drop for Inner {
     fn drop(&mut self) {
+        if self.handle.is_null() {
+            return;
+        }
         // SAFETY: the handle came from a successful dlopen and no instance
         // remains (each holds a clone of the Arc that owns this).
         unsafe {
@@ -68,6 +72,28 @@ impl Library {
     /// [`Error::MissingSymbols`] listing all that are missing.
     pub fn open(path: impl AsRef<Path>) -> Result<Library, Error> {
         Self::open_inner(path.as_ref(), None)
+    }
+
+    /// The FMI functions of this very process, driven like a loaded library:
+    /// the same wrappers, logger and records, with nothing to `dlopen`. For
+    /// an exporter testing its own functions in-process (its function table,
+    /// for example what `fmi_export::export_fmi2!` builds), where a test must
+    /// see the process's own allocations or cannot load a packaged binary.
+    ///
+    /// # Safety
+    ///
+    /// Every pointer in `functions` must be a function of this process with
+    /// the FMI 2.0 signature of its field, and must implement the FMI 2.0 C
+    /// API as [`Library`] assumes of any FMU.
+    pub unsafe fn in_process(functions: Functions) -> Library {
+        Library {
+            inner: Arc::new(Inner {
+                handle: std::ptr::null_mut(),
+                functions,
+                path: PathBuf::from("<this process>"),
+                _unpacked: None,
+            }),
+        }
     }
 
     pub(crate) fn open_inner(
@@ -165,7 +191,40 @@ impl Library {
         resource_uri: Option<&str>,
         logging_on: bool,
     ) -> Result<Instance, Error> {
-        Instance::new(self.clone(), instance_name, guid, resource_uri, logging_on)
+        Instance::new(
+            self.clone(),
+            instance_name,
+            guid,
+            resource_uri,
+            logging_on,
+            None,
+        )
+    }
+
+    /// [`Library::instantiate`] with the caller's own callbacks: the FMU logs to their logger
+    /// (the instance's own record stays empty) and allocates through their functions. For a
+    /// caller that must see exactly what the FMU does, such as a logger that allocates nothing.
+    ///
+    /// # Safety
+    ///
+    /// Every pointer in `callbacks` must be valid, with the FMI 2.0 signature of its field,
+    /// for as long as the instance lives; so must `component_environment` for the logger.
+    pub unsafe fn instantiate_with_callbacks(
+        &self,
+        instance_name: &str,
+        guid: &str,
+        resource_uri: Option<&str>,
+        logging_on: bool,
+        callbacks: crate::ffi::fmi2CallbackFunctions,
+    ) -> Result<Instance, Error> {
+        Instance::new(
+            self.clone(),
+            instance_name,
+            guid,
+            resource_uri,
+            logging_on,
+            Some(callbacks),
+        )
     }
 }
 

@@ -1,4 +1,5 @@
-//! In-process access to the exported C functions, with a global allocator that counts.
+//! The exported C functions driven in-process by the importer, with a global allocator that
+//! counts.
 //!
 //! A test binary's `#[global_allocator]` only sees the allocations of code linked into it, so
 //! the FMUs are driven through the `extern "C"` functions of the rlib instead of a dlopened
@@ -9,15 +10,11 @@
 //! deterministic.
 #![allow(dead_code)]
 
-use fmi_export::functions as f;
-use fmi_export::types::{
-    fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2False, fmi2True, Fmi2Status,
-};
-use fmi_import::ModelDescription;
-use rehab_fmu::models::REGISTRY;
+use fmi_import::ffi::{self, fmi2Component};
+use fmi_import::{Instance, Library, ModelDescription, Status};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_char, c_int, c_void, CStr};
 
 thread_local! {
     // `const` and without a destructor: reading them never allocates, even from inside the
@@ -143,21 +140,22 @@ impl Log {
     }
 }
 
-/// One instance, created and driven through the exported functions.
+/// One instance, created and driven through the exported functions of this process with the
+/// importer the other tests use ([`Library::in_process`]), logging to the counting [`Log`].
 pub struct Fmu {
-    pub c: fmi2Component,
+    pub inst: Instance,
     pub md: ModelDescription,
     /// heap bytes fmi2Instantiate took and still holds, and the most it held during the call
+    /// (the importer's own few small records included)
     pub instantiate_bytes: i64,
     pub instantiate_peak: i64,
-    // Boxed: the instance keeps pointers to both.
+    // Boxed: the instance keeps a pointer to it.
     pub log: Box<Log>,
-    _callbacks: Box<fmi2CallbackFunctions>,
 }
 
-fn check(status: Fmi2Status, what: &str, log: &Log) {
+fn check(status: Status, what: &str, log: &Log) {
     assert!(
-        matches!(status, Fmi2Status::Ok | Fmi2Status::Warning),
+        matches!(status, Status::Ok | Status::Warning),
         "{what} answered {status:?}: {}",
         log.last_message()
     );
@@ -166,10 +164,8 @@ fn check(status: Fmi2Status, what: &str, log: &Log) {
 impl Fmu {
     /// `identifier` is the modelIdentifier (`RehabController`, `Leg2Dof`).
     pub fn instantiate(identifier: &str, logging_on: bool) -> Fmu {
-        let entry = REGISTRY
-            .iter()
-            .find(|e| e.identifier() == identifier)
-            .unwrap_or_else(|| panic!("no model {identifier}"));
+        let entry =
+            rehab_fmu::models::find(identifier).unwrap_or_else(|| panic!("no model {identifier}"));
         let md = ModelDescription::parse(&entry.model_description().unwrap()).unwrap();
         let log = Box::new(Log {
             sink: count_line,
@@ -179,39 +175,38 @@ impl Fmu {
             errors: Cell::new(0),
             last: Cell::new([0; 160]),
         });
+        // SAFETY: the table is this crate's own exports, the FMI 2.0 functions of its models.
+        let library = unsafe { Library::in_process(rehab_fmu::fmi2_functions()) };
         // fmi-import's callbacks give the C logger and calloc/free; the environment is ours.
-        let theirs = fmi_import::LogSink::new().callbacks();
-        // One declaration of the C struct serves both sides.
-        let mut callbacks: Box<fmi2CallbackFunctions> = Box::new(theirs);
+        let mut callbacks = fmi_import::LogSink::new().callbacks();
         callbacks.component_environment = (&*log as *const Log).cast_mut().cast();
-        let name = CString::new(identifier).unwrap();
-        let guid = CString::new(md.guid.clone()).unwrap();
         let before = live_bytes();
         take_peak_bytes();
-        // SAFETY: valid NUL-terminated strings and a callback struct that outlives the instance.
-        let c = unsafe {
-            f::fmi2Instantiate(
-                name.as_ptr(),
-                fmi2CoSimulation,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &*callbacks,
-                fmi2False,
-                if logging_on { fmi2True } else { fmi2False },
-                rehab_fmu::models::REGISTRY,
-            )
-        };
+        // SAFETY: the C logger and calloc/free of fmi-import, and a Log boxed in the returned
+        // Fmu, alive as long as the instance.
+        let inst = unsafe {
+            library.instantiate_with_callbacks(identifier, &md.guid, None, logging_on, callbacks)
+        }
+        .unwrap_or_else(|e| panic!("fmi2Instantiate: {e} {}", log.last_message()));
         let (instantiate_bytes, instantiate_peak) =
             (live_bytes() - before, take_peak_bytes() - before);
-        assert!(!c.is_null(), "fmi2Instantiate: {}", log.last_message());
         Fmu {
-            c,
+            inst,
             md,
             instantiate_bytes,
             instantiate_peak,
             log,
-            _callbacks: callbacks,
         }
+    }
+
+    /// The raw component and function table, for calls the importer wraps with allocations
+    /// (Booleans are converted through vectors there) or not at all.
+    pub fn c(&self) -> fmi2Component {
+        self.inst.component()
+    }
+
+    pub fn fx(&self) -> &ffi::Functions {
+        self.inst.functions()
     }
 
     pub fn vr(&self, name: &str) -> u32 {
@@ -228,85 +223,60 @@ impl Fmu {
     pub fn enable_log_categories(&self, categories: &[&CStr]) {
         let ptrs: Vec<*const c_char> = categories.iter().map(|c| c.as_ptr()).collect();
         // SAFETY: a live instance and `ptrs.len()` valid strings.
-        let s = unsafe { f::fmi2SetDebugLogging(self.c, fmi2True, ptrs.len(), ptrs.as_ptr()) };
+        let s = Status::from_raw(unsafe {
+            (self.fx().set_debug_logging)(self.c(), ffi::fmi2True, ptrs.len(), ptrs.as_ptr())
+        });
         check(s, "fmi2SetDebugLogging", &self.log);
     }
 
     pub fn initialize(&self, start: f64, stop: Option<f64>) {
-        // SAFETY: a live instance, in the order the standard prescribes.
-        unsafe {
-            let defined = if stop.is_some() { fmi2True } else { fmi2False };
-            let s =
-                f::fmi2SetupExperiment(self.c, fmi2False, 0.0, start, defined, stop.unwrap_or(0.0));
-            check(s, "fmi2SetupExperiment", &self.log);
-            check(
-                f::fmi2EnterInitializationMode(self.c),
-                "fmi2EnterInitializationMode",
-                &self.log,
-            );
-            check(
-                f::fmi2ExitInitializationMode(self.c),
-                "fmi2ExitInitializationMode",
-                &self.log,
-            );
-        }
+        let s = self.inst.setup_experiment(None, start, stop);
+        check(s, "fmi2SetupExperiment", &self.log);
+        let s = self.inst.enter_initialization_mode();
+        check(s, "fmi2EnterInitializationMode", &self.log);
+        let s = self.inst.exit_initialization_mode();
+        check(s, "fmi2ExitInitializationMode", &self.log);
     }
 
     pub fn set_real(&self, vr: &[u32], v: &[f64]) {
-        assert_eq!(vr.len(), v.len());
-        // SAFETY: live instance, arrays of equal length.
-        let s = unsafe { f::fmi2SetReal(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
-        check(s, "fmi2SetReal", &self.log);
+        check(self.inst.set_real(vr, v), "fmi2SetReal", &self.log);
     }
 
     pub fn get_real(&self, vr: &[u32], v: &mut [f64]) {
-        assert_eq!(vr.len(), v.len());
-        // SAFETY: live instance, arrays of equal length.
-        let s = unsafe { f::fmi2GetReal(self.c, vr.as_ptr(), vr.len(), v.as_mut_ptr()) };
-        check(s, "fmi2GetReal", &self.log);
+        check(self.inst.get_real(vr, v), "fmi2GetReal", &self.log);
     }
 
     pub fn set_integer(&self, vr: &[u32], v: &[i32]) {
-        assert_eq!(vr.len(), v.len());
-        // SAFETY: live instance, arrays of equal length.
-        let s = unsafe { f::fmi2SetInteger(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
-        check(s, "fmi2SetInteger", &self.log);
+        check(self.inst.set_integer(vr, v), "fmi2SetInteger", &self.log);
     }
 
     pub fn get_integer(&self, vr: &[u32], v: &mut [i32]) {
-        assert_eq!(vr.len(), v.len());
-        // SAFETY: live instance, arrays of equal length.
-        let s = unsafe { f::fmi2GetInteger(self.c, vr.as_ptr(), vr.len(), v.as_mut_ptr()) };
-        check(s, "fmi2GetInteger", &self.log);
+        check(self.inst.get_integer(vr, v), "fmi2GetInteger", &self.log);
     }
 
     pub fn set_boolean(&self, vr: &[u32], v: &[c_int]) {
         assert_eq!(vr.len(), v.len());
         // SAFETY: live instance, arrays of equal length.
-        let s = unsafe { f::fmi2SetBoolean(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
+        let s = Status::from_raw(unsafe {
+            (self.fx().set_boolean)(self.c(), vr.as_ptr(), vr.len(), v.as_ptr())
+        });
         check(s, "fmi2SetBoolean", &self.log);
     }
 
     pub fn get_boolean(&self, vr: &[u32], v: &mut [c_int]) {
         assert_eq!(vr.len(), v.len());
         // SAFETY: live instance, arrays of equal length.
-        let s = unsafe { f::fmi2GetBoolean(self.c, vr.as_ptr(), vr.len(), v.as_mut_ptr()) };
+        let s = Status::from_raw(unsafe {
+            (self.fx().get_boolean)(self.c(), vr.as_ptr(), vr.len(), v.as_mut_ptr())
+        });
         check(s, "fmi2GetBoolean", &self.log);
     }
 
     /// fmi2DoStep; the status, since a supervisor stop answers fmi2Warning.
-    pub fn do_step(&self, t: f64, h: f64) -> Fmi2Status {
-        // SAFETY: live instance.
-        let s = unsafe { f::fmi2DoStep(self.c, t, h, fmi2True) };
+    pub fn do_step(&self, t: f64, h: f64) -> Status {
+        let s = self.inst.do_step(t, h, true);
         check(s, "fmi2DoStep", &self.log);
         s
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        // SAFETY: the instance is live and freed exactly once.
-        unsafe { f::fmi2FreeInstance(self.c) };
     }
 }
 

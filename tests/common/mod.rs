@@ -1,5 +1,8 @@
-//! Shared by the integration tests that load the packaged FMUs.
+//! Shared by the integration tests that load the packaged FMUs: [`fmu`] unpacks one, and
+//! [`reliability`] drives the two through their shared library (the `reliability_*` tests).
 #![allow(dead_code)]
+
+pub mod reliability;
 
 use fmi_import::Fmu;
 use std::path::{Path, PathBuf};

@@ -1,10 +1,6 @@
-//! Shared by the `reliability_*` tests (each includes it with `#[path]`): the two packaged
+//! Shared by the `reliability_*` tests: the two packaged
 //! FMUs loaded through their shared library, instances driven to a given FMI state, and a
 //! Gauss–Seidel loop in which a test can change what the controller reads.
-#![allow(dead_code)]
-
-#[path = "common/mod.rs"]
-mod common;
 
 use fmi_import::{
     Causality, Fmu, FmuState, Instance, Library, LogLine, ModelDescription, Status, VarType,
@@ -42,8 +38,8 @@ pub struct Fmus {
 
 impl Fmus {
     pub fn load() -> Fmus {
-        let controller = common::fmu("RehabController");
-        let leg = common::fmu("Leg2Dof");
+        let controller = super::fmu("RehabController");
+        let leg = super::fmu("Leg2Dof");
         let controller_lib = controller.load().expect("RehabController loads");
         let leg_lib = leg.load().expect("Leg2Dof loads");
         Fmus {
