@@ -112,52 +112,52 @@
       <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="m1" valueReference="14" description="thigh mass" causality="parameter" variability="fixed">
-      <Real unit="kg" start="8"/>
+      <Real unit="kg" min="0" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="m2" valueReference="15" description="calf mass" causality="parameter" variability="fixed">
-      <Real unit="kg" start="8"/>
+      <Real unit="kg" min="0" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="l1" valueReference="16" description="thigh length" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.5"/>
+      <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="l2" valueReference="17" description="calf length" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.6"/>
+      <Real unit="m" min="0" start="0.6"/>
     </ScalarVariable>
     <ScalarVariable name="lc1" valueReference="18" description="hip to thigh centre of mass" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.3"/>
+      <Real unit="m" min="0" start="0.3"/>
     </ScalarVariable>
     <ScalarVariable name="lc2" valueReference="19" description="knee to calf centre of mass" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.4"/>
+      <Real unit="m" min="0" start="0.4"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="20" description="acceleration of gravity" causality="parameter" variability="fixed">
-      <Real unit="m/s2" start="9.81"/>
+      <Real unit="m/s2" min="0" start="9.81"/>
     </ScalarVariable>
     <ScalarVariable name="I1c" valueReference="21" description="thigh inertia about its centre of mass (Eq 55: 0, point masses)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0"/>
+      <Real unit="kg.m2" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="I2c" valueReference="22" description="calf inertia about its centre of mass (Eq 55: 0, point masses)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0"/>
+      <Real unit="kg.m2" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="b1" valueReference="23" description="viscous damping of the hip" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" start="0"/>
+      <Real unit="N.m.s/rad" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="b2" valueReference="24" description="viscous damping of the knee" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" start="0"/>
+      <Real unit="N.m.s/rad" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="fc1" valueReference="25" description="Coulomb friction of the hip, fc1 tanh(dq1/fc_speed)" causality="parameter" variability="fixed">
-      <Real unit="N.m" start="0"/>
+      <Real unit="N.m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="fc2" valueReference="26" description="Coulomb friction of the knee, fc2 tanh(dq2/fc_speed)" causality="parameter" variability="fixed">
-      <Real unit="N.m" start="0"/>
+      <Real unit="N.m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="fc_speed" valueReference="27" description="speed over which the Coulomb friction rises to its full value" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.01"/>
+      <Real unit="rad/s" min="0" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="k1" valueReference="28" description="passive elastic moment of the hip, -k1 (q1 - q1_rest)" causality="parameter" variability="fixed">
-      <Real unit="N.m/rad" start="0"/>
+      <Real unit="N.m/rad" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="k2" valueReference="29" description="passive elastic moment of the knee, -k2 (q2 - q2_rest)" causality="parameter" variability="fixed">
-      <Real unit="N.m/rad" start="0"/>
+      <Real unit="N.m/rad" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="q1_rest" valueReference="30" description="hip angle where the passive moment vanishes" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.5235987755982989"/>
@@ -166,10 +166,10 @@
       <Real unit="rad" start="-1.0471975511965979"/>
     </ScalarVariable>
     <ScalarVariable name="noise_q" valueReference="32" description="standard deviation of the Gaussian noise on the measured angles q1, q2" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="noise_dq" valueReference="33" description="standard deviation of the Gaussian noise on the measured speeds dq1, dq2" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="noise_seed" valueReference="34" description="seed of the sensor noise (the same seed gives the same noise)" causality="parameter" variability="fixed">
       <Integer start="1"/>
@@ -184,7 +184,7 @@
       <Real unit="rad" start="-1.1344640137963142"/>
     </ScalarVariable>
     <ScalarVariable name="max_substep" valueReference="38" description="longest RK4 sub-step inside a communication step" causality="parameter" variability="fixed">
-      <Real unit="s" start="0.00025"/>
+      <Real unit="s" min="0" start="0.00025"/>
     </ScalarVariable>
     <ScalarVariable name="scenario" valueReference="39" description="virtual patient scenario: paper, passive, weak, strong, or a file &lt;name&gt;.toml in resources/" causality="parameter" variability="fixed">
       <String start="paper"/>

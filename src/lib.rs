@@ -8,6 +8,7 @@
 //! | [`trajectory`] | the desired trajectory (Eq 56) |
 //! | [`controller`] | the paper's controller, one file per idea (Eq 3–25) |
 //! | [`plant`] | the leg, the virtual patient, scenario files |
+//! | [`range`] | the ranges parameters are declared with |
 //! | [`sim`] | the closed loop in one process |
 //! | [`report`] | mode timeline, per-cycle table, CSV |
 //! | [`models`] | the exported models (their variable tables) and the registry `fmi2Instantiate` searches by GUID |
@@ -19,6 +20,7 @@ pub mod controller;
 pub mod dynamics;
 pub mod models;
 pub mod plant;
+pub mod range;
 pub mod report;
 pub mod sim;
 pub mod trajectory;

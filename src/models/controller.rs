@@ -446,35 +446,8 @@ const PARAMETERS_BOOLEAN: [Variable<RehabController>; BOOLEAN_PARAMS.len()] =
 const ROWS: usize =
     SIGNALS.len() + PARAMETERS_REAL.len() + ESTIMATES.len() + PARAMETERS_BOOLEAN.len();
 
-static TABLE: [Variable<RehabController>; ROWS] = {
-    let mut all = [SIGNALS[0]; ROWS];
-    let mut at = 0;
-    let mut i = 0;
-    while i < SIGNALS.len() {
-        all[at] = SIGNALS[i];
-        at += 1;
-        i += 1;
-    }
-    let mut i = 0;
-    while i < PARAMETERS_REAL.len() {
-        all[at] = PARAMETERS_REAL[i];
-        at += 1;
-        i += 1;
-    }
-    let mut i = 0;
-    while i < ESTIMATES.len() {
-        all[at] = ESTIMATES[i];
-        at += 1;
-        i += 1;
-    }
-    let mut i = 0;
-    while i < PARAMETERS_BOOLEAN.len() {
-        all[at] = PARAMETERS_BOOLEAN[i];
-        at += 1;
-        i += 1;
-    }
-    all
-};
+static TABLE: [Variable<RehabController>; ROWS] =
+    table::concat(&[SIGNALS, &PARAMETERS_REAL, &ESTIMATES, &PARAMETERS_BOOLEAN]);
 
 impl FmuModel for RehabController {
     const INFO: &'static ModelInfo = &INFO;

@@ -6,6 +6,7 @@ use crate::dynamics::Robot;
 use crate::plant::leg::{Leg, Q0};
 use crate::plant::scenario::Scenario;
 use crate::plant::sensor::MAX_DELAY;
+use crate::range::Range;
 use fmi_export::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
 use fmi_export::variables::{Access, Causality, Variability, Variable};
 use nalgebra::Vector2;
@@ -41,135 +42,298 @@ static INFO: ModelInfo = ModelInfo {
     can_serialize_fmu_state: true,
 };
 
-macro_rules! robot_par {
-    ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        fixed_real(
-            $name,
-            $unit,
-            $desc,
-            |m: &Leg2Dof| m.leg.robot.$field,
-            |m: &mut Leg2Dof, v: f64| m.leg.robot.$field = v,
-        )
-    };
-}
-
 /// The leg's outputs depend on its state only, on no input within a step.
 const STATE: Option<&'static [&'static str]> = Some(&[]);
 
-const TABLE: &[Variable<Leg2Dof>] = &[
-        real_input("tau1", "N.m", "actuation torque, hip", |m| m.leg.tau[0], |m, x| m.leg.tau[0] = x),
-        real_input("tau2", "N.m", "actuation torque, knee", |m| m.leg.tau[1], |m, x| m.leg.tau[1] = x),
-        real_input("q_des1", "rad", "target hip angle the virtual patient sees", |m| m.leg.target.q[0], |m, x| m.leg.target.q[0] = x),
-        real_input("q_des2", "rad", "target knee angle the virtual patient sees", |m| m.leg.target.q[1], |m, x| m.leg.target.q[1] = x),
-        real_input("dq_des1", "rad/s", "target hip speed the virtual patient sees", |m| m.leg.target.dq[0], |m, x| m.leg.target.dq[0] = x),
-        real_input("dq_des2", "rad/s", "target knee speed the virtual patient sees", |m| m.leg.target.dq[1], |m, x| m.leg.target.dq[1] = x),
-        continuous(out_real("q1", "rad", "measured hip angle from the horizontal (Eq 55), with the sensor noise and delay", |m| m.leg.reading().q[0], STATE)),
-        continuous(out_real("q2", "rad", "measured knee angle relative to the thigh (Eq 55), with the sensor noise and delay", |m| m.leg.reading().q[1], STATE)),
-        continuous(out_real("dq1", "rad/s", "measured hip speed, with the sensor noise and delay", |m| m.leg.reading().dq[0], STATE)),
-        continuous(out_real("dq2", "rad/s", "measured knee speed, with the sensor noise and delay", |m| m.leg.reading().dq[1], STATE)),
-        out_real("Fh_x", "N", "interaction force of the patient at the robot end, x; sampled at each communication point and held over the step (delayed with the joint sensors)", |m| m.leg.reading().fh[0], STATE),
-        out_real("Fh_y", "N", "interaction force of the patient at the robot end, y; sampled at each communication point and held over the step (delayed with the joint sensors)", |m| m.leg.reading().fh[1], STATE),
-        continuous(out_real("x", "m", "end point x = l1 cos q1 + l2 cos(q1+q2)", |m| m.leg.end_point()[0], STATE)),
-        continuous(out_real("y", "m", "end point y = l1 sin q1 + l2 sin(q1+q2)", |m| m.leg.end_point()[1], STATE)),
-        robot_par!("m1", "kg", "thigh mass", m1),
-        robot_par!("m2", "kg", "calf mass", m2),
-        robot_par!("l1", "m", "thigh length", l1),
-        robot_par!("l2", "m", "calf length", l2),
-        robot_par!("lc1", "m", "hip to thigh centre of mass", lc1),
-        robot_par!("lc2", "m", "knee to calf centre of mass", lc2),
-        robot_par!("g", "m/s2", "acceleration of gravity", g),
-        robot_par!("I1c", "kg.m2", "thigh inertia about its centre of mass (Eq 55: 0, point masses)", i1c),
-        robot_par!("I2c", "kg.m2", "calf inertia about its centre of mass (Eq 55: 0, point masses)", i2c),
-        fixed_real("b1", "N.m.s/rad", "viscous damping of the hip", |m| m.leg.joints.b[0], |m, v| m.leg.joints.b[0] = v),
-        fixed_real("b2", "N.m.s/rad", "viscous damping of the knee", |m| m.leg.joints.b[1], |m, v| m.leg.joints.b[1] = v),
-        fixed_real("fc1", "N.m", "Coulomb friction of the hip, fc1 tanh(dq1/fc_speed)", |m| m.leg.joints.fc[0], |m, v| m.leg.joints.fc[0] = v),
-        fixed_real("fc2", "N.m", "Coulomb friction of the knee, fc2 tanh(dq2/fc_speed)", |m| m.leg.joints.fc[1], |m, v| m.leg.joints.fc[1] = v),
-        fixed_real("fc_speed", "rad/s", "speed over which the Coulomb friction rises to its full value", |m| m.leg.joints.fc_speed, |m, v| m.leg.joints.fc_speed = v),
-        fixed_real("k1", "N.m/rad", "passive elastic moment of the hip, -k1 (q1 - q1_rest)", |m| m.leg.joints.k[0], |m, v| m.leg.joints.k[0] = v),
-        fixed_real("k2", "N.m/rad", "passive elastic moment of the knee, -k2 (q2 - q2_rest)", |m| m.leg.joints.k[1], |m, v| m.leg.joints.k[1] = v),
-        fixed_real("q1_rest", "rad", "hip angle where the passive moment vanishes", |m| m.leg.joints.q_rest[0], |m, v| m.leg.joints.q_rest[0] = v),
-        fixed_real("q2_rest", "rad", "knee angle where the passive moment vanishes", |m| m.leg.joints.q_rest[1], |m, v| m.leg.joints.q_rest[1] = v),
-        fixed_real("noise_q", "rad", "standard deviation of the Gaussian noise on the measured angles q1, q2", |m| m.leg.sensor.params.noise_q, |m, v| m.leg.sensor.params.noise_q = v),
-        fixed_real("noise_dq", "rad/s", "standard deviation of the Gaussian noise on the measured speeds dq1, dq2", |m| m.leg.sensor.params.noise_dq, |m, v| m.leg.sensor.params.noise_dq = v),
-        fixed_int("noise_seed", "seed of the sensor noise (the same seed gives the same noise)", |m| m.leg.sensor.params.seed as i32, |m, v| m.leg.sensor.params.seed = v as u32 as u64),
-        fixed_int("delay_steps", "sensor delay in communication steps (0 to 1000): the outputs q, dq, Fh are those of that many steps ago", |m| m.leg.sensor.params.delay as i32, |m, v| m.leg.sensor.params.delay = v as usize),
-        fixed_real("q1_0", "rad", "initial hip angle (7 pi/36)", |m| m.q0[0], |m, v| m.q0[0] = v),
-        fixed_real("q2_0", "rad", "initial knee angle (-13 pi/36)", |m| m.q0[1], |m, v| m.q0[1] = v),
-        fixed_real("max_substep", "s", "longest RK4 sub-step inside a communication step", |m| m.leg.max_substep, |m, v| m.leg.max_substep = v),
-        Variable {
-            name: "scenario",
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: None,
-            unit: None,
-            description: "virtual patient scenario: paper, passive, weak, strong, or a file <name>.toml in resources/",
-            min: None,
-            max: None,
-            depends_on: None,
-            access: Access::String(|m| m.scenario.as_str(), Some(|m, s| m.scenario = s.to_string())),
-        },
+const SIGNALS: &[Variable<Leg2Dof>] = &[
+    real_input("tau1", "N.m", "actuation torque, hip", |m| m.leg.tau[0], |m, x| m.leg.tau[0] = x),
+    real_input("tau2", "N.m", "actuation torque, knee", |m| m.leg.tau[1], |m, x| m.leg.tau[1] = x),
+    real_input("q_des1", "rad", "target hip angle the virtual patient sees", |m| m.leg.target.q[0], |m, x| m.leg.target.q[0] = x),
+    real_input("q_des2", "rad", "target knee angle the virtual patient sees", |m| m.leg.target.q[1], |m, x| m.leg.target.q[1] = x),
+    real_input("dq_des1", "rad/s", "target hip speed the virtual patient sees", |m| m.leg.target.dq[0], |m, x| m.leg.target.dq[0] = x),
+    real_input("dq_des2", "rad/s", "target knee speed the virtual patient sees", |m| m.leg.target.dq[1], |m, x| m.leg.target.dq[1] = x),
+    continuous(out_real("q1", "rad", "measured hip angle from the horizontal (Eq 55), with the sensor noise and delay", |m| m.leg.reading().q[0], STATE)),
+    continuous(out_real("q2", "rad", "measured knee angle relative to the thigh (Eq 55), with the sensor noise and delay", |m| m.leg.reading().q[1], STATE)),
+    continuous(out_real("dq1", "rad/s", "measured hip speed, with the sensor noise and delay", |m| m.leg.reading().dq[0], STATE)),
+    continuous(out_real("dq2", "rad/s", "measured knee speed, with the sensor noise and delay", |m| m.leg.reading().dq[1], STATE)),
+    out_real("Fh_x", "N", "interaction force of the patient at the robot end, x; sampled at each communication point and held over the step (delayed with the joint sensors)", |m| m.leg.reading().fh[0], STATE),
+    out_real("Fh_y", "N", "interaction force of the patient at the robot end, y; sampled at each communication point and held over the step (delayed with the joint sensors)", |m| m.leg.reading().fh[1], STATE),
+    continuous(out_real("x", "m", "end point x = l1 cos q1 + l2 cos(q1+q2)", |m| m.leg.end_point()[0], STATE)),
+    continuous(out_real("y", "m", "end point y = l1 sin q1 + l2 sin(q1+q2)", |m| m.leg.end_point()[1], STATE)),
 ];
+
+/// A Real parameter of the leg: one declaration each, from which come its FMU row (with the
+/// range as `min`/`max`) and its check before a run.
+struct LegParam {
+    name: &'static str,
+    unit: &'static str,
+    range: Range,
+    description: &'static str,
+    get: fn(&Leg2Dof) -> f64,
+    set: fn(&mut Leg2Dof, f64),
+}
+
+/// Every Real parameter, in value-reference order (the Integer ones sit between the
+/// sensors' and the initial posture's, as in the releases before).
+const PARAMS: &[LegParam] = &[
+    LegParam {
+        name: "m1",
+        unit: "kg",
+        range: Range::above(0.0),
+        description: "thigh mass",
+        get: |m| m.leg.robot.m1,
+        set: |m, v| m.leg.robot.m1 = v,
+    },
+    LegParam {
+        name: "m2",
+        unit: "kg",
+        range: Range::above(0.0),
+        description: "calf mass",
+        get: |m| m.leg.robot.m2,
+        set: |m, v| m.leg.robot.m2 = v,
+    },
+    LegParam {
+        name: "l1",
+        unit: "m",
+        range: Range::above(0.0),
+        description: "thigh length",
+        get: |m| m.leg.robot.l1,
+        set: |m, v| m.leg.robot.l1 = v,
+    },
+    LegParam {
+        name: "l2",
+        unit: "m",
+        range: Range::above(0.0),
+        description: "calf length",
+        get: |m| m.leg.robot.l2,
+        set: |m, v| m.leg.robot.l2 = v,
+    },
+    LegParam {
+        name: "lc1",
+        unit: "m",
+        range: Range::above(0.0),
+        description: "hip to thigh centre of mass",
+        get: |m| m.leg.robot.lc1,
+        set: |m, v| m.leg.robot.lc1 = v,
+    },
+    LegParam {
+        name: "lc2",
+        unit: "m",
+        range: Range::above(0.0),
+        description: "knee to calf centre of mass",
+        get: |m| m.leg.robot.lc2,
+        set: |m, v| m.leg.robot.lc2 = v,
+    },
+    LegParam {
+        name: "g",
+        unit: "m/s2",
+        range: Range::at_least(0.0),
+        description: "acceleration of gravity",
+        get: |m| m.leg.robot.g,
+        set: |m, v| m.leg.robot.g = v,
+    },
+    LegParam {
+        name: "I1c",
+        unit: "kg.m2",
+        range: Range::at_least(0.0),
+        description: "thigh inertia about its centre of mass (Eq 55: 0, point masses)",
+        get: |m| m.leg.robot.i1c,
+        set: |m, v| m.leg.robot.i1c = v,
+    },
+    LegParam {
+        name: "I2c",
+        unit: "kg.m2",
+        range: Range::at_least(0.0),
+        description: "calf inertia about its centre of mass (Eq 55: 0, point masses)",
+        get: |m| m.leg.robot.i2c,
+        set: |m, v| m.leg.robot.i2c = v,
+    },
+    LegParam {
+        name: "b1",
+        unit: "N.m.s/rad",
+        range: Range::at_least(0.0),
+        description: "viscous damping of the hip",
+        get: |m| m.leg.joints.b[0],
+        set: |m, v| m.leg.joints.b[0] = v,
+    },
+    LegParam {
+        name: "b2",
+        unit: "N.m.s/rad",
+        range: Range::at_least(0.0),
+        description: "viscous damping of the knee",
+        get: |m| m.leg.joints.b[1],
+        set: |m, v| m.leg.joints.b[1] = v,
+    },
+    LegParam {
+        name: "fc1",
+        unit: "N.m",
+        range: Range::at_least(0.0),
+        description: "Coulomb friction of the hip, fc1 tanh(dq1/fc_speed)",
+        get: |m| m.leg.joints.fc[0],
+        set: |m, v| m.leg.joints.fc[0] = v,
+    },
+    LegParam {
+        name: "fc2",
+        unit: "N.m",
+        range: Range::at_least(0.0),
+        description: "Coulomb friction of the knee, fc2 tanh(dq2/fc_speed)",
+        get: |m| m.leg.joints.fc[1],
+        set: |m, v| m.leg.joints.fc[1] = v,
+    },
+    LegParam {
+        name: "fc_speed",
+        unit: "rad/s",
+        range: Range::above(0.0),
+        description: "speed over which the Coulomb friction rises to its full value",
+        get: |m| m.leg.joints.fc_speed,
+        set: |m, v| m.leg.joints.fc_speed = v,
+    },
+    LegParam {
+        name: "k1",
+        unit: "N.m/rad",
+        range: Range::at_least(0.0),
+        description: "passive elastic moment of the hip, -k1 (q1 - q1_rest)",
+        get: |m| m.leg.joints.k[0],
+        set: |m, v| m.leg.joints.k[0] = v,
+    },
+    LegParam {
+        name: "k2",
+        unit: "N.m/rad",
+        range: Range::at_least(0.0),
+        description: "passive elastic moment of the knee, -k2 (q2 - q2_rest)",
+        get: |m| m.leg.joints.k[1],
+        set: |m, v| m.leg.joints.k[1] = v,
+    },
+    LegParam {
+        name: "q1_rest",
+        unit: "rad",
+        range: Range::ANY,
+        description: "hip angle where the passive moment vanishes",
+        get: |m| m.leg.joints.q_rest[0],
+        set: |m, v| m.leg.joints.q_rest[0] = v,
+    },
+    LegParam {
+        name: "q2_rest",
+        unit: "rad",
+        range: Range::ANY,
+        description: "knee angle where the passive moment vanishes",
+        get: |m| m.leg.joints.q_rest[1],
+        set: |m, v| m.leg.joints.q_rest[1] = v,
+    },
+    LegParam {
+        name: "noise_q",
+        unit: "rad",
+        range: Range::at_least(0.0),
+        description: "standard deviation of the Gaussian noise on the measured angles q1, q2",
+        get: |m| m.leg.sensor.params.noise_q,
+        set: |m, v| m.leg.sensor.params.noise_q = v,
+    },
+    LegParam {
+        name: "noise_dq",
+        unit: "rad/s",
+        range: Range::at_least(0.0),
+        description: "standard deviation of the Gaussian noise on the measured speeds dq1, dq2",
+        get: |m| m.leg.sensor.params.noise_dq,
+        set: |m, v| m.leg.sensor.params.noise_dq = v,
+    },
+    LegParam {
+        name: "q1_0",
+        unit: "rad",
+        range: Range::ANY,
+        description: "initial hip angle (7 pi/36)",
+        get: |m| m.q0[0],
+        set: |m, v| m.q0[0] = v,
+    },
+    LegParam {
+        name: "q2_0",
+        unit: "rad",
+        range: Range::ANY,
+        description: "initial knee angle (-13 pi/36)",
+        get: |m| m.q0[1],
+        set: |m, v| m.q0[1] = v,
+    },
+    LegParam {
+        name: "max_substep",
+        unit: "s",
+        range: Range::above(0.0),
+        description: "longest RK4 sub-step inside a communication step",
+        get: |m| m.leg.max_substep,
+        set: |m, v| m.leg.max_substep = v,
+    },
+];
+
+const fn param<const I: usize>() -> Variable<Leg2Dof> {
+    let p = &PARAMS[I];
+    let mut v = fixed_real(
+        p.name,
+        p.unit,
+        p.description,
+        |m| (PARAMS[I].get)(m),
+        |m, v| (PARAMS[I].set)(m, v),
+    );
+    v.min = p.range.min();
+    v.max = p.range.max();
+    v
+}
+
+macro_rules! params {
+    ($($i:literal)*) => { [$(param::<$i>(),)*] };
+}
+
+const BODY_JOINTS_SENSORS: [Variable<Leg2Dof>; 20] =
+    params!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19);
+
+const SENSOR_SETTINGS: &[Variable<Leg2Dof>] = &[
+    fixed_int("noise_seed", "seed of the sensor noise (the same seed gives the same noise)", |m| m.leg.sensor.params.seed as i32, |m, v| m.leg.sensor.params.seed = v as u32 as u64),
+    fixed_int("delay_steps", "sensor delay in communication steps (0 to 1000): the outputs q, dq, Fh are those of that many steps ago", |m| m.leg.sensor.params.delay as i32, |m, v| m.leg.sensor.params.delay = v as usize),
+];
+
+const START: [Variable<Leg2Dof>; 3] = params!(20 21 22);
+
+const SCENARIO: &[Variable<Leg2Dof>] = &[
+    Variable {
+        name: "scenario",
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: None,
+        unit: None,
+        description: "virtual patient scenario: paper, passive, weak, strong, or a file <name>.toml in resources/",
+        min: None,
+        max: None,
+        depends_on: None,
+        access: Access::String(|m| m.scenario.as_str(), Some(|m, s| m.scenario = s.to_string())),
+    },
+];
+
+const ROWS: usize = SIGNALS.len()
+    + BODY_JOINTS_SENSORS.len()
+    + SENSOR_SETTINGS.len()
+    + START.len()
+    + SCENARIO.len();
+const _: () = assert!(BODY_JOINTS_SENSORS.len() + START.len() == PARAMS.len());
+
+static TABLE: [Variable<Leg2Dof>; ROWS] = table::concat(&[
+    SIGNALS,
+    &BODY_JOINTS_SENSORS,
+    SENSOR_SETTINGS,
+    &START,
+    SCENARIO,
+]);
 
 impl Leg2Dof {
     fn check(&self) -> Result<(), String> {
-        let r: &Robot = &self.leg.robot;
-        for (name, v) in [
-            ("m1", r.m1),
-            ("m2", r.m2),
-            ("l1", r.l1),
-            ("l2", r.l2),
-            ("lc1", r.lc1),
-            ("lc2", r.lc2),
-            ("max_substep", self.leg.max_substep),
-            ("fc_speed", self.leg.joints.fc_speed),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!(
-                    "parameter {name}: must be a finite number > 0, is {v}"
-                ));
+        for p in PARAMS {
+            let v = (p.get)(self);
+            if !p.range.contains(v) {
+                return Err(format!("parameter {}: {}, is {v}", p.name, p.range));
             }
         }
-        if !(r.g.is_finite() && r.g >= 0.0) {
-            return Err(format!(
-                "parameter g: must be a finite number >= 0, is {}",
-                r.g
-            ));
-        }
-        let j = &self.leg.joints;
         let sp = &self.leg.sensor.params;
-        for (name, v) in [
-            ("I1c", r.i1c),
-            ("I2c", r.i2c),
-            ("b1", j.b[0]),
-            ("b2", j.b[1]),
-            ("fc1", j.fc[0]),
-            ("fc2", j.fc[1]),
-            ("k1", j.k[0]),
-            ("k2", j.k[1]),
-            ("noise_q", sp.noise_q),
-            ("noise_dq", sp.noise_dq),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!(
-                    "parameter {name}: must be a finite number >= 0, is {v}"
-                ));
-            }
-        }
         if sp.delay > MAX_DELAY {
             return Err(format!(
                 "parameter delay_steps: must lie in [0, {MAX_DELAY}], is {}",
                 sp.delay as i64
             ));
-        }
-        for (name, v) in [
-            ("q1_0", self.q0[0]),
-            ("q2_0", self.q0[1]),
-            ("q1_rest", j.q_rest[0]),
-            ("q2_rest", j.q_rest[1]),
-        ] {
-            if !v.is_finite() {
-                return Err(format!("parameter {name}: must be finite, is {v}"));
-            }
         }
         Ok(())
     }
@@ -212,7 +376,7 @@ impl Leg2Dof {
 
 impl FmuModel for Leg2Dof {
     const INFO: &'static ModelInfo = &INFO;
-    const VARIABLES: &'static [Variable<Self>] = TABLE;
+    const VARIABLES: &'static [Variable<Self>] = &TABLE;
 
     fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
         let scenario = Scenario::built_in("paper").expect("the paper scenario is built in");

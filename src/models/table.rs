@@ -243,3 +243,22 @@ pub const fn fixed_int<M>(
 ) -> Variable<M> {
     row(name, description, Access::Integer(get, Some(set)))
 }
+
+/// The rows of `parts`, one after the other: a table assembled from pieces declared apart (the
+/// parameters of a spec table, say), in value-reference order. `N` is the total count.
+pub const fn concat<M, const N: usize>(parts: &[&[Variable<M>]]) -> [Variable<M>; N] {
+    let mut all = [parts[0][0]; N];
+    let mut at = 0;
+    let mut p = 0;
+    while p < parts.len() {
+        let mut i = 0;
+        while i < parts[p].len() {
+            all[at] = parts[p][i];
+            at += 1;
+            i += 1;
+        }
+        p += 1;
+    }
+    assert!(at == N, "the parts hold more or fewer rows than the table");
+    all
+}
