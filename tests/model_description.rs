@@ -1,5 +1,16 @@
 //! The committed modelDescription/ files are the generated ones (one source of truth: the
-//! variable tables). Regenerate with `UPDATE_MODEL_DESCRIPTIONS=1 cargo test --test model_description`.
+//! variable tables). The test only compares; it never makes a stale file pass.
+//!
+//! Regenerate after changing a variable table:
+//!
+//! ```sh
+//! UPDATE_MODEL_DESCRIPTIONS=1 cargo test --release --test model_description
+//! ```
+//!
+//! With `UPDATE_MODEL_DESCRIPTIONS` set the test writes every stale file and then fails all the
+//! same, naming the files it rewrote: a run in CI that sets the variable can never pass by
+//! rewriting what it was meant to check. Run the plain test again to see it pass, and commit the
+//! files.
 
 use rehab_fmu::models::registry;
 use std::path::Path;
@@ -12,18 +23,28 @@ fn committed_model_descriptions_are_the_generated_ones() {
     for entry in registry() {
         let xml = entry.model_description().expect("the table is consistent");
         let path = dir.join(format!("{}.xml", entry.identifier()));
-        if update {
-            std::fs::create_dir_all(&dir).unwrap();
-            std::fs::write(&path, &xml).unwrap();
-        }
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
         if committed != xml {
             stale.push(path.display().to_string());
+            if update {
+                std::fs::create_dir_all(&dir).unwrap();
+                std::fs::write(&path, &xml).unwrap();
+            }
         }
+    }
+    if update {
+        // Fails even when nothing was stale: a run that may rewrite the files it checks is not
+        // a check, whatever it found.
+        panic!(
+            "UPDATE_MODEL_DESCRIPTIONS is set, so this run fails: rewrote {} stale file(s) {stale:?}. \
+             Run the test again without the variable and commit the files.",
+            stale.len()
+        );
     }
     assert!(
         stale.is_empty(),
-        "out of date: {stale:?}; regenerate with UPDATE_MODEL_DESCRIPTIONS=1 cargo test --test model_description"
+        "out of date: {stale:?}; regenerate with UPDATE_MODEL_DESCRIPTIONS=1 cargo test --test \
+         model_description (which rewrites them and fails), then run it again without the variable"
     );
 }
 
