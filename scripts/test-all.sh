@@ -1,7 +1,12 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh clone: formatting, lints, docs, the Rust tests (unit, the
-# paper's behaviour, the packaged FMUs through their shared library), and the Python side (fmpy
-# validation and co-simulation) in a local, git-ignored virtual environment it makes itself.
+# paper's behaviour, the packaged FMUs through their shared library), valgrind memcheck of a
+# co-simulation, a bounded run of each fuzz target, and the Python side (fmpy validation and
+# co-simulation) in a local, git-ignored virtual environment it makes itself.
+#
+# FUZZ_SECONDS (default 20) is each fuzz target's run; 0 skips them. What cannot run here
+# (valgrind that cannot be installed, no nightly toolchain, no cargo-fuzz) is skipped with a
+# line that says so and why.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,6 +26,41 @@ cargo run --release --quiet -p fmu-build -- --no-cosim
 
 step "cargo test"
 cargo test --workspace --release
+
+step "valgrind memcheck (scripts/valgrind.sh)"
+status=0
+./scripts/valgrind.sh || status=$?
+# 77: valgrind is missing and could not be installed; the script has said why.
+if [[ $status -eq 77 ]]; then
+  echo "valgrind memcheck: skipped"
+elif [[ $status -ne 0 ]]; then
+  exit "$status"
+fi
+
+fuzz_seconds=${FUZZ_SECONDS:-20}
+step "fuzz targets (fuzz/), ${fuzz_seconds} s each"
+# The targets need nightly (C variadics for the logger, the sanitizer flags). cargo-fuzz
+# installs from source in one to three minutes on two cores; given more, it is skipped.
+if [[ $fuzz_seconds -eq 0 ]]; then
+  echo "fuzz: skipped: FUZZ_SECONDS=0"
+elif ! cargo +nightly --version >/dev/null 2>&1; then
+  echo "fuzz: skipped: no nightly toolchain (rustup toolchain install nightly)"
+else
+  if ! cargo fuzz --version >/dev/null 2>&1; then
+    echo "cargo-fuzz is not installed: cargo install cargo-fuzz --locked (given 180 s)"
+    timeout 180 cargo install --quiet --locked cargo-fuzz ||
+      echo "cargo install cargo-fuzz failed or took longer than 180 s"
+  fi
+  if ! cargo fuzz --version >/dev/null 2>&1; then
+    echo "fuzz: skipped: no cargo-fuzz"
+  else
+    for target in call_sequence deserialize_state; do
+      # A crash, a failed check or a leak stops the run and fails the step; the input that
+      # caused it is kept in fuzz/artifacts/.
+      (cd fuzz && cargo +nightly fuzz run "$target" -- -max_total_time="$fuzz_seconds" -print_final_stats=1)
+    done
+  fi
+fi
 
 step "Python test environment (.venv)"
 if [[ ! -x .venv/bin/python ]]; then
