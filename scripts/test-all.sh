@@ -56,7 +56,9 @@ else
   else
     for target in call_sequence deserialize_state; do
       # A crash, a failed check or a leak stops the run and fails the step; the input that
-      # caused it is kept in fuzz/artifacts/.
+      # caused it is kept in fuzz/artifacts/. The default optimized build (with debug
+      # assertions and AddressSanitizer): a --dev build compiles in half the time but runs
+      # a tenth of the inputs.
       (cd fuzz && cargo +nightly fuzz run "$target" -- -max_total_time="$fuzz_seconds" -print_final_stats=1)
     done
   fi
