@@ -3,8 +3,8 @@
 
 use fmi_export::functions::{fmi2FreeInstance, fmi2Instantiate};
 use fmi_export::types::{
-    fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2ComponentEnvironment, fmi2String,
-    Fmi2Status,
+    fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2ComponentEnvironment, fmi2Status,
+    fmi2String, Fmi2Status,
 };
 use std::ffi::{c_void, CString};
 use std::ptr;
@@ -13,7 +13,7 @@ use std::ptr;
 unsafe extern "C" fn logger(
     _env: fmi2ComponentEnvironment,
     _instance: fmi2String,
-    _status: Fmi2Status,
+    _status: fmi2Status,
     _category: fmi2String,
     _format: fmi2String,
     _args: ...

@@ -1,16 +1,10 @@
 //! Tests of the export layer, on fixture models: the XML writer directly, everything else
-//! through the real extern "C" functions.
+//! through the extern "C" functions the macro exports into this test binary, driven by the
+//! importer the product's tests use.
 
 pub(crate) mod fixture;
 mod xml;
 
-// The recording logger reads the variadic message as a fixed parameter, which holds for the
-// register-based variadic conventions of x86_64 System V and Linux AAPCS64 only.
-#[cfg(all(
-    any(target_arch = "x86_64", target_arch = "aarch64"),
-    not(target_vendor = "apple"),
-    not(windows)
-))]
 mod c_api;
 
 /// The fixtures exported the way a product exports its models: through the macro, into this

@@ -55,11 +55,11 @@ fn a_saved_state_is_reused_in_place_and_freed_to_null() {
     f.ok(f.step(0.3, 0.1));
     // SAFETY: live component, a state of this instance.
     unsafe {
-        f.ok(fmi2GetFMUstate(f.c, &mut s));
+        f.ok(fmi2GetFMUstate(f.c(), &mut s));
         assert_eq!(s, same, "the FMU may reuse the state it was given");
-        f.ok(fmi2FreeFMUstate(f.c, &mut s));
+        f.ok(fmi2FreeFMUstate(f.c(), &mut s));
         assert!(s.is_null());
-        f.ok(fmi2FreeFMUstate(f.c, &mut s));
+        f.ok(fmi2FreeFMUstate(f.c(), &mut s));
     }
     let g = stepped();
     assert_eq!(
@@ -162,7 +162,10 @@ fn states_belong_to_their_instance() {
     let mut s2 = s;
     let c = stepped();
     // SAFETY: live component; a pointer it did not make, which it must refuse.
-    assert_eq!(unsafe { fmi2FreeFMUstate(c.c, &mut s2) }, Fmi2Status::Error);
+    assert_eq!(
+        unsafe { fmi2FreeFMUstate(c.c(), &mut s2) },
+        Fmi2Status::Error
+    );
     a.ok(a.set_state(s));
 }
 
@@ -187,7 +190,7 @@ fn serialize_needs_the_exact_size() {
     let size = f.serialize(s).len();
     let mut small = vec![0u8; size - 1];
     // SAFETY: live component; the buffer has the length passed.
-    let status = unsafe { fmi2SerializeFMUstate(f.c, s, small.as_mut_ptr().cast(), small.len()) };
+    let status = unsafe { fmi2SerializeFMUstate(f.c(), s, small.as_mut_ptr().cast(), small.len()) };
     assert_eq!(status, Fmi2Status::Error);
     assert!(f.logged("differs from the"));
 }
@@ -197,7 +200,7 @@ fn a_model_without_fmu_states_refuses_them() {
     let f = Fmu::new(gain_guid());
     let mut s: fmi2FMUstate = ptr::null_mut();
     // SAFETY: live component, local out-pointer.
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, Fmi2Status::Error);
+    assert_eq!(unsafe { fmi2GetFMUstate(f.c(), &mut s) }, Fmi2Status::Error);
     assert!(f.logged("canGetAndSetFMUstate = false"));
     assert!(s.is_null());
     assert_ne!(lag_guid(), gain_guid());

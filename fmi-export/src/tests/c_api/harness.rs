@@ -1,5 +1,6 @@
-//! Drives the real extern "C" functions in-process, the way an importer does, with a logger
-//! that records every line.
+//! The layer's C functions driven in-process by the importer the product's tests use
+//! (`fmi_import::Library::in_process` over the functions `export_fmi2!` exported into this
+//! test binary), with the importer's logger recording every line.
 
 use crate::functions::*;
 use crate::guid;
@@ -7,106 +8,27 @@ use crate::instance::AnyInstance;
 use crate::state::{Call, FmiState};
 use crate::tests::fixture::{Gain, Lag};
 use crate::types::*;
-use libc::{c_char, c_int, c_void, size_t};
-use std::ffi::{CStr, CString};
+use fmi_import::{Instance, Library, LogLine, Status};
+use std::ffi::CString;
 use std::ptr;
-use std::sync::Mutex;
 
-#[derive(Debug, Clone)]
-pub(crate) struct Line {
-    pub(crate) instance: String,
-    pub(crate) status: c_int,
-    pub(crate) category: String,
-    pub(crate) format: String,
-    pub(crate) message: String,
-}
-
-#[derive(Default)]
-pub(crate) struct Recorder {
-    lines: Mutex<Vec<Line>>,
-}
-
-impl Recorder {
-    pub(crate) fn messages(&self) -> Vec<String> {
-        self.lines
-            .lock()
-            .unwrap()
-            .iter()
-            .map(|l| l.message.clone())
-            .collect()
+/// The layer's status for the importer's.
+pub(crate) fn status(s: Status) -> Fmi2Status {
+    match s {
+        Status::Ok => Fmi2Status::Ok,
+        Status::Warning => Fmi2Status::Warning,
+        Status::Discard => Fmi2Status::Discard,
+        Status::Error => Fmi2Status::Error,
+        Status::Fatal => Fmi2Status::Fatal,
+        Status::Pending => Fmi2Status::Pending,
+        other => panic!("not an fmi2Status: {other:?}"),
     }
 }
 
-unsafe fn text(p: *const c_char) -> String {
-    if p.is_null() {
-        "<NULL>".to_string()
-    } else {
-        // SAFETY: the FMU passes NUL-terminated strings to the logger.
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
-}
-
-/// The logger, written as a plain function because stable Rust cannot define a variadic one.
-/// The FMU always calls it with the format "%s" and exactly one variadic argument, the
-/// message. On x86_64 System V and on AAPCS64 (Linux) the first variadic integer argument
-/// travels in the same register as a sixth fixed pointer parameter would, so reading it as
-/// `message` is what a C `va_arg(ap, const char*)` would see. (Apple's arm64 ABI passes
-/// variadic arguments on the stack; the tests are not built there.)
-extern "C" fn record(
-    env: fmi2ComponentEnvironment,
-    instance: fmi2String,
-    status: c_int,
-    category: fmi2String,
-    format: fmi2String,
-    message: fmi2String,
-) {
-    // SAFETY: `env` is the Recorder the test put in componentEnvironment, alive for the
-    // instance's whole life; the strings come from the FMU.
-    let recorder = unsafe { &*env.cast::<Recorder>() };
-    // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-    let line = unsafe {
-        Line {
-            instance: text(instance),
-            status,
-            category: text(category),
-            format: text(format),
-            message: text(message),
-        }
-    };
-    recorder.lines.lock().unwrap().push(line);
-}
-
-extern "C" fn allocate(nobj: size_t, size: size_t) -> *mut c_void {
-    // SAFETY: plain calloc; the FMU does not use it (canNotUseMemoryManagementFunctions).
-    unsafe { libc::calloc(nobj, size) }
-}
-
-extern "C" fn free(obj: *mut c_void) {
-    // SAFETY: only ever given what `allocate` returned.
-    unsafe { libc::free(obj) }
-}
-
-pub(crate) fn logger() -> fmi2CallbackLogger {
-    let f: extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        c_int,
-        fmi2String,
-        fmi2String,
-        fmi2String,
-    ) = record;
-    // SAFETY: same size (function pointers); the call-compatibility argument is on `record`.
-    unsafe { std::mem::transmute(f) }
-}
-
-pub(crate) fn callbacks(recorder: &Recorder) -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        logger: Some(logger()),
-        allocate_memory: Some(allocate),
-        free_memory: Some(free),
-        step_finished: None,
-        component_environment: (recorder as *const Recorder).cast_mut().cast(),
-    }
+/// The fixtures' functions, as the importer sees a loaded library.
+pub(crate) fn library() -> Library {
+    // SAFETY: the table holds this binary's own exports of the layer.
+    unsafe { Library::in_process(crate::tests::exported::fmi2_functions()) }
 }
 
 pub(crate) fn lag_guid() -> &'static str {
@@ -117,38 +39,38 @@ pub(crate) fn gain_guid() -> &'static str {
     guid::<Gain>()
 }
 
-/// One instance and its log.
+/// One instance and its log; `None` when fmi2Instantiate refused (its log is kept).
 pub(crate) struct Fmu {
-    pub(crate) c: fmi2Component,
-    pub(crate) recorder: Box<Recorder>,
+    inst: Option<Instance>,
+    refused: Vec<LogLine>,
 }
 
 impl Fmu {
     pub(crate) fn try_new(guid: &str, resources: Option<&str>, logging_on: bool) -> Fmu {
-        let recorder = Box::<Recorder>::default();
-        let functions = callbacks(&recorder);
-        let name = CString::new("inst").unwrap();
-        let guid = CString::new(guid).unwrap();
-        let resources = resources.map(|r| CString::new(r).unwrap());
-        // SAFETY: valid strings and callbacks, as an importer passes them.
-        let c = unsafe {
-            fmi2Instantiate(
-                name.as_ptr(),
-                fmi2CoSimulation,
-                guid.as_ptr(),
-                resources.as_ref().map_or(ptr::null(), |r| r.as_ptr()),
-                &functions,
-                fmi2False,
-                c_int::from(logging_on),
-                crate::tests::fixture::registry(),
-            )
-        };
-        Fmu { c, recorder }
+        match library().instantiate("inst", guid, resources, logging_on) {
+            Ok(inst) => Fmu {
+                inst: Some(inst),
+                refused: Vec::new(),
+            },
+            Err(fmi_import::Error::Instantiate { log, .. }) => Fmu {
+                inst: None,
+                refused: log,
+            },
+            Err(e) => panic!("fmi2Instantiate: {e}"),
+        }
+    }
+
+    /// No instance at all: every call gets a NULL component.
+    pub(crate) fn null() -> Fmu {
+        Fmu {
+            inst: None,
+            refused: Vec::new(),
+        }
     }
 
     pub(crate) fn new(guid: &str) -> Fmu {
         let f = Fmu::try_new(guid, None, true);
-        assert!(!f.c.is_null(), "instantiate failed: {:?}", f.lines());
+        assert!(!f.c().is_null(), "instantiate failed: {:?}", f.lines());
         f
     }
 
@@ -165,12 +87,28 @@ impl Fmu {
         f
     }
 
-    pub(crate) fn lines(&self) -> Vec<Line> {
-        self.recorder.lines.lock().unwrap().clone()
+    /// The component, NULL when there is none.
+    pub(crate) fn c(&self) -> fmi2Component {
+        self.inst
+            .as_ref()
+            .map_or(ptr::null_mut(), |i| i.component())
+    }
+
+    fn inst(&self) -> &Instance {
+        self.inst.as_ref().expect("a live instance")
+    }
+
+    pub(crate) fn lines(&self) -> Vec<LogLine> {
+        match &self.inst {
+            Some(i) => i.log_lines(),
+            None => self.refused.clone(),
+        }
     }
 
     pub(crate) fn clear_log(&self) {
-        self.recorder.lines.lock().unwrap().clear();
+        if let Some(i) = &self.inst {
+            i.take_log();
+        }
     }
 
     pub(crate) fn logged(&self, needle: &str) -> bool {
@@ -183,9 +121,10 @@ impl Fmu {
     }
 
     pub(crate) fn any(&mut self) -> &mut dyn AnyInstance {
-        assert!(!self.c.is_null());
-        // SAFETY: a live component made by fmi2Instantiate.
-        unsafe { &mut **self.c.cast::<Box<dyn AnyInstance>>() }
+        let c = self.c();
+        assert!(!c.is_null());
+        // SAFETY: a live component made by this layer's fmi2Instantiate: a boxed handle.
+        unsafe { &mut **c.cast::<Box<dyn AnyInstance>>() }
     }
 
     pub(crate) fn state(&mut self) -> FmiState {
@@ -193,30 +132,25 @@ impl Fmu {
     }
 
     pub(crate) fn setup(&self, start: f64, stop: Option<f64>) -> Fmi2Status {
-        let defined = c_int::from(stop.is_some());
-        // SAFETY: live component (every call below likewise).
-        unsafe { fmi2SetupExperiment(self.c, fmi2False, 0.0, start, defined, stop.unwrap_or(0.0)) }
+        status(self.inst().setup_experiment(None, start, stop))
     }
 
     pub(crate) fn enter_init(&self) -> Fmi2Status {
-        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        unsafe { fmi2EnterInitializationMode(self.c) }
+        status(self.inst().enter_initialization_mode())
     }
 
     pub(crate) fn exit_init(&self) -> Fmi2Status {
-        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        unsafe { fmi2ExitInitializationMode(self.c) }
+        status(self.inst().exit_initialization_mode())
     }
 
     pub(crate) fn step(&self, t: f64, h: f64) -> Fmi2Status {
-        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        unsafe { fmi2DoStep(self.c, t, h, fmi2True) }
+        status(self.inst().do_step(t, h, true))
     }
 
     pub(crate) fn get_real(&self, vr: u32) -> f64 {
         let mut v = f64::NAN;
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        let status = unsafe { fmi2GetReal(self.c, &vr, 1, &mut v) };
+        let status = unsafe { fmi2GetReal(self.c(), &vr, 1, &mut v) };
         self.ok(status);
         v
     }
@@ -224,7 +158,7 @@ impl Fmu {
     pub(crate) fn get_int(&self, vr: u32) -> i32 {
         let mut v = i32::MIN;
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        let status = unsafe { fmi2GetInteger(self.c, &vr, 1, &mut v) };
+        let status = unsafe { fmi2GetInteger(self.c(), &vr, 1, &mut v) };
         self.ok(status);
         v
     }
@@ -232,7 +166,7 @@ impl Fmu {
     pub(crate) fn get_bool(&self, vr: u32) -> fmi2Boolean {
         let mut v = -1;
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        let status = unsafe { fmi2GetBoolean(self.c, &vr, 1, &mut v) };
+        let status = unsafe { fmi2GetBoolean(self.c(), &vr, 1, &mut v) };
         self.ok(status);
         v
     }
@@ -240,16 +174,19 @@ impl Fmu {
     pub(crate) fn get_string(&self, vr: u32) -> String {
         let mut p: fmi2String = ptr::null();
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        let status = unsafe { fmi2GetString(self.c, &vr, 1, &mut p) };
+        let status = unsafe { fmi2GetString(self.c(), &vr, 1, &mut p) };
         self.ok(status);
-        // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        unsafe { text(p) }
+        assert!(!p.is_null());
+        // SAFETY: non-NULL, and the layer hands out NUL-terminated strings.
+        unsafe { std::ffi::CStr::from_ptr(p) }
+            .to_string_lossy()
+            .into_owned()
     }
 
     pub(crate) fn set_reals(&self, vrs: &[u32], values: &[f64]) -> Fmi2Status {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+        unsafe { fmi2SetReal(self.c(), vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
 
     pub(crate) fn set_real(&self, vr: u32, value: f64) -> Fmi2Status {
@@ -258,25 +195,25 @@ impl Fmu {
 
     pub(crate) fn set_int(&self, vr: u32, value: i32) -> Fmi2Status {
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        unsafe { fmi2SetInteger(self.c, &vr, 1, &value) }
+        unsafe { fmi2SetInteger(self.c(), &vr, 1, &value) }
     }
 
     pub(crate) fn set_bool(&self, vr: u32, value: fmi2Boolean) -> Fmi2Status {
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        unsafe { fmi2SetBoolean(self.c, &vr, 1, &value) }
+        unsafe { fmi2SetBoolean(self.c(), &vr, 1, &value) }
     }
 
     pub(crate) fn set_string(&self, vr: u32, value: &str) -> Fmi2Status {
         let value = CString::new(value).unwrap();
         let p = value.as_ptr();
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        unsafe { fmi2SetString(self.c, &vr, 1, &p) }
+        unsafe { fmi2SetString(self.c(), &vr, 1, &p) }
     }
 
     pub(crate) fn last_time(&self) -> f64 {
         let mut t = f64::NAN;
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        let status = unsafe { fmi2GetRealStatus(self.c, fmi2LastSuccessfulTime, &mut t) };
+        let status = unsafe { fmi2GetRealStatus(self.c(), fmi2LastSuccessfulTime, &mut t) };
         self.ok(status);
         t
     }
@@ -284,24 +221,24 @@ impl Fmu {
     pub(crate) fn get_state(&self) -> fmi2FMUstate {
         let mut s: fmi2FMUstate = ptr::null_mut();
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        self.ok(unsafe { fmi2GetFMUstate(self.c, &mut s) });
+        self.ok(unsafe { fmi2GetFMUstate(self.c(), &mut s) });
         assert!(!s.is_null());
         s
     }
 
     pub(crate) fn set_state(&self, s: fmi2FMUstate) -> Fmi2Status {
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        unsafe { fmi2SetFMUstate(self.c, s) }
+        unsafe { fmi2SetFMUstate(self.c(), s) }
     }
 
     pub(crate) fn serialize(&self, s: fmi2FMUstate) -> Vec<u8> {
         let mut size = 0;
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-        self.ok(unsafe { fmi2SerializedFMUstateSize(self.c, s, &mut size) });
+        self.ok(unsafe { fmi2SerializedFMUstateSize(self.c(), s, &mut size) });
         let mut bytes = vec![0u8; size];
         // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
         self.ok(unsafe {
-            fmi2SerializeFMUstate(self.c, s, bytes.as_mut_ptr().cast(), bytes.len())
+            fmi2SerializeFMUstate(self.c(), s, bytes.as_mut_ptr().cast(), bytes.len())
         });
         bytes
     }
@@ -310,7 +247,7 @@ impl Fmu {
         let mut s: fmi2FMUstate = ptr::null_mut();
         let status =
             // SAFETY: a live component from fmi2Instantiate and pointers to locals of this frame.
-            unsafe { fmi2DeSerializeFMUstate(self.c, bytes.as_ptr().cast(), bytes.len(), &mut s) };
+            unsafe { fmi2DeSerializeFMUstate(self.c(), bytes.as_ptr().cast(), bytes.len(), &mut s) };
         (status, s)
     }
 
@@ -319,7 +256,7 @@ impl Fmu {
     /// caller's business, since it ends the instance.
     pub(crate) fn invoke(&self, call: Call, saved: fmi2FMUstate, bytes: &[u8]) -> Fmi2Status {
         use crate::tests::fixture::vr;
-        let c = self.c;
+        let c = self.c();
         // SAFETY: live component; every pointer below points into locals of this frame.
         unsafe {
             let mut real = 0.0;
@@ -394,20 +331,8 @@ impl Fmu {
         }
     }
 
+    /// fmi2FreeInstance, through the importer.
     pub(crate) fn free(&mut self) {
-        if !self.c.is_null() {
-            // SAFETY: live component, freed once.
-            unsafe { fmi2FreeInstance(self.c) };
-            self.c = ptr::null_mut();
-        }
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        if self.c.is_null() {
-            return;
-        }
-        self.free();
+        self.inst = None;
     }
 }

@@ -1,10 +1,11 @@
 //! Instantiation, reset, logging, panics.
 
-use super::harness::{callbacks, gain_guid, lag_guid, Fmu, Recorder};
+use super::harness::{gain_guid, lag_guid, Fmu};
 use crate::functions::*;
 use crate::state::{Call, FmiState};
 use crate::tests::fixture::vr;
 use crate::types::*;
+use fmi_import::{LogSink, Status};
 use libc::c_int;
 use std::ffi::CString;
 use std::ptr;
@@ -15,10 +16,7 @@ use std::ptr;
 
 #[test]
 fn a_null_instance_answers_error() {
-    let f = Fmu {
-        c: ptr::null_mut(),
-        recorder: Box::default(),
-    };
+    let f = Fmu::null();
     for call in Call::ALL.into_iter().filter(|c| *c != Call::FreeInstance) {
         assert_eq!(
             f.invoke(call, ptr::null_mut(), &[]),
@@ -71,9 +69,9 @@ fn instantiate_raw(
 
 #[test]
 fn instantiate_refuses_what_it_cannot_serve() {
-    let recorder = Recorder::default();
-    let cb = callbacks(&recorder);
-    let logged = |needle: &str| recorder.messages().iter().any(|m| m.contains(needle));
+    let recorder = LogSink::new();
+    let cb = recorder.callbacks();
+    let logged = |needle: &str| recorder.lines().iter().any(|l| l.message.contains(needle));
 
     assert!(instantiate_raw(Some("i"), fmi2CoSimulation, "{wrong}", Some(&cb)).is_null());
     assert!(logged("unknown GUID {wrong}"));
@@ -104,11 +102,11 @@ fn instantiate_refuses_what_it_cannot_serve() {
         "allocateMemory and functions->freeMemory must not be NULL"
     ));
 
-    let before = recorder.messages().len();
+    let before = recorder.lines().len();
     let no_logger = fmi2CallbackFunctions { logger: None, ..cb };
     assert!(instantiate_raw(Some("i"), fmi2CoSimulation, lag_guid(), Some(&no_logger)).is_null());
     assert!(instantiate_raw(Some("i"), fmi2CoSimulation, lag_guid(), None).is_null());
-    assert_eq!(recorder.messages().len(), before);
+    assert_eq!(recorder.lines().len(), before);
 
     // The same arguments with everything in place do give an instance.
     let c = instantiate_raw(Some("i"), fmi2CoSimulation, lag_guid(), Some(&cb));
@@ -129,7 +127,7 @@ fn one_binary_serves_each_model_by_guid() {
     let mut s: fmi2String = ptr::null();
     // SAFETY: live component, local out-pointer.
     assert_eq!(
-        unsafe { fmi2GetString(gain.c, &vr::LABEL, 1, &mut s) },
+        unsafe { fmi2GetString(gain.c(), &vr::LABEL, 1, &mut s) },
         Fmi2Status::Error
     );
     assert!(gain.logged("unknown value reference 5"));
@@ -145,13 +143,10 @@ fn resource_uris_are_decoded_or_dropped_with_a_warning() {
     f.free();
 
     let mut f = Fmu::try_new(lag_guid(), Some("http://example.org/r"), true);
-    assert!(!f.c.is_null(), "a bad URI must not stop instantiation");
-    assert!(f
-        .lines()
-        .iter()
-        .any(|l| l.status == Fmi2Status::Warning as c_int
-            && l.message
-                .contains("continuing without the resources folder")));
+    assert!(!f.c().is_null(), "a bad URI must not stop instantiation");
+    assert!(f.lines().iter().any(|l| l.status == Status::Warning
+        && l.message
+            .contains("continuing without the resources folder")));
     f.ok(f.enter_init());
     assert_eq!(f.get_string(vr::RESOURCES), "");
     f.free();
@@ -168,20 +163,19 @@ fn every_line_goes_through_a_percent_s_format_with_the_instance_name() {
     let odd = CString::new("log%s%n").unwrap();
     let p = odd.as_ptr();
     // SAFETY: live component, one valid category string.
-    let status = unsafe { fmi2SetDebugLogging(f.c, fmi2True, 1, &p) };
+    let status = unsafe { fmi2SetDebugLogging(f.c(), fmi2True, 1, &p) };
     assert_eq!(status, Fmi2Status::Error);
     let lines = f.lines();
     let line = lines
         .iter()
         .find(|l| l.message.contains("log%s%n"))
         .expect("named");
-    assert_eq!(line.format, "%s");
+    // Verbatim: the message travels as the argument of a "%s" format, never as the format
+    // (the importer's logger formats with vsnprintf, which would have eaten "%s%n").
     assert_eq!(line.instance, "inst");
     assert_eq!(line.category, "logStatusError");
-    assert_eq!(line.status, Fmi2Status::Error as c_int);
-    assert!(lines
-        .iter()
-        .all(|l| l.format == "%s" && l.instance == "inst"));
+    assert_eq!(line.status, Status::Error);
+    assert!(lines.iter().all(|l| l.instance == "inst"));
 }
 
 #[test]
@@ -201,7 +195,7 @@ fn debug_logging_filters_events_but_never_errors() {
     let f = Fmu::try_new(lag_guid(), None, false);
     let events = c"logEvents".as_ptr();
     // SAFETY: live component, one category string.
-    f.ok(unsafe { fmi2SetDebugLogging(f.c, fmi2True, 1, &events) });
+    f.ok(unsafe { fmi2SetDebugLogging(f.c(), fmi2True, 1, &events) });
     f.ok(f.setup(0.0, None));
     f.ok(f.enter_init());
     f.ok(f.exit_init());
@@ -217,14 +211,14 @@ fn debug_logging_filters_events_but_never_errors() {
 
     // Switching everything off again with nCategories = 0.
     // SAFETY: live component; nCategories = 0 never reads the array.
-    f.ok(unsafe { fmi2SetDebugLogging(f.c, fmi2False, 0, ptr::null()) });
+    f.ok(unsafe { fmi2SetDebugLogging(f.c(), fmi2False, 0, ptr::null()) });
     f.clear_log();
     f.ok(f.step(0.1, 0.1));
     assert!(f.lines().is_empty());
 
     // logAll turns on call traces too.
     // SAFETY: as above.
-    f.ok(unsafe { fmi2SetDebugLogging(f.c, fmi2True, 0, ptr::null()) });
+    f.ok(unsafe { fmi2SetDebugLogging(f.c(), fmi2True, 0, ptr::null()) });
     f.ok(f.step(0.2, 0.1));
     assert!(f
         .lines()
@@ -237,13 +231,13 @@ fn an_unknown_category_changes_nothing() {
     let f = Fmu::try_new(lag_guid(), None, false);
     let names = [c"logEvents".as_ptr(), c"logNothing".as_ptr()];
     // SAFETY: live component, two category strings.
-    let status = unsafe { fmi2SetDebugLogging(f.c, fmi2True, 2, names.as_ptr()) };
+    let status = unsafe { fmi2SetDebugLogging(f.c(), fmi2True, 2, names.as_ptr()) };
     assert_eq!(status, Fmi2Status::Error);
     assert!(f.logged("unknown log category \"logNothing\""));
     // logEvents was not switched on by the refused call: a reset (allowed in Error) and a
     // step log no event.
     // SAFETY: live component.
-    f.ok(unsafe { fmi2Reset(f.c) });
+    f.ok(unsafe { fmi2Reset(f.c()) });
     f.ok(f.enter_init());
     f.ok(f.exit_init());
     f.clear_log();
@@ -259,7 +253,7 @@ fn reset_restores_start_values_and_keeps_name_and_logging() {
     f.ok(f.step(0.0, 0.5));
     assert!(f.get_real(vr::Y) > 0.0);
     // SAFETY: live component.
-    f.ok(unsafe { fmi2Reset(f.c) });
+    f.ok(unsafe { fmi2Reset(f.c()) });
     f.ok(f.setup(0.0, None));
     f.ok(f.enter_init());
     assert_eq!(f.get_real(vr::U), 0.0);
@@ -298,22 +292,19 @@ fn a_panic_in_the_model_is_fatal_and_only_free_remains() {
     let mut f = Fmu::lag_running();
     f.ok(f.set_real(vr::U, crate::tests::fixture::PANIC_INPUT));
     assert_eq!(f.step(0.0, 0.1), Fmi2Status::Fatal);
-    assert!(f
-        .lines()
-        .iter()
-        .any(|l| l.status == Fmi2Status::Fatal as c_int
-            && l.category == "logStatusFatal"
-            && l.message.contains("fixture asked to panic")));
+    assert!(f.lines().iter().any(|l| l.status == Status::Fatal
+        && l.category == "logStatusFatal"
+        && l.message.contains("fixture asked to panic")));
     f.clear_log();
     let mut real = 0.0;
     // SAFETY: live component, local out-pointer.
     assert_eq!(
-        unsafe { fmi2GetReal(f.c, &vr::U, 1, &mut real) },
+        unsafe { fmi2GetReal(f.c(), &vr::U, 1, &mut real) },
         Fmi2Status::Error
     );
     assert!(f.logged("illegal call sequence: fmi2GetReal in state Fatal"));
     // SAFETY: live component.
-    assert_eq!(unsafe { fmi2Reset(f.c) }, Fmi2Status::Error);
+    assert_eq!(unsafe { fmi2Reset(f.c()) }, Fmi2Status::Error);
     f.free();
 }
 
@@ -324,33 +315,33 @@ fn status_queries_of_a_synchronous_fmu() {
     // SAFETY: live component, local out-pointers (all calls of this test).
     unsafe {
         let mut status: c_int = -1;
-        f.ok(fmi2GetStatus(f.c, fmi2DoStepStatus, &mut status));
+        f.ok(fmi2GetStatus(f.c(), fmi2DoStepStatus, &mut status));
         assert_eq!(status, Fmi2Status::Ok as c_int);
         assert_eq!(
-            fmi2GetStatus(f.c, fmi2PendingStatus, &mut status),
+            fmi2GetStatus(f.c(), fmi2PendingStatus, &mut status),
             Fmi2Status::Discard
         );
         assert_eq!(f.last_time(), 0.25);
         let mut terminated = -1;
-        f.ok(fmi2GetBooleanStatus(f.c, fmi2Terminated, &mut terminated));
+        f.ok(fmi2GetBooleanStatus(f.c(), fmi2Terminated, &mut terminated));
         assert_eq!(terminated, fmi2False);
         let mut int = 0;
         assert_eq!(
-            fmi2GetIntegerStatus(f.c, fmi2DoStepStatus, &mut int),
+            fmi2GetIntegerStatus(f.c(), fmi2DoStepStatus, &mut int),
             Fmi2Status::Discard
         );
         let mut s: fmi2String = ptr::null();
         assert_eq!(
-            fmi2GetStringStatus(f.c, fmi2PendingStatus, &mut s),
+            fmi2GetStringStatus(f.c(), fmi2PendingStatus, &mut s),
             Fmi2Status::Discard
         );
         let mut real = 0.0;
         assert_eq!(
-            fmi2GetRealStatus(f.c, fmi2DoStepStatus, &mut real),
+            fmi2GetRealStatus(f.c(), fmi2DoStepStatus, &mut real),
             Fmi2Status::Discard
         );
         assert_eq!(
-            fmi2GetRealStatus(f.c, fmi2LastSuccessfulTime, ptr::null_mut()),
+            fmi2GetRealStatus(f.c(), fmi2LastSuccessfulTime, ptr::null_mut()),
             Fmi2Status::Error
         );
     }
@@ -362,7 +353,7 @@ fn a_discard_answer_does_not_stop_the_simulation() {
     let mut status: c_int = -1;
     // SAFETY: live component, local out-pointer.
     assert_eq!(
-        unsafe { fmi2GetStatus(f.c, fmi2PendingStatus, &mut status) },
+        unsafe { fmi2GetStatus(f.c(), fmi2PendingStatus, &mut status) },
         Fmi2Status::Discard
     );
     assert_eq!(f.state(), FmiState::StepComplete);

@@ -40,7 +40,7 @@ fn unknown_value_reference_is_named() {
     let f = Fmu::lag_running();
     let mut v = 0.0;
     // SAFETY: live component, local pointers.
-    let status = unsafe { fmi2GetReal(f.c, &99, 1, &mut v) };
+    let status = unsafe { fmi2GetReal(f.c(), &99, 1, &mut v) };
     assert_eq!(status, Fmi2Status::Error);
     assert!(
         f.logged("fmi2GetReal: unknown value reference 99"),
@@ -59,7 +59,7 @@ fn wrong_type_is_named() {
     let mut v = 0.0;
     // SAFETY: live component, local pointers.
     assert_eq!(
-        unsafe { fmi2GetReal(f.c, &vr::COUNT, 1, &mut v) },
+        unsafe { fmi2GetReal(f.c(), &vr::COUNT, 1, &mut v) },
         Fmi2Status::Error
     );
     assert!(
@@ -218,7 +218,7 @@ fn strings_round_trip_and_stay_valid_until_the_next_get() {
     // SAFETY: live component, arrays of three; the returned pointers are read before the
     // next call on the instance.
     unsafe {
-        f.ok(fmi2GetString(f.c, vrs.as_ptr(), 3, out.as_mut_ptr()));
+        f.ok(fmi2GetString(f.c(), vrs.as_ptr(), 3, out.as_mut_ptr()));
         assert_eq!(
             std::ffi::CStr::from_ptr(out[0]).to_str(),
             Ok("knee ünd hip")
@@ -235,7 +235,7 @@ fn strings_round_trip_and_stay_valid_until_the_next_get() {
     let p = bad.as_ptr().cast::<libc::c_char>();
     // SAFETY: live component, a NUL-terminated (non-UTF-8) string.
     assert_eq!(
-        unsafe { fmi2SetString(f.c, &vr::LABEL, 1, &p) },
+        unsafe { fmi2SetString(f.c(), &vr::LABEL, 1, &p) },
         Fmi2Status::Error
     );
     assert!(f.logged("is not UTF-8"));
@@ -243,7 +243,7 @@ fn strings_round_trip_and_stay_valid_until_the_next_get() {
     let f = Fmu::lag();
     // SAFETY: live component; a NULL element is what is being tested.
     assert_eq!(
-        unsafe { fmi2SetString(f.c, &vr::LABEL, 1, &null) },
+        unsafe { fmi2SetString(f.c(), &vr::LABEL, 1, &null) },
         Fmi2Status::Error
     );
     assert!(f.logged("value is NULL"));
@@ -254,11 +254,11 @@ fn zero_length_calls_do_nothing_and_null_arrays_are_reported() {
     let f = Fmu::lag_running();
     // SAFETY: nvr = 0 never reads the arrays; the NULL cases are what is tested.
     unsafe {
-        f.ok(fmi2GetReal(f.c, ptr::null(), 0, ptr::null_mut()));
-        f.ok(fmi2SetReal(f.c, ptr::null(), 0, ptr::null()));
-        f.ok(fmi2SetString(f.c, ptr::null(), 0, ptr::null()));
+        f.ok(fmi2GetReal(f.c(), ptr::null(), 0, ptr::null_mut()));
+        f.ok(fmi2SetReal(f.c(), ptr::null(), 0, ptr::null()));
+        f.ok(fmi2SetString(f.c(), ptr::null(), 0, ptr::null()));
         assert_eq!(
-            fmi2GetReal(f.c, ptr::null(), 1, &mut 0.0),
+            fmi2GetReal(f.c(), ptr::null(), 1, &mut 0.0),
             Fmi2Status::Error
         );
     }
@@ -266,7 +266,7 @@ fn zero_length_calls_do_nothing_and_null_arrays_are_reported() {
     let f = Fmu::lag_running();
     // SAFETY: as above.
     assert_eq!(
-        unsafe { fmi2SetReal(f.c, &vr::U, 1, ptr::null()) },
+        unsafe { fmi2SetReal(f.c(), &vr::U, 1, ptr::null()) },
         Fmi2Status::Error
     );
     assert!(f.logged("fmi2SetReal: value[] is NULL but nvr > 0"));
