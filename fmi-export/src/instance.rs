@@ -85,10 +85,6 @@ pub(crate) trait AnyInstance {
     fn get_status(&mut self, call: Call, kind: c_int, out: StatusOut<'_>) -> Fmi2Status;
     /// A panic escaped the model: log it and refuse everything but fmi2FreeInstance.
     fn panicked(&mut self, call: Call, message: &str);
-    /// Where the instance is in the FMI state machine: read-only, it changes nothing. The C
-    /// API has no call that tells it, so only the layer's own state-machine tests read it.
-    #[allow(dead_code)]
-    fn state(&self) -> FmiState;
 }
 
 pub(crate) struct Instance<M: FmuModel> {
@@ -467,9 +463,5 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
             "{}: internal error: {message}; the instance can only be freed",
             call.name()
         ));
-    }
-
-    fn state(&self) -> FmiState {
-        self.state
     }
 }

@@ -4,8 +4,7 @@
 
 use crate::functions::*;
 use crate::guid;
-use crate::instance::AnyInstance;
-use crate::state::{Call, FmiState};
+use crate::state::Call;
 use crate::tests::fixture::{Gain, Lag};
 use crate::types::*;
 use fmi_import::{Instance, Library, LogLine, Status};
@@ -118,17 +117,6 @@ impl Fmu {
     /// Asserts OK and shows the log otherwise.
     pub(crate) fn ok(&self, status: Fmi2Status) {
         assert_eq!(status, Fmi2Status::Ok, "log: {:#?}", self.lines());
-    }
-
-    pub(crate) fn any(&mut self) -> &mut dyn AnyInstance {
-        let c = self.c();
-        assert!(!c.is_null());
-        // SAFETY: a live component made by this layer's fmi2Instantiate: a boxed handle.
-        unsafe { &mut **c.cast::<Box<dyn AnyInstance>>() }
-    }
-
-    pub(crate) fn state(&mut self) -> FmiState {
-        self.any().state()
     }
 
     pub(crate) fn setup(&self, start: f64, stop: Option<f64>) -> Fmi2Status {

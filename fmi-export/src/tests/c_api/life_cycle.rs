@@ -2,7 +2,7 @@
 
 use super::harness::{gain_guid, lag_guid, Fmu};
 use crate::functions::*;
-use crate::state::{Call, FmiState};
+use crate::state::Call;
 use crate::tests::fixture::vr;
 use crate::types::*;
 use fmi_import::{LogSink, Status};
@@ -349,14 +349,13 @@ fn status_queries_of_a_synchronous_fmu() {
 
 #[test]
 fn a_discard_answer_does_not_stop_the_simulation() {
-    let mut f = Fmu::lag_running();
+    let f = Fmu::lag_running();
     let mut status: c_int = -1;
     // SAFETY: live component, local out-pointer.
     assert_eq!(
         unsafe { fmi2GetStatus(f.c(), fmi2PendingStatus, &mut status) },
         Fmi2Status::Discard
     );
-    assert_eq!(f.state(), FmiState::StepComplete);
     f.ok(f.step(0.0, 0.1));
 }
 

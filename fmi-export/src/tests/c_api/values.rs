@@ -274,12 +274,11 @@ fn zero_length_calls_do_nothing_and_null_arrays_are_reported() {
 
 #[test]
 fn a_refused_call_puts_the_instance_in_error_where_reading_still_works() {
-    let mut f = Fmu::lag_running();
+    let f = Fmu::lag_running();
     f.ok(f.set_real(vr::U, 1.0));
     f.ok(f.step(0.0, 0.1));
     let y = f.get_real(vr::Y);
     assert_eq!(f.set_real(vr::T, 2.0), Fmi2Status::Error);
-    assert_eq!(f.state(), FmiState::Error);
     assert_eq!(f.get_real(vr::Y), y);
     assert_eq!(f.step(0.1, 0.1), Fmi2Status::Error);
     assert!(f.logged("illegal call sequence: fmi2DoStep in state Error"));

@@ -1,0 +1,115 @@
+//! The packaged FMUs, fresh: built with the packager when they are missing or older than any
+//! source they are built from, so that `cargo test` works on a fresh clone and never tests a
+//! stale library. Shared by the workspace's test suites that load them (the root crate's and
+//! rehab-cosim's).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::Mutex;
+use std::time::SystemTime;
+
+/// What the packaged FMUs are built from: a file here newer than an archive means the
+/// archive holds an old library or an old model description.
+const SOURCES: &[&str] = &[
+    "Cargo.toml",
+    "Cargo.lock",
+    "src",
+    "fmi-export",
+    "fmi-sys",
+    "fmu-build",
+    "scenarios",
+];
+
+fn newest(path: &Path) -> Option<(SystemTime, PathBuf)> {
+    let meta = std::fs::metadata(path).ok()?;
+    if meta.is_file() {
+        return Some((meta.modified().ok()?, path.to_path_buf()));
+    }
+    std::fs::read_dir(path)
+        .ok()?
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name() != "target")
+        .filter_map(|e| newest(&e.path()))
+        .max()
+}
+
+/// The newest source file and its time, if any.
+fn newest_source(root: &Path) -> Option<(SystemTime, PathBuf)> {
+    SOURCES.iter().filter_map(|s| newest(&root.join(s))).max()
+}
+
+/// Is every packaged FMU there and newer than every source?
+fn packaged_and_fresh(root: &Path) -> Result<(), String> {
+    let source = newest_source(root);
+    for name in ["RehabController", "Leg2Dof"] {
+        let path = fmu_dir(root).join(format!("{name}.fmu"));
+        let built = std::fs::metadata(&path)
+            .and_then(|m| m.modified())
+            .map_err(|_| format!("{} is missing", path.display()))?;
+        if let Some((changed, file)) = &source {
+            if *changed > built {
+                return Err(format!(
+                    "{} is older than {}",
+                    path.display(),
+                    file.display()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Builds the FMUs with the packager (`cargo run --release -p fmu-build -- --no-cosim`) when
+/// they are missing or older than their sources, once per test binary: so that `cargo test`
+/// works on a fresh clone, and never tests a stale library.
+fn ensure_packaged(root: &Path) {
+    static CHECKED: Mutex<bool> = Mutex::new(false);
+    let mut checked = CHECKED.lock().unwrap_or_else(|p| p.into_inner());
+    if *checked {
+        return;
+    }
+    if let Err(why) = packaged_and_fresh(root) {
+        eprintln!("{why}: building the FMUs (cargo run --release -p fmu-build -- --no-cosim)");
+        let status = Command::new(env!("CARGO"))
+            .current_dir(root)
+            .args([
+                "run",
+                "--release",
+                "--quiet",
+                "-p",
+                "fmu-build",
+                "--",
+                "--no-cosim",
+            ])
+            .status()
+            .expect("cargo runs");
+        assert!(status.success(), "fmu-build failed ({status})");
+        if let Err(why) = packaged_and_fresh(root) {
+            panic!("after fmu-build: {why}");
+        }
+    }
+    *checked = true;
+}
+
+/// The workspace root: the directory that holds the packager.
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .find(|d| d.join("fmu-build").is_dir())
+        .expect("the tests run inside the workspace")
+        .to_path_buf()
+}
+
+/// `target/fmu/<name>.fmu` (or under `CARGO_TARGET_DIR`), built first if need be.
+pub fn packaged(name: &str) -> PathBuf {
+    let root = workspace_root();
+    ensure_packaged(&root);
+    fmu_dir(&root).join(format!("{name}.fmu"))
+}
+
+fn fmu_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(|d| root.join(d))
+        .unwrap_or_else(|| root.join("target"))
+        .join("fmu")
+}
