@@ -2,7 +2,7 @@
 //! couples the two FMUs (the interface contract, Gauss–Seidel): the leg's outputs at t go to the controller,
 //! the controller's command for [t, t+h] goes to the leg, then the leg steps.
 
-use crate::controller::params::Params;
+use crate::controller::params::{ParamError, Params};
 use crate::controller::supervisor::Sample;
 use crate::controller::{Command, MultiModeController};
 use crate::plant::leg::Leg;
@@ -34,14 +34,14 @@ pub struct ClosedLoop {
 }
 
 impl ClosedLoop {
-    pub fn new(params: Params, scenario: Scenario, h: f64) -> Result<ClosedLoop, String> {
+    pub fn new(params: Params, scenario: Scenario, h: f64) -> Result<ClosedLoop, ParamError> {
         let leg = Leg::new(params.robot, scenario, 0.0);
         Self::with_leg(params, leg, h)
     }
 
     /// The controller with `params` on a leg of its own (another robot, joints, sensors).
-    pub fn with_leg(params: Params, leg: Leg, h: f64) -> Result<ClosedLoop, String> {
-        let controller = MultiModeController::new(params, 0.0).map_err(|e| e.to_string())?;
+    pub fn with_leg(params: Params, leg: Leg, h: f64) -> Result<ClosedLoop, ParamError> {
+        let controller = MultiModeController::new(params, 0.0)?;
         Ok(ClosedLoop {
             controller,
             leg,
@@ -103,7 +103,7 @@ pub fn simulate(
     scenario: Scenario,
     h: f64,
     stop: f64,
-) -> Result<Vec<Record>, String> {
+) -> Result<Vec<Record>, ParamError> {
     let mut sim = ClosedLoop::new(params, scenario, h)?;
     let mut out = Vec::with_capacity((stop / h) as usize + 1);
     sim.run_until(stop, |r| out.push(*r));

@@ -45,7 +45,7 @@ fn parse() -> Result<Args, String> {
     Ok(a)
 }
 
-fn run() -> Result<(), String> {
+fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args = parse()?;
     // A path to a file, or a built-in name.
     let path = std::path::Path::new(&args.scenario);
@@ -91,7 +91,7 @@ fn run() -> Result<(), String> {
     });
     eprintln!("\r  t = {stop:>6.1} s of {stop} s");
     if let Some(e) = io_err {
-        return Err(format!("writing the CSV: {e}"));
+        return Err(format!("writing the CSV: {e}").into());
     }
     if let Some(w) = csv {
         w.finish().map_err(|e| e.to_string())?;

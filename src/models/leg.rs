@@ -4,7 +4,7 @@
 use super::table::{self, continuous, fixed_int, fixed_real, out_real, real_input};
 use crate::dynamics::Robot;
 use crate::plant::leg::{Leg, Q0};
-use crate::plant::scenario::Scenario;
+use crate::plant::scenario::{Scenario, ScenarioError};
 use crate::plant::sensor::MAX_DELAY;
 use fmi_export::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
 use fmi_export::variables::{Access, Causality, Variability, Variable};
@@ -175,7 +175,7 @@ impl Leg2Dof {
     }
 
     /// Loads the scenario the parameter names, unless it is the one loaded already.
-    fn load_scenario(&mut self) -> Result<(), String> {
+    fn load_scenario(&mut self) -> Result<(), ScenarioError> {
         if self.loaded.as_deref() != Some(self.scenario.as_str()) {
             self.leg.scenario = Scenario::find(&self.scenario, self.resources.as_deref())?;
             self.loaded = Some(self.scenario.clone());

@@ -2,7 +2,8 @@
 //! push. TOML, so a user can copy a shipped one and edit it.
 
 use serde::{Deserialize, Serialize};
-use std::path::Path;
+use std::fmt;
+use std::path::{Path, PathBuf};
 
 /// The patient's behaviour during a cycle (every field optional in a `[[cycles]]` entry:
 /// what is left out comes from `[patient]`).
@@ -82,17 +83,128 @@ pub const BUILT_IN: [(&str, &str); 4] = [
     ("strong", include_str!("../../scenarios/strong.toml")),
 ];
 
+/// A rule of the format a scenario breaks (its values are checked after it parses).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Rule {
+    /// `period` is not a finite number > 0.
+    Period { value: f64 },
+    /// `duration` is not a finite number > 0.
+    Duration { value: f64 },
+    /// A `[[cycles]]` range without 1 <= from <= to.
+    Cycles { from: u32, to: u32 },
+    /// A push (starting at `start`) without duration > 0 and 0 <= 2·ramp <= duration.
+    Push { start: f64 },
+}
+
+impl fmt::Display for Rule {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Rule::Period { value } => write!(f, "period must be > 0, is {value}"),
+            Rule::Duration { value } => write!(f, "duration must be > 0, is {value}"),
+            Rule::Cycles { from, to } => {
+                write!(f, "cycles from = {from}, to = {to}: need 1 <= from <= to")
+            }
+            Rule::Push { start } => write!(
+                f,
+                "push at {start} s: need duration > 0 and 0 <= 2·ramp <= duration"
+            ),
+        }
+    }
+}
+
+/// Why a scenario could not be had.
+#[derive(Debug)]
+pub enum ScenarioError {
+    /// No built-in scenario, resources file or absolute path of that name.
+    Unknown {
+        name: String,
+        built_in: Vec<&'static str>,
+    },
+    /// The file exists (or was named) but cannot be read.
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    /// The text is not a scenario (TOML syntax, an unknown or missing field); `path` when it
+    /// came from a file.
+    Parse {
+        path: Option<PathBuf>,
+        message: String,
+    },
+    /// The text parses but breaks `rule`; `path` when it came from a file.
+    Invalid { path: Option<PathBuf>, rule: Rule },
+}
+
+impl ScenarioError {
+    /// The same error, said of the file at `path`.
+    fn in_file(self, path: &Path) -> ScenarioError {
+        match self {
+            ScenarioError::Parse { message, .. } => ScenarioError::Parse {
+                path: Some(path.to_path_buf()),
+                message,
+            },
+            ScenarioError::Invalid { rule, .. } => ScenarioError::Invalid {
+                path: Some(path.to_path_buf()),
+                rule,
+            },
+            other => other,
+        }
+    }
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let file = |f: &mut fmt::Formatter<'_>, path: &Option<PathBuf>| match path {
+            Some(path) => write!(f, "{}: ", path.display()),
+            None => Ok(()),
+        };
+        match self {
+            ScenarioError::Unknown { name, built_in } => write!(
+                f,
+                "unknown scenario `{name}` (built in: {})",
+                built_in.join(", ")
+            ),
+            ScenarioError::Io { path, source } => {
+                write!(f, "cannot read scenario {}: {source}", path.display())
+            }
+            ScenarioError::Parse { path, message } => {
+                file(f, path)?;
+                write!(f, "scenario: {message}")
+            }
+            ScenarioError::Invalid { path, rule } => {
+                file(f, path)?;
+                write!(f, "{rule}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ScenarioError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            ScenarioError::Io { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
+
 impl Scenario {
-    pub fn parse(text: &str) -> Result<Scenario, String> {
-        let s: Scenario = toml::from_str(text).map_err(|e| format!("scenario: {e}"))?;
-        s.check()?;
+    pub fn parse(text: &str) -> Result<Scenario, ScenarioError> {
+        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            path: None,
+            message: e.to_string(),
+        })?;
+        s.check()
+            .map_err(|rule| ScenarioError::Invalid { path: None, rule })?;
         Ok(s)
     }
 
-    pub fn load(path: &Path) -> Result<Scenario, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read scenario {}: {e}", path.display()))?;
-        Self::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text).map_err(|e| e.in_file(path))
     }
 
     pub fn built_in(name: &str) -> Option<Scenario> {
@@ -105,7 +217,7 @@ impl Scenario {
     /// A built-in scenario by name, a file in `dir` (an FMU's resources) named `<name>.toml`,
     /// or a file given by its absolute path. A relative path is not searched: an FMU must not
     /// depend on the directory its importer happens to run in.
-    pub fn find(name: &str, dir: Option<&Path>) -> Result<Scenario, String> {
+    pub fn find(name: &str, dir: Option<&Path>) -> Result<Scenario, ScenarioError> {
         if let Some(dir) = dir {
             let path = dir.join(format!("{name}.toml"));
             if path.is_file() {
@@ -119,35 +231,33 @@ impl Scenario {
         if path.is_absolute() && path.is_file() {
             return Self::load(path);
         }
-        let known: Vec<&str> = BUILT_IN.iter().map(|(n, _)| *n).collect();
-        Err(format!(
-            "unknown scenario `{name}` (built in: {})",
-            known.join(", ")
-        ))
+        Err(ScenarioError::Unknown {
+            name: name.to_string(),
+            built_in: BUILT_IN.iter().map(|(n, _)| *n).collect(),
+        })
     }
 
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), Rule> {
         if !(self.period > 0.0 && self.period.is_finite()) {
-            return Err(format!("period must be > 0, is {}", self.period));
+            return Err(Rule::Period { value: self.period });
         }
         if !(self.duration > 0.0 && self.duration.is_finite()) {
-            return Err(format!("duration must be > 0, is {}", self.duration));
+            return Err(Rule::Duration {
+                value: self.duration,
+            });
         }
         for c in &self.cycles {
             if c.from < 1 || c.to < c.from {
-                return Err(format!(
-                    "cycles from = {}, to = {}: need 1 <= from <= to",
-                    c.from, c.to
-                ));
+                return Err(Rule::Cycles {
+                    from: c.from,
+                    to: c.to,
+                });
             }
         }
         for p in &self.pushes {
             if p.duration.is_nan() || p.duration <= 0.0 || p.ramp < 0.0 || 2.0 * p.ramp > p.duration
             {
-                return Err(format!(
-                    "push at {} s: need duration > 0 and 0 <= 2·ramp <= duration",
-                    p.start
-                ));
+                return Err(Rule::Push { start: p.start });
             }
         }
         Ok(())
@@ -233,16 +343,35 @@ mod tests {
     #[test]
     fn bad_files_are_refused_with_a_reason() {
         let err = Scenario::parse("name = \"x\"\nperiod = 0.0\nduration = 1.0\npatient = { k_h = 0.0, d_h = 0.0, f_par = 0.0, f_ort = 0.0 }").unwrap_err();
-        assert!(err.contains("period"), "{err}");
+        assert!(
+            matches!(
+                err,
+                ScenarioError::Invalid {
+                    path: None,
+                    rule: Rule::Period { value: 0.0 }
+                }
+            ),
+            "{err}"
+        );
+        assert_eq!(err.to_string(), "period must be > 0, is 0");
         let err = Scenario::parse("name = \"x\"\nperiod = 1.0\nduration = 1.0\nbogus = 3\npatient = { k_h = 0.0, d_h = 0.0, f_par = 0.0, f_ort = 0.0 }").unwrap_err();
-        assert!(err.contains("bogus"), "{err}");
-        assert!(Scenario::find("nonexistent", None)
-            .unwrap_err()
-            .contains("paper"));
+        assert!(
+            matches!(&err, ScenarioError::Parse { message, .. } if message.contains("bogus")),
+            "{err}"
+        );
+        let err = Scenario::find("nonexistent", None).unwrap_err();
+        assert!(
+            matches!(&err, ScenarioError::Unknown { name, built_in }
+                if name == "nonexistent" && built_in.contains(&"paper")),
+            "{err}"
+        );
         // A path relative to the working directory (the tests run in the crate's root, where
         // this file exists) is not looked up; a resources folder and an absolute path are.
         assert!(Path::new("scenarios/weak.toml").is_file());
-        assert!(Scenario::find("scenarios/weak.toml", None).is_err());
+        assert!(matches!(
+            Scenario::find("scenarios/weak.toml", None),
+            Err(ScenarioError::Unknown { .. })
+        ));
         let here = std::env::temp_dir().join(format!("scenario-{}", std::process::id()));
         std::fs::create_dir_all(&here).unwrap();
         let file = here.join("local.toml");
@@ -250,6 +379,19 @@ mod tests {
         assert!(Scenario::find("local", Some(&here)).is_ok());
         assert!(Scenario::find("local", None).is_err());
         assert!(Scenario::find(file.to_str().unwrap(), None).is_ok());
+        // A file's problems name the file.
+        let bad = here.join("bad.toml");
+        std::fs::write(&bad, BUILT_IN[0].1.replace("period = ", "period = -")).unwrap();
+        let err = Scenario::find("bad", Some(&here)).unwrap_err();
+        assert!(
+            matches!(&err, ScenarioError::Invalid { path: Some(p), rule: Rule::Period { .. } } if *p == bad),
+            "{err}"
+        );
+        assert!(err
+            .to_string()
+            .starts_with(&format!("{}: period", bad.display())));
+        let err = Scenario::load(&here.join("missing.toml")).unwrap_err();
+        assert!(matches!(err, ScenarioError::Io { .. }), "{err}");
         std::fs::remove_dir_all(&here).unwrap();
     }
 }
