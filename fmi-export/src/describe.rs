@@ -3,7 +3,7 @@
 //! (no timestamp, fixed attribute order) so that rebuilding gives byte-identical archives.
 
 use super::hash::Fnv1a;
-use super::model::FmuModel;
+use super::model::{FmuModel, ModelError};
 use super::variables::{Access, Causality, Initial, LogCategory, VarType, Variability, Variable};
 use quick_xml::events::attributes::Attribute;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
@@ -11,8 +11,120 @@ use quick_xml::name::QName;
 use quick_xml::Writer;
 use std::borrow::Cow;
 use std::collections::HashSet;
+use std::fmt;
 
 pub use super::documentation::documentation_html;
+
+/// One thing wrong with a model's table or info: the variable it concerns (none for the
+/// model as a whole) and what is wrong, as [`check_variables`] reports it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    pub variable: Option<&'static str>,
+    pub message: String,
+}
+
+/// Everything [`check_variables`] found wrong with a model, in table order. Shown as
+/// "{model}: {problem}; {problem}; …".
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariableProblems {
+    pub model: &'static str,
+    pub problems: Vec<Problem>,
+}
+
+impl VariableProblems {
+    /// Whether some problem's message contains `text`.
+    pub fn contains(&self, text: &str) -> bool {
+        self.problems.iter().any(|p| p.message.contains(text))
+    }
+
+    /// The problems that concern `variable`.
+    pub fn of(&self, variable: &str) -> impl Iterator<Item = &Problem> + '_ {
+        let variable = variable.to_string();
+        self.problems
+            .iter()
+            .filter(move |p| p.variable == Some(variable.as_str()))
+    }
+}
+
+impl fmt::Display for VariableProblems {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: ", self.model)?;
+        for (i, p) in self.problems.iter().enumerate() {
+            if i > 0 {
+                f.write_str("; ")?;
+            }
+            f.write_str(&p.message)?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for VariableProblems {}
+
+/// Why modelDescription.xml (or the start values it holds) cannot be written.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DescribeError {
+    /// The table fails [`check_variables`].
+    Variables(VariableProblems),
+    /// The model does not instantiate, so its start values cannot be read.
+    Instantiate {
+        model: &'static str,
+        error: ModelError,
+    },
+    /// The XML could not be written (the writer's or the text's problem, said in `message`).
+    Xml { message: String },
+}
+
+impl fmt::Display for DescribeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DescribeError::Variables(p) => write!(f, "{p}"),
+            DescribeError::Instantiate { model, error } => {
+                write!(
+                    f,
+                    "cannot instantiate {model} to read start values: {error}"
+                )
+            }
+            DescribeError::Xml { message } => f.write_str(message),
+        }
+    }
+}
+
+impl std::error::Error for DescribeError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            DescribeError::Variables(p) => Some(p),
+            DescribeError::Instantiate { error, .. } => Some(error),
+            DescribeError::Xml { .. } => None,
+        }
+    }
+}
+
+impl From<VariableProblems> for DescribeError {
+    fn from(p: VariableProblems) -> DescribeError {
+        DescribeError::Variables(p)
+    }
+}
+
+/// The problems found so far, each said of the variable being checked (`variable`).
+#[derive(Default)]
+struct Collector {
+    variable: Option<&'static str>,
+    list: Vec<Problem>,
+}
+
+impl Collector {
+    fn push(&mut self, message: String) {
+        self.list.push(Problem {
+            variable: self.variable,
+            message,
+        });
+    }
+
+    fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+}
 
 /// The model's GUID: [`FmuModel::GUID`], computed when the crate is compiled.
 pub fn guid<M: FmuModel>() -> &'static str {
@@ -110,12 +222,10 @@ pub(crate) fn format_real(v: f64) -> String {
 
 /// The start value of every variable that has one (`Variable::has_start`), as the XML writes
 /// it, read from the getters of a freshly instantiated model.
-pub(crate) fn start_values<M: FmuModel>() -> Result<Vec<Option<String>>, String> {
-    let model = M::instantiate(None).map_err(|e| {
-        format!(
-            "cannot instantiate {} to read start values: {e}",
-            M::INFO.model_identifier
-        )
+pub(crate) fn start_values<M: FmuModel>() -> Result<Vec<Option<String>>, DescribeError> {
+    let model = M::instantiate(None).map_err(|error| DescribeError::Instantiate {
+        model: M::INFO.model_identifier,
+        error,
     })?;
     Ok(M::VARIABLES
         .iter()
@@ -165,10 +275,10 @@ fn is_c_identifier(s: &str) -> bool {
 
 /// Everything about the table that would make modelDescription.xml invalid or the FMU
 /// inconsistent with it. The model adapters' tests should assert this is `Ok`.
-pub fn check_variables<M: FmuModel>() -> Result<(), String> {
+pub fn check_variables<M: FmuModel>() -> Result<(), VariableProblems> {
     let info = M::INFO;
     let vars = M::VARIABLES;
-    let mut problems = Vec::new();
+    let mut problems = Collector::default();
     if !is_c_identifier(info.model_identifier) {
         problems.push(format!(
             "modelIdentifier \"{}\" is not a C identifier",
@@ -190,6 +300,7 @@ pub fn check_variables<M: FmuModel>() -> Result<(), String> {
     let mut names = HashSet::new();
     for var in vars {
         let n = var.name;
+        problems.variable = Some(n);
         if n.is_empty() || n.contains(['\r', '\n', '\t']) {
             problems.push(format!(
                 "variable name {n:?} is empty or has a control character"
@@ -272,6 +383,7 @@ pub fn check_variables<M: FmuModel>() -> Result<(), String> {
             ));
         }
     }
+    problems.variable = None;
     if problems.is_empty() {
         match M::instantiate(None) {
             Ok(model) => {
@@ -292,15 +404,15 @@ pub fn check_variables<M: FmuModel>() -> Result<(), String> {
     if problems.is_empty() {
         Ok(())
     } else {
-        Err(format!(
-            "{}: {}",
-            info.model_identifier,
-            problems.join("; ")
-        ))
+        Err(VariableProblems {
+            model: info.model_identifier,
+            problems: problems.list,
+        })
     }
 }
 
-fn check_start_range<M>(var: &Variable<M>, v: f64, problems: &mut Vec<String>) {
+fn check_start_range<M>(var: &Variable<M>, v: f64, problems: &mut Collector) {
+    problems.variable = Some(var.name);
     if !v.is_finite() {
         problems.push(format!("\"{}\": start value {v} is not finite", var.name));
     } else if var.min.is_some_and(|lo| v < lo) || var.max.is_some_and(|hi| v > hi) {
@@ -342,21 +454,21 @@ fn flag(b: bool) -> String {
 struct Xml(Writer<Vec<u8>>);
 
 impl Xml {
-    fn event(&mut self, e: Event<'_>) -> Result<(), String> {
-        self.0
-            .write_event(e)
-            .map_err(|e| format!("writing modelDescription.xml: {e}"))
+    fn event(&mut self, e: Event<'_>) -> Result<(), DescribeError> {
+        self.0.write_event(e).map_err(|e| DescribeError::Xml {
+            message: format!("writing modelDescription.xml: {e}"),
+        })
     }
 
-    fn empty(&mut self, name: &str, attributes: &[(&str, String)]) -> Result<(), String> {
+    fn empty(&mut self, name: &str, attributes: &[(&str, String)]) -> Result<(), DescribeError> {
         self.event(Event::Empty(element(name, attributes)))
     }
 
-    fn open(&mut self, name: &str, attributes: &[(&str, String)]) -> Result<(), String> {
+    fn open(&mut self, name: &str, attributes: &[(&str, String)]) -> Result<(), DescribeError> {
         self.event(Event::Start(element(name, attributes)))
     }
 
-    fn close(&mut self, name: &str) -> Result<(), String> {
+    fn close(&mut self, name: &str) -> Result<(), DescribeError> {
         self.event(Event::End(BytesEnd::new(name)))
     }
 }
@@ -391,7 +503,7 @@ pub(crate) fn is_initial_unknown<M>(var: &Variable<M>) -> bool {
 
 /// modelDescription.xml for `M`. `Err` when the variable table fails [`check_variables`] or
 /// the model cannot be instantiated to read its start values.
-pub fn model_description<M: FmuModel>() -> Result<String, String> {
+pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
     check_variables::<M>()?;
     let info = M::INFO;
     let vars = M::VARIABLES;
@@ -537,8 +649,9 @@ pub fn model_description<M: FmuModel>() -> Result<String, String> {
     }
     x.close("ModelStructure")?;
     x.close("fmiModelDescription")?;
-    let mut text = String::from_utf8(x.0.into_inner())
-        .map_err(|e| format!("modelDescription.xml is not UTF-8: {e}"))?;
+    let mut text = String::from_utf8(x.0.into_inner()).map_err(|e| DescribeError::Xml {
+        message: format!("modelDescription.xml is not UTF-8: {e}"),
+    })?;
     text.push('\n');
     Ok(text)
 }

@@ -47,7 +47,7 @@ pub fn documentation_html<M: FmuModel>(prose_html: &str) -> String {
     if let Err(e) = &starts {
         html.push_str(&format!(
             "<p>Start values could not be read: {}</p>\n",
-            escape_html(e)
+            escape_html(&e.to_string())
         ));
     }
     html.push_str(

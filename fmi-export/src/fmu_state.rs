@@ -18,7 +18,9 @@
 //! All numbers little-endian, so a state written on one machine reads on another.
 
 use super::hash::Fnv1a;
+use super::model::ModelError;
 use super::state::FmiState;
+use std::fmt;
 
 const MAGIC: &[u8; 8] = b"RHBFMUST";
 
@@ -61,13 +63,102 @@ pub(crate) fn encode(guid: &str, layer: &LayerState, model: &[u8]) -> Vec<u8> {
     out
 }
 
+/// Why a saved or serialized FMU state is refused. The text (`Display`) is what the layer logs.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum StateError {
+    /// The `len` bytes end before the field `before`.
+    Truncated { len: usize, before: &'static str },
+    /// Too short to hold the checksum.
+    NoChecksum,
+    /// The bytes do not start with this format's tag.
+    UnknownTag,
+    /// Another version of the format.
+    Version { found: u32, expected: u32 },
+    /// A state of another model (its GUID).
+    NotThisModel { found: String, expected: String },
+    /// The field `what` is not a finite number.
+    NotFinite { what: &'static str },
+    /// The presence flag of the optional field `what` is neither 0 nor 1.
+    BadFlag { what: &'static str },
+    /// The model data's length does not fit in memory.
+    LengthTooLarge,
+    /// `count` bytes follow the checksum.
+    TrailingBytes { count: usize },
+    /// The checksum does not match the bytes.
+    Checksum,
+    /// The FMI state stored is not one a state is saved in.
+    FmiStateCode { code: u8 },
+    /// The `fmi2FMUstate` handed back is not one of this instance's states.
+    UnknownHandle,
+    /// The model refused its part of the state.
+    Model(ModelError),
+}
+
+impl fmt::Display for StateError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StateError::Truncated { len, before } => {
+                write!(f, "truncated FMU state: {len} bytes end before the {before}")
+            }
+            StateError::NoChecksum => f.write_str("truncated FMU state: no checksum"),
+            StateError::UnknownTag => {
+                f.write_str("not an FMU state of this FMU (unknown format tag)")
+            }
+            StateError::Version { found, expected } => write!(
+                f,
+                "FMU state format version {found} is not supported (this build reads version {expected})"
+            ),
+            StateError::NotThisModel { found, expected } => write!(
+                f,
+                "the FMU state belongs to the model with GUID {found}, not to this model ({expected})"
+            ),
+            StateError::NotFinite { what } => {
+                write!(f, "corrupted FMU state: the {what} is not finite")
+            }
+            StateError::BadFlag { what } => {
+                write!(f, "corrupted FMU state: bad flag for the {what}")
+            }
+            StateError::LengthTooLarge => {
+                f.write_str("corrupted FMU state: model data length too large")
+            }
+            StateError::TrailingBytes { count } => write!(
+                f,
+                "corrupted FMU state: {count} bytes after the end of the state"
+            ),
+            StateError::Checksum => f.write_str("corrupted FMU state: checksum mismatch"),
+            StateError::FmiStateCode { code } => {
+                write!(f, "corrupted FMU state: invalid FMI state code {code}")
+            }
+            StateError::UnknownHandle => {
+                f.write_str("FMUstate is not a state of this instance (or was freed)")
+            }
+            StateError::Model(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for StateError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            StateError::Model(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+impl From<ModelError> for StateError {
+    fn from(e: ModelError) -> StateError {
+        StateError::Model(e)
+    }
+}
+
 struct Cursor<'a> {
     bytes: &'a [u8],
     at: usize,
 }
 
 impl<'a> Cursor<'a> {
-    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
+    fn take(&mut self, n: usize, what: &'static str) -> Result<&'a [u8], StateError> {
         let end = self
             .at
             .checked_add(n)
@@ -78,47 +169,47 @@ impl<'a> Cursor<'a> {
                 self.at = end;
                 Ok(slice)
             }
-            None => Err(format!(
-                "truncated FMU state: {} bytes end before the {what}",
-                self.bytes.len()
-            )),
+            None => Err(StateError::Truncated {
+                len: self.bytes.len(),
+                before: what,
+            }),
         }
     }
 
-    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
+    fn array<const N: usize>(&mut self, what: &'static str) -> Result<[u8; N], StateError> {
         let mut a = [0u8; N];
         a.copy_from_slice(self.take(N, what)?);
         Ok(a)
     }
 
-    fn u8(&mut self, what: &str) -> Result<u8, String> {
+    fn u8(&mut self, what: &'static str) -> Result<u8, StateError> {
         Ok(self.array::<1>(what)?[0])
     }
 
-    fn u32(&mut self, what: &str) -> Result<u32, String> {
+    fn u32(&mut self, what: &'static str) -> Result<u32, StateError> {
         Ok(u32::from_le_bytes(self.array(what)?))
     }
 
-    fn u64(&mut self, what: &str) -> Result<u64, String> {
+    fn u64(&mut self, what: &'static str) -> Result<u64, StateError> {
         Ok(u64::from_le_bytes(self.array(what)?))
     }
 
-    fn f64(&mut self, what: &str) -> Result<f64, String> {
+    fn f64(&mut self, what: &'static str) -> Result<f64, StateError> {
         let v = f64::from_le_bytes(self.array(what)?);
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(format!("corrupted FMU state: the {what} is not finite"))
+            Err(StateError::NotFinite { what })
         }
     }
 
-    fn optional_f64(&mut self, what: &str) -> Result<Option<f64>, String> {
+    fn optional_f64(&mut self, what: &'static str) -> Result<Option<f64>, StateError> {
         let flag = self.u8(what)?;
         let v = self.f64(what)?;
         match flag {
             0 => Ok(None),
             1 => Ok(Some(v)),
-            _ => Err(format!("corrupted FMU state: bad flag for the {what}")),
+            _ => Err(StateError::BadFlag { what }),
         }
     }
 }
@@ -126,49 +217,48 @@ impl<'a> Cursor<'a> {
 /// Checks `bytes` against the format and this model's GUID; returns the layer's fields and
 /// the model's part. Header problems are reported before the checksum so that a state from
 /// another model or version says so rather than "corrupted".
-pub(crate) fn decode<'a>(guid: &str, bytes: &'a [u8]) -> Result<(LayerState, &'a [u8]), String> {
+pub(crate) fn decode<'a>(
+    guid: &str,
+    bytes: &'a [u8],
+) -> Result<(LayerState, &'a [u8]), StateError> {
     let mut c = Cursor { bytes, at: 0 };
     if c.take(MAGIC.len(), "format tag")? != MAGIC {
-        return Err("not an FMU state of this FMU (unknown format tag)".to_string());
+        return Err(StateError::UnknownTag);
     }
     let version = c.u32("format version")?;
     if version != FORMAT_VERSION {
-        return Err(format!(
-            "FMU state format version {version} is not supported (this build reads version {FORMAT_VERSION})"
-        ));
+        return Err(StateError::Version {
+            found: version,
+            expected: FORMAT_VERSION,
+        });
     }
     let guid_len = c.u32("model GUID")? as usize;
     let stored_guid = c.take(guid_len, "model GUID")?;
     if stored_guid != guid.as_bytes() {
-        return Err(format!(
-            "the FMU state belongs to the model with GUID {}, not to this model ({guid})",
-            String::from_utf8_lossy(stored_guid)
-        ));
+        return Err(StateError::NotThisModel {
+            found: String::from_utf8_lossy(stored_guid).into_owned(),
+            expected: guid.to_string(),
+        });
     }
-    let body_end = bytes
-        .len()
-        .checked_sub(8)
-        .ok_or_else(|| "truncated FMU state: no checksum".to_string())?;
+    let body_end = bytes.len().checked_sub(8).ok_or(StateError::NoChecksum)?;
     let code = c.u8("FMI state")?;
     let start_time = c.f64("start time")?;
     let time = c.f64("current time")?;
     let stop_time = c.optional_f64("stop time")?;
     let step_size = c.optional_f64("step size")?;
-    let model_len = usize::try_from(c.u64("model data length")?)
-        .map_err(|_| "corrupted FMU state: model data length too large".to_string())?;
+    let model_len =
+        usize::try_from(c.u64("model data length")?).map_err(|_| StateError::LengthTooLarge)?;
     let model = c.take(model_len, "end of the model data")?;
     let stored_sum = c.u64("checksum")?;
     if c.at != bytes.len() {
-        return Err(format!(
-            "corrupted FMU state: {} bytes after the end of the state",
-            bytes.len() - c.at
-        ));
+        return Err(StateError::TrailingBytes {
+            count: bytes.len() - c.at,
+        });
     }
     if checksum(&bytes[..body_end]) != stored_sum {
-        return Err("corrupted FMU state: checksum mismatch".to_string());
+        return Err(StateError::Checksum);
     }
-    let fmi_state = FmiState::from_snapshot_code(code)
-        .ok_or_else(|| format!("corrupted FMU state: invalid FMI state code {code}"))?;
+    let fmi_state = FmiState::from_snapshot_code(code).ok_or(StateError::FmiStateCode { code })?;
     let layer = LayerState {
         fmi_state,
         start_time,
@@ -210,7 +300,13 @@ mod tests {
         let (layer, model) = sample();
         let bytes = encode(GUID, &layer, &model);
         for n in 0..bytes.len() {
-            assert!(decode(GUID, &bytes[..n]).is_err(), "accepted {n} bytes");
+            assert!(
+                matches!(
+                    decode(GUID, &bytes[..n]),
+                    Err(StateError::Truncated { len, .. }) if len == n
+                ),
+                "accepted {n} bytes"
+            );
         }
     }
 
@@ -235,10 +331,32 @@ mod tests {
         let (layer, model) = sample();
         let mut bytes = encode(GUID, &layer, &model);
         let other = decode("{other}", &bytes).unwrap_err();
-        assert!(other.contains("belongs to the model with GUID"), "{other}");
+        assert_eq!(
+            other,
+            StateError::NotThisModel {
+                found: GUID.to_string(),
+                expected: "{other}".to_string()
+            }
+        );
         bytes[8..12].copy_from_slice(&7u32.to_le_bytes());
         let version = decode(GUID, &bytes).unwrap_err();
-        assert!(version.contains("version 7"), "{version}");
+        assert_eq!(
+            version,
+            StateError::Version {
+                found: 7,
+                expected: FORMAT_VERSION
+            }
+        );
+        // What the FMU's log says (the messages a user reads).
+        assert_eq!(
+            version.to_string(),
+            format!(
+                "FMU state format version 7 is not supported (this build reads version {FORMAT_VERSION})"
+            )
+        );
+        assert!(other
+            .to_string()
+            .starts_with("the FMU state belongs to the model with GUID"));
     }
 
     #[test]
@@ -246,6 +364,11 @@ mod tests {
         let (mut layer, model) = sample();
         layer.fmi_state = FmiState::Error;
         let bytes = encode(GUID, &layer, &model);
-        assert!(decode(GUID, &bytes).unwrap_err().contains("FMI state code"));
+        assert_eq!(
+            decode(GUID, &bytes).unwrap_err(),
+            StateError::FmiStateCode {
+                code: FmiState::Error.code()
+            }
+        );
     }
 }

@@ -7,7 +7,7 @@
 
 use super::describe::guid;
 use super::log::Logger;
-use super::model::{FmuModel, StepOutcome};
+use super::model::{FmuModel, ModelError, StepOutcome};
 use super::snapshots::SavedState;
 use super::state::{Call, FmiState};
 use super::types::{
@@ -113,7 +113,7 @@ pub(crate) struct Instance<M: FmuModel> {
 }
 
 impl<M: FmuModel> Instance<M> {
-    pub(crate) fn new(log: Logger, resources: Option<PathBuf>) -> Result<Self, String> {
+    pub(crate) fn new(log: Logger, resources: Option<PathBuf>) -> Result<Self, ModelError> {
         let model = M::instantiate(resources.as_deref())?;
         log.trace(|| {
             format!(

@@ -4,7 +4,64 @@
 
 use super::describe::Guid;
 use super::variables::{LogCategory, Unit, Variable};
+use std::fmt;
 use std::path::Path;
+
+/// Why a model refused a life-cycle call (instantiate, exit_initialization, a tunable change,
+/// a restore). `message` is the whole text the layer logs after the function's name;
+/// `variable` names the offending variable when there is one, so a caller can tell which.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelError {
+    pub message: String,
+    pub variable: Option<String>,
+}
+
+impl ModelError {
+    /// An error that names no variable.
+    pub fn new(message: impl Into<String>) -> ModelError {
+        ModelError {
+            message: message.into(),
+            variable: None,
+        }
+    }
+
+    /// A parameter that breaks `rule`: logged as "parameter {name}: {rule}".
+    pub fn parameter(name: &str, rule: impl fmt::Display) -> ModelError {
+        ModelError {
+            message: format!("parameter {name}: {rule}"),
+            variable: Some(name.to_string()),
+        }
+    }
+
+    /// The same error with `context` said first ("{context}: {message}"), naming the same
+    /// variable.
+    pub fn context(self, context: impl fmt::Display) -> ModelError {
+        ModelError {
+            message: format!("{context}: {}", self.message),
+            variable: self.variable,
+        }
+    }
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+impl From<String> for ModelError {
+    fn from(message: String) -> ModelError {
+        ModelError::new(message)
+    }
+}
+
+impl From<&str> for ModelError {
+    fn from(message: &str) -> ModelError {
+        ModelError::new(message)
+    }
+}
 
 /// Static facts about a model that go into modelDescription.xml and the archive.
 pub struct ModelInfo {
@@ -51,7 +108,7 @@ pub trait FmuModel: Sized + Send + 'static {
 
     /// A new instance with every start value. `resources` is the FMU's `resources/` folder,
     /// when the importer gave one.
-    fn instantiate(resources: Option<&Path>) -> Result<Self, String>;
+    fn instantiate(resources: Option<&Path>) -> Result<Self, ModelError>;
 
     /// Recompute the outputs from the current inputs and parameters (initialization mode:
     /// outputs are `calculated`, the interface contract).
@@ -59,11 +116,11 @@ pub trait FmuModel: Sized + Send + 'static {
 
     /// Validate the parameters and prepare for stepping from `start_time`. An `Err` names the
     /// parameter and the rule it breaks.
-    fn exit_initialization(&mut self, start_time: f64) -> Result<(), String>;
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError>;
 
     /// Check a tunable parameter change made after initialization; `Err` means the layer puts
     /// the old value back.
-    fn validate_tunable(&self) -> Result<(), String> {
+    fn validate_tunable(&self) -> Result<(), ModelError> {
         Ok(())
     }
 
@@ -74,12 +131,12 @@ pub trait FmuModel: Sized + Send + 'static {
     fn snapshot(&self) -> Vec<u8>;
 
     /// Restore what `snapshot` wrote; on `Err` the instance is unchanged.
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String>;
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError>;
 
     /// Restore a state saved before initialization ended. There the master may have left the
     /// parameters half-set (exit_initialization checks them), so a model that checks its
     /// parameters in `restore` must not refuse such a state here.
-    fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), String> {
+    fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         self.restore(bytes)
     }
 }

@@ -3,22 +3,22 @@
 //! fmi2Instantiate picks the model by the GUID the importer read from the archive's
 //! modelDescription.xml.
 
-use super::describe;
+use super::describe::{self, DescribeError};
 use super::instance::{AnyInstance, Instance};
 use super::log::Logger;
-use super::model::FmuModel;
+use super::model::{FmuModel, ModelError};
 use super::terminals::{self, TerminalGroup};
 use std::path::PathBuf;
 
 type TerminalsAndIcons = fn(&[TerminalGroup]) -> Result<Vec<(String, Vec<u8>)>, String>;
-type Instantiate = fn(Logger, Option<PathBuf>) -> Result<Box<dyn AnyInstance>, String>;
+type Instantiate = fn(Logger, Option<PathBuf>) -> Result<Box<dyn AnyInstance>, ModelError>;
 
 /// One model of the registry, built with [`entry`]. Everything the packager needs is reachable
 /// from here without naming the model type.
 pub struct ModelEntry {
     identifier: fn() -> &'static str,
     guid: fn() -> &'static str,
-    model_description: fn() -> Result<String, String>,
+    model_description: fn() -> Result<String, DescribeError>,
     documentation_html: fn(&str) -> String,
     terminals_and_icons: TerminalsAndIcons,
     instantiate: Instantiate,
@@ -31,7 +31,7 @@ fn model_identifier<M: FmuModel>() -> &'static str {
 fn instantiate<M: FmuModel>(
     log: Logger,
     resources: Option<PathBuf>,
-) -> Result<Box<dyn AnyInstance>, String> {
+) -> Result<Box<dyn AnyInstance>, ModelError> {
     Ok(Box::new(Instance::<M>::new(log, resources)?))
 }
 
@@ -58,7 +58,7 @@ impl ModelEntry {
     }
 
     /// See [`describe::model_description`].
-    pub fn model_description(&self) -> Result<String, String> {
+    pub fn model_description(&self) -> Result<String, DescribeError> {
         (self.model_description)()
     }
 
@@ -79,7 +79,7 @@ impl ModelEntry {
         &self,
         log: Logger,
         resources: Option<PathBuf>,
-    ) -> Result<Box<dyn AnyInstance>, String> {
+    ) -> Result<Box<dyn AnyInstance>, ModelError> {
         (self.instantiate)(log, resources)
     }
 }

@@ -6,7 +6,7 @@
 //! through a pointer the master gives back.
 
 use super::describe::guid;
-use super::fmu_state::{self, LayerState};
+use super::fmu_state::{self, LayerState, StateError};
 use super::instance::Instance;
 use super::model::FmuModel;
 use super::state::{Call, FmiState};
@@ -99,7 +99,7 @@ impl<M: FmuModel> Instance<M> {
             return Fmi2Status::Error;
         }
         let restored = match self.saved.get(&key(state)) {
-            None => Err("FMUstate is not a state of this instance (or was freed)".to_string()),
+            None => Err(StateError::UnknownHandle),
             Some(saved) => {
                 fmu_state::decode(guid::<M>(), &saved.bytes).and_then(|(layer, model)| {
                     let restored = if before_initialization(layer.fmi_state) {
@@ -107,7 +107,7 @@ impl<M: FmuModel> Instance<M> {
                     } else {
                         self.model.restore(model)
                     };
-                    restored.map(|()| layer)
+                    restored.map(|()| layer).map_err(StateError::Model)
                 })
             }
         };
@@ -150,10 +150,7 @@ impl<M: FmuModel> Instance<M> {
     fn saved_len(&mut self, call: Call, state: fmi2FMUstate) -> Option<usize> {
         let len = self.saved.get(&key(state)).map(|s| s.bytes.len());
         if len.is_none() {
-            self.fail(
-                call,
-                "FMUstate is not a state of this instance (or was freed)",
-            );
+            self.fail(call, StateError::UnknownHandle);
         }
         len
     }

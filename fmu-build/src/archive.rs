@@ -69,7 +69,10 @@ fn contents(
     let mut files = vec![
         (
             "modelDescription.xml".to_string(),
-            entry.model_description()?.into_bytes(),
+            entry
+                .model_description()
+                .map_err(|e| e.to_string())?
+                .into_bytes(),
             false,
         ),
         (format!("binaries/linux64/{id}.so"), so.to_vec(), true),

@@ -260,6 +260,7 @@ pub fn write(out: &Path) -> Result<PathBuf, String> {
         rehab_fmu::models::find(id)
             .ok_or_else(|| format!("no model {id}"))?
             .model_description()
+            .map_err(|e| e.to_string())
     };
     let (c_xml, l_xml) = (xml(CONTROLLER)?, xml(LEG)?);
     let bytes = ssp_bytes(

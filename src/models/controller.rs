@@ -6,11 +6,11 @@ use super::table::{self, out_int, out_real, real_input};
 use crate::controller::adaptation::PARAMETERS;
 use crate::controller::events::{EventKind, Reason};
 use crate::controller::param_table::{BOOLEAN_PARAMS, REAL_PARAMS};
-use crate::controller::params::Params;
+use crate::controller::params::{ParamError, Params};
 use crate::controller::supervisor::Sample;
 use crate::controller::{Command, MultiModeController};
 use crate::plant::leg::Q0;
-use fmi_export::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
+use fmi_export::model::{EventSink, FmuModel, ModelError, ModelInfo, StepOutcome};
 use fmi_export::variables::{Access, Causality, Initial, LogCategory, Variability, Variable};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -24,9 +24,9 @@ pub struct RehabController {
 }
 
 impl RehabController {
-    fn decode(bytes: &[u8]) -> Result<RehabController, String> {
+    fn decode(bytes: &[u8]) -> Result<RehabController, ModelError> {
         postcard::from_bytes(bytes)
-            .map_err(|e| format!("RehabController state does not decode: {e}"))
+            .map_err(|e| ModelError::new(format!("RehabController state does not decode: {e}")))
     }
 
     fn p(&self) -> &Params {
@@ -34,6 +34,14 @@ impl RehabController {
     }
     fn pm(&mut self) -> &mut Params {
         self.ctrl.params_mut()
+    }
+}
+
+/// A parameter that breaks a rule, as the layer logs it: "parameter {name}: {rule}", naming
+/// the parameter.
+impl From<ParamError> for ModelError {
+    fn from(e: ParamError) -> ModelError {
+        ModelError::parameter(e.name, e.rule)
     }
 }
 
@@ -480,7 +488,7 @@ impl FmuModel for RehabController {
     const INFO: &'static ModelInfo = &INFO;
     const VARIABLES: &'static [Variable<Self>] = &TABLE;
 
-    fn instantiate(_resources: Option<&Path>) -> Result<Self, String> {
+    fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
         let mut ctrl = MultiModeController::new_unchecked(Params::default(), 0.0);
         let input = Sample {
             q: Vector2::new(Q0[0], Q0[1]),
@@ -499,16 +507,14 @@ impl FmuModel for RehabController {
         }
     }
 
-    fn exit_initialization(&mut self, start_time: f64) -> Result<(), String> {
-        self.ctrl
-            .initialize(start_time)
-            .map_err(|e| e.to_string())?;
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
+        self.ctrl.initialize(start_time)?;
         self.out = self.ctrl.preview(start_time, &self.input);
         Ok(())
     }
 
-    fn validate_tunable(&self) -> Result<(), String> {
-        self.p().validate().map_err(|e| e.to_string())
+    fn validate_tunable(&self) -> Result<(), ModelError> {
+        Ok(self.p().validate()?)
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn EventSink) -> StepOutcome {
@@ -556,16 +562,16 @@ impl FmuModel for RehabController {
         postcard::to_allocvec(self).expect("the controller state serializes")
     }
 
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let m = Self::decode(bytes)?;
-        m.p()
-            .validate()
-            .map_err(|e| format!("RehabController state holds invalid parameters: {e}"))?;
+        m.p().validate().map_err(|e| {
+            ModelError::from(e).context("RehabController state holds invalid parameters")
+        })?;
         *self = m;
         Ok(())
     }
 
-    fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), String> {
+    fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         *self = Self::decode(bytes)?;
         Ok(())
     }

@@ -6,7 +6,7 @@ use crate::dynamics::Robot;
 use crate::plant::leg::{Leg, Q0};
 use crate::plant::scenario::{Scenario, ScenarioError};
 use crate::plant::sensor::MAX_DELAY;
-use fmi_export::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
+use fmi_export::model::{EventSink, FmuModel, ModelError, ModelInfo, StepOutcome};
 use fmi_export::variables::{Access, Causality, Variability, Variable};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -111,7 +111,7 @@ const TABLE: &[Variable<Leg2Dof>] = &[
 ];
 
 impl Leg2Dof {
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), ModelError> {
         let r: &Robot = &self.leg.robot;
         for (name, v) in [
             ("m1", r.m1),
@@ -124,15 +124,16 @@ impl Leg2Dof {
             ("fc_speed", self.leg.joints.fc_speed),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!(
-                    "parameter {name}: must be a finite number > 0, is {v}"
+                return Err(ModelError::parameter(
+                    name,
+                    format_args!("must be a finite number > 0, is {v}"),
                 ));
             }
         }
         if !(r.g.is_finite() && r.g >= 0.0) {
-            return Err(format!(
-                "parameter g: must be a finite number >= 0, is {}",
-                r.g
+            return Err(ModelError::parameter(
+                "g",
+                format_args!("must be a finite number >= 0, is {}", r.g),
             ));
         }
         let j = &self.leg.joints;
@@ -150,15 +151,16 @@ impl Leg2Dof {
             ("noise_dq", sp.noise_dq),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(format!(
-                    "parameter {name}: must be a finite number >= 0, is {v}"
+                return Err(ModelError::parameter(
+                    name,
+                    format_args!("must be a finite number >= 0, is {v}"),
                 ));
             }
         }
         if sp.delay > MAX_DELAY {
-            return Err(format!(
-                "parameter delay_steps: must lie in [0, {MAX_DELAY}], is {}",
-                sp.delay as i64
+            return Err(ModelError::parameter(
+                "delay_steps",
+                format_args!("must lie in [0, {MAX_DELAY}], is {}", sp.delay as i64),
             ));
         }
         for (name, v) in [
@@ -168,7 +170,10 @@ impl Leg2Dof {
             ("q2_rest", j.q_rest[1]),
         ] {
             if !v.is_finite() {
-                return Err(format!("parameter {name}: must be finite, is {v}"));
+                return Err(ModelError::parameter(
+                    name,
+                    format_args!("must be finite, is {v}"),
+                ));
             }
         }
         Ok(())
@@ -184,18 +189,20 @@ impl Leg2Dof {
     }
 
     /// What a state restored from bytes must hold beyond valid parameters.
-    fn check_state(&self) -> Result<(), String> {
+    fn check_state(&self) -> Result<(), ModelError> {
         self.check()?;
         if !self.leg.sensor.is_consistent() {
-            return Err("the sensor delay line does not match delay_steps".to_string());
+            return Err(ModelError::new(
+                "the sensor delay line does not match delay_steps",
+            ));
         }
         Ok(())
     }
 
     /// A snapshot's leg, with this instance's resources folder (which is not part of a state).
-    fn decode(&self, bytes: &[u8]) -> Result<Leg2Dof, String> {
+    fn decode(&self, bytes: &[u8]) -> Result<Leg2Dof, ModelError> {
         let mut m: Leg2Dof = postcard::from_bytes(bytes)
-            .map_err(|e| format!("Leg2Dof state does not decode: {e}"))?;
+            .map_err(|e| ModelError::new(format!("Leg2Dof state does not decode: {e}")))?;
         m.resources = self.resources.clone();
         Ok(m)
     }
@@ -214,7 +221,7 @@ impl FmuModel for Leg2Dof {
     const INFO: &'static ModelInfo = &INFO;
     const VARIABLES: &'static [Variable<Self>] = TABLE;
 
-    fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
+    fn instantiate(resources: Option<&Path>) -> Result<Self, ModelError> {
         let scenario = Scenario::built_in("paper").expect("the paper scenario is built in");
         Ok(Leg2Dof {
             leg: Leg::new(Robot::default(), scenario, 0.0),
@@ -234,10 +241,10 @@ impl FmuModel for Leg2Dof {
         }
     }
 
-    fn exit_initialization(&mut self, start_time: f64) -> Result<(), String> {
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
         self.check()?;
         self.load_scenario()
-            .map_err(|e| format!("parameter scenario: {e}"))?;
+            .map_err(|e| ModelError::parameter("scenario", e))?;
         self.place(start_time);
         Ok(())
     }
@@ -279,15 +286,15 @@ impl FmuModel for Leg2Dof {
         postcard::to_allocvec(self).expect("the leg state serializes")
     }
 
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let m = self.decode(bytes)?;
         m.check_state()
-            .map_err(|e| format!("Leg2Dof state holds invalid parameters: {e}"))?;
+            .map_err(|e| e.context("Leg2Dof state holds invalid parameters"))?;
         *self = m;
         Ok(())
     }
 
-    fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), String> {
+    fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         *self = self.decode(bytes)?;
         Ok(())
     }

@@ -2,7 +2,7 @@
 //! variable the layer treats differently, a gain that cannot save its state or vary its step,
 //! and a table full of mistakes for `check_variables`.
 
-use crate::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
+use crate::model::{EventSink, FmuModel, ModelError, ModelInfo, StepOutcome};
 use crate::variables::{Access, Causality, Initial, LogCategory, Unit, Variability, Variable};
 use crate::{entry, ModelEntry};
 use std::path::Path;
@@ -246,7 +246,7 @@ impl FmuModel for Lag {
     const INFO: &'static ModelInfo = &LAG_INFO;
     const VARIABLES: &'static [Variable<Self>] = LAG_TABLE;
 
-    fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
+    fn instantiate(resources: Option<&Path>) -> Result<Self, ModelError> {
         let mut m = Lag {
             u: 0.0,
             enabled: true,
@@ -268,17 +268,23 @@ impl FmuModel for Lag {
         self.outputs();
     }
 
-    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), String> {
+    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), ModelError> {
         if self.t_const.is_nan() || self.t_const <= 0.0 {
-            return Err(format!("parameter T = {} must be > 0", self.t_const));
+            return Err(ModelError {
+                message: format!("parameter T = {} must be > 0", self.t_const),
+                variable: Some("T".to_string()),
+            });
         }
         self.outputs();
         Ok(())
     }
 
-    fn validate_tunable(&self) -> Result<(), String> {
+    fn validate_tunable(&self) -> Result<(), ModelError> {
         if self.k > MAX_GAIN {
-            return Err(format!("parameter k = {} exceeds {MAX_GAIN}", self.k));
+            return Err(ModelError {
+                message: format!("parameter k = {} exceeds {MAX_GAIN}", self.k),
+                variable: Some("k".to_string()),
+            });
         }
         Ok(())
     }
@@ -324,7 +330,7 @@ impl FmuModel for Lag {
         out
     }
 
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let mut b = bytes;
         let mut f = [0.0; 6];
         for v in &mut f {
@@ -335,7 +341,7 @@ impl FmuModel for Lag {
         let count = i32::from_le_bytes(take(&mut b)?);
         let len = u32::from_le_bytes(take(&mut b)?) as usize;
         if b.len() != len {
-            return Err("Lag snapshot has a bad label length".to_string());
+            return Err("Lag snapshot has a bad label length".into());
         }
         let label = String::from_utf8(b.to_vec()).map_err(|e| e.to_string())?;
         let [u, t_const, k, y, y_ff, rate] = f;
@@ -421,7 +427,7 @@ impl FmuModel for Gain {
         ),
     ];
 
-    fn instantiate(_resources: Option<&Path>) -> Result<Self, String> {
+    fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
         Ok(Gain {
             u: 0.0,
             g: 3.0,
@@ -433,7 +439,7 @@ impl FmuModel for Gain {
         self.y = self.g * self.u;
     }
 
-    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), String> {
+    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), ModelError> {
         self.refresh_outputs();
         Ok(())
     }
@@ -447,8 +453,8 @@ impl FmuModel for Gain {
         Vec::new()
     }
 
-    fn restore(&mut self, _bytes: &[u8]) -> Result<(), String> {
-        Err("Gain has no state to restore".to_string())
+    fn restore(&mut self, _bytes: &[u8]) -> Result<(), ModelError> {
+        Err("Gain has no state to restore".into())
     }
 }
 
@@ -526,13 +532,13 @@ impl FmuModel for Broken {
         },
     ];
 
-    fn instantiate(_resources: Option<&Path>) -> Result<Self, String> {
+    fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
         Ok(Broken)
     }
 
     fn refresh_outputs(&mut self) {}
 
-    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), String> {
+    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), ModelError> {
         Ok(())
     }
 
@@ -544,7 +550,7 @@ impl FmuModel for Broken {
         Vec::new()
     }
 
-    fn restore(&mut self, _bytes: &[u8]) -> Result<(), String> {
+    fn restore(&mut self, _bytes: &[u8]) -> Result<(), ModelError> {
         Ok(())
     }
 }
