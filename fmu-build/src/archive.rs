@@ -2,6 +2,7 @@
 //! terminals and icons, and the resources. Entries are sorted, stamped with the zip epoch and
 //! given fixed permissions, so the same inputs always give the same bytes.
 
+use crate::error::BuildError;
 use fmi_export::ModelEntry;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -63,7 +64,7 @@ fn contents(
     so: &[u8],
     root: &Path,
     figures: &[Figure],
-) -> Result<Vec<Entry>, String> {
+) -> Result<Vec<Entry>, BuildError> {
     let id = entry.identifier();
     let prose = format!("{}{}", documentation_prose(id), figures_html(figures));
     let mut files = vec![
@@ -71,7 +72,7 @@ fn contents(
             "modelDescription.xml".to_string(),
             entry
                 .model_description()
-                .map_err(|e| e.to_string())?
+                .map_err(BuildError::Model)?
                 .into_bytes(),
             false,
         ),
@@ -95,13 +96,13 @@ fn contents(
     if id == "Leg2Dof" {
         let dir = root.join("scenarios");
         let mut names: Vec<PathBuf> = std::fs::read_dir(&dir)
-            .map_err(|e| format!("{}: {e}", dir.display()))?
+            .map_err(BuildError::io(&dir))?
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|x| x == "toml"))
             .collect();
         names.sort();
         for p in names {
-            let bytes = std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+            let bytes = std::fs::read(&p).map_err(BuildError::io(&p))?;
             let name = p
                 .file_name()
                 .expect("a file")
@@ -115,7 +116,10 @@ fn contents(
 
 /// A deterministic zip of `files`: sorted by name, zip-epoch timestamps, fixed permissions.
 /// Entries for which `stored` is true are not compressed again (archives inside archives).
-pub fn zip_bytes(mut files: Vec<Entry>, stored: impl Fn(&str) -> bool) -> Result<Vec<u8>, String> {
+pub fn zip_bytes(
+    mut files: Vec<Entry>,
+    stored: impl Fn(&str) -> bool,
+) -> Result<Vec<u8>, BuildError> {
     files.sort_by(|a, b| a.0.cmp(&b.0));
     let mut buf = std::io::Cursor::new(Vec::new());
     {
@@ -130,12 +134,18 @@ pub fn zip_bytes(mut files: Vec<Entry>, stored: impl Fn(&str) -> bool) -> Result
                 .compression_method(method)
                 .last_modified_time(DateTime::default())
                 .unix_permissions(if exec { 0o755 } else { 0o644 });
-            zip.start_file(name.as_str(), options)
-                .map_err(|e| format!("zip {name}: {e}"))?;
+            let failed = |source| BuildError::Zip {
+                entry: Some(name.clone()),
+                source,
+            };
+            zip.start_file(name.as_str(), options).map_err(failed)?;
             zip.write_all(&bytes)
-                .map_err(|e| format!("zip {name}: {e}"))?;
+                .map_err(|e| failed(zip::result::ZipError::Io(e)))?;
         }
-        zip.finish().map_err(|e| format!("zip: {e}"))?;
+        zip.finish().map_err(|source| BuildError::Zip {
+            entry: None,
+            source,
+        })?;
     }
     Ok(buf.into_inner())
 }
@@ -148,9 +158,9 @@ pub fn write_fmu(
     root: &Path,
     out: &Path,
     figures: &[Figure],
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, BuildError> {
     let path = out.join(format!("{}.fmu", entry.identifier()));
     let bytes = zip_bytes(contents(entry, so, root, figures)?, |_| false)?;
-    std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(&path, bytes).map_err(BuildError::io(&path))?;
     Ok(path)
 }

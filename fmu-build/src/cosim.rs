@@ -1,6 +1,7 @@
 //! The paper co-simulation through the two packaged FMUs, reported as the in-process simulator
 //! reports it.
 
+use crate::error::BuildError;
 use fmi_import::master::{Master, Options};
 use fmi_import::{Fmu, Status};
 use rehab_fmu::report::{CsvWriter, Row, Summary, COLUMNS};
@@ -138,10 +139,9 @@ pub fn paper(
     stop: Option<f64>,
     every: u64,
     settings: &[String],
-) -> Result<(), String> {
+) -> Result<(), BuildError> {
     let csv_path = out.join("paper.csv");
-    let file =
-        std::fs::File::create(&csv_path).map_err(|e| format!("{}: {e}", csv_path.display()))?;
+    let file = std::fs::File::create(&csv_path).map_err(BuildError::io(&csv_path))?;
     let mut csv =
         CsvWriter::new(std::io::BufWriter::new(file), every).map_err(|e| e.to_string())?;
     let mut summary = Summary::default();
@@ -153,7 +153,7 @@ pub fn paper(
         }
     })?;
     if let Some(e) = io_err {
-        return Err(format!("{}: {e}", csv_path.display()));
+        return Err(BuildError::io(&csv_path)(e));
     }
     csv.finish().map_err(|e| e.to_string())?;
     let params_path = out.join("paper_params.csv");
@@ -163,7 +163,7 @@ pub fn paper(
     }
     std::fs::File::create(&params_path)
         .and_then(|mut f| f.write_all(text.as_bytes()))
-        .map_err(|e| format!("{}: {e}", params_path.display()))?;
+        .map_err(BuildError::io(&params_path))?;
     summary.attach_reasons(lines.iter().map(String::as_str));
     let mut stdout = std::io::stdout().lock();
     summary.print(&mut stdout).map_err(|e| e.to_string())?;

@@ -8,6 +8,7 @@
 //! of initialization mode. The controller's outputs at t are therefore the command it computed
 //! for [t − h, t] from the inputs at t − h.
 
+use crate::error::BuildError;
 use fmi_import::{Fmu, Status, VarType};
 use std::path::{Path, PathBuf};
 
@@ -159,10 +160,10 @@ fn open_loop(controller: &Path) -> Result<(String, String), String> {
 }
 
 /// Write the cross-check directory for `controller` under `out`; returns its path.
-pub fn write(controller: &Path, out: &Path) -> Result<PathBuf, String> {
+pub fn write(controller: &Path, out: &Path) -> Result<PathBuf, BuildError> {
     let (in_csv, ref_csv) = open_loop(controller)?;
     let dir = dir(out);
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    std::fs::create_dir_all(&dir).map_err(BuildError::io(&dir))?;
     let opt = format!(
         "StartTime, {START:?}\nStopTime, {STOP:?}\nStepSize, {STEP}\nRelTol, 0.0001\n\
          OutputIntervalLength, {}\n",
@@ -181,8 +182,7 @@ pub fn write(controller: &Path, out: &Path) -> Result<PathBuf, String> {
         env!("CARGO_PKG_VERSION"),
         STEP * EVERY as f64
     );
-    let fmu_bytes =
-        std::fs::read(controller).map_err(|e| format!("{}: {e}", controller.display()))?;
+    let fmu_bytes = std::fs::read(controller).map_err(BuildError::io(controller))?;
     for (name, bytes) in [
         ("RehabController.fmu", fmu_bytes),
         ("RehabController_in.csv", in_csv.into_bytes()),
@@ -191,7 +191,7 @@ pub fn write(controller: &Path, out: &Path) -> Result<PathBuf, String> {
         ("ReadMe.txt", readme.into_bytes()),
     ] {
         let p = dir.join(name);
-        std::fs::write(&p, bytes).map_err(|e| format!("{}: {e}", p.display()))?;
+        std::fs::write(&p, bytes).map_err(BuildError::io(&p))?;
     }
     Ok(dir)
 }

@@ -7,6 +7,7 @@
 //! line), so the same run gives the same bytes and a rebuild gives the same archives.
 
 use crate::archive::Figure;
+use crate::error::BuildError;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -14,30 +15,32 @@ const HOW_TO: &str = "make it with `python3 -m venv .venv && .venv/bin/pip insta
                       tests/python/requirements.txt` (./scripts/test-all.sh makes it too)";
 
 /// The virtual environment's Python, checked to import matplotlib.
-pub fn python(root: &Path) -> Result<PathBuf, String> {
+pub fn python(root: &Path) -> Result<PathBuf, BuildError> {
     let py = root.join(".venv").join("bin").join("python");
     if !py.exists() {
         return Err(format!(
             "--figures renders with matplotlib from the project's Python environment, and \
              {} does not exist: {HOW_TO}",
             py.display()
-        ));
+        )
+        .into());
     }
     let ok = Command::new(&py)
         .args(["-c", "import matplotlib"])
         .status()
-        .map_err(|e| format!("cannot run {}: {e}", py.display()))?;
+        .map_err(BuildError::run(&py))?;
     if !ok.success() {
         return Err(format!(
             "--figures needs matplotlib, which {} cannot import: {HOW_TO}",
             py.display()
-        ));
+        )
+        .into());
     }
     Ok(py)
 }
 
 /// Render the figures of `csv` into `dir` and return them in the manifest's order.
-pub fn render(py: &Path, root: &Path, csv: &Path, dir: &Path) -> Result<Vec<Figure>, String> {
+pub fn render(py: &Path, root: &Path, csv: &Path, dir: &Path) -> Result<Vec<Figure>, BuildError> {
     let script = root.join("scripts").join("figures.py");
     eprintln!("fmu-build: rendering the figures into {}", dir.display());
     let status = Command::new(py)
@@ -45,20 +48,22 @@ pub fn render(py: &Path, root: &Path, csv: &Path, dir: &Path) -> Result<Vec<Figu
         .arg(csv)
         .arg(dir)
         .status()
-        .map_err(|e| format!("cannot run {}: {e}", script.display()))?;
+        .map_err(BuildError::run(&script))?;
     if !status.success() {
-        return Err(format!("{} failed ({status})", script.display()));
+        return Err(BuildError::Tool {
+            what: script.display().to_string(),
+            status,
+        });
     }
     let manifest = dir.join("figures.txt");
-    let text =
-        std::fs::read_to_string(&manifest).map_err(|e| format!("{}: {e}", manifest.display()))?;
+    let text = std::fs::read_to_string(&manifest).map_err(BuildError::io(&manifest))?;
     let mut figures = Vec::new();
     for line in text.lines().filter(|l| !l.trim().is_empty()) {
         let (file, caption) = line
             .split_once('\t')
             .ok_or_else(|| format!("{}: bad line {line:?}", manifest.display()))?;
         let path = dir.join(file);
-        let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let bytes = std::fs::read(&path).map_err(BuildError::io(&path))?;
         figures.push(Figure {
             file: file.to_string(),
             caption: caption.to_string(),
@@ -66,7 +71,7 @@ pub fn render(py: &Path, root: &Path, csv: &Path, dir: &Path) -> Result<Vec<Figu
         });
     }
     if figures.is_empty() {
-        return Err(format!("{} lists no figure", manifest.display()));
+        return Err(format!("{} lists no figure", manifest.display()).into());
     }
     Ok(figures)
 }
@@ -79,6 +84,8 @@ mod tests {
         std::fs::create_dir_all(&root).unwrap();
         let e = super::python(&root).unwrap_err();
         std::fs::remove_dir_all(&root).ok();
+        // The message is the contract here: it tells the user how to make the environment.
+        let e = e.to_string();
         assert!(e.contains("--figures"), "{e}");
         assert!(e.contains("python3 -m venv .venv"), "{e}");
         assert!(e.contains("tests/python/requirements.txt"), "{e}");

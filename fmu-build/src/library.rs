@@ -7,6 +7,7 @@
 //! (`ziglang` carries the zig compiler, `cargo-zigbuild` the cargo wrapper) and are installed
 //! under `<target>/tools/` on first use, so a fresh machine needs nothing but Python 3 with pip.
 
+use crate::error::BuildError;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -42,7 +43,7 @@ fn missing_tools(why: &str, dir: &Path) -> String {
 }
 
 /// The installed tools, `(cargo-zigbuild, zig)`; installs them first if they are missing.
-fn tools(target: &Path) -> Result<(PathBuf, PathBuf), String> {
+fn tools(target: &Path) -> Result<(PathBuf, PathBuf), BuildError> {
     let dir = tools_dir(target);
     let zigbuild = dir.join("bin").join("cargo-zigbuild");
     let zig = dir.join("ziglang").join("zig");
@@ -73,23 +74,24 @@ fn tools(target: &Path) -> Result<(PathBuf, PathBuf), String> {
     let failed = |why: String| missing_tools(&why, &dir);
     match status {
         Ok(s) if s.success() => {}
-        Ok(s) => return Err(failed(format!("pip could not install them ({s})"))),
-        Err(e) => return Err(failed(format!("cannot run python3: {e}"))),
+        Ok(s) => return Err(failed(format!("pip could not install them ({s})")).into()),
+        Err(e) => return Err(failed(format!("cannot run python3: {e}")).into()),
     }
     let _ = std::fs::remove_dir_all(&dir);
-    std::fs::rename(&partial, &dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    std::fs::rename(&partial, &dir).map_err(BuildError::io(&dir))?;
     if !(zigbuild.is_file() && zig.is_file()) {
         return Err(failed(format!(
             "{} or {} is missing after the install",
             zigbuild.display(),
             zig.display()
-        )));
+        ))
+        .into());
     }
     Ok((zigbuild, zig))
 }
 
 /// Build the release cdylib for [`ZIG_TARGET`] and return its path.
-pub fn build(root: &Path, target: &Path) -> Result<PathBuf, String> {
+pub fn build(root: &Path, target: &Path) -> Result<PathBuf, BuildError> {
     let (zigbuild, zig) = tools(target)?;
     eprintln!("fmu-build: building the release shared library for {ZIG_TARGET}");
     let status = Command::new(&zigbuild)
@@ -118,16 +120,19 @@ pub fn build(root: &Path, target: &Path) -> Result<PathBuf, String> {
             target.join("tools").join("zig-cache"),
         )
         .status()
-        .map_err(|e| format!("cannot run {}: {e}", zigbuild.display()))?;
+        .map_err(BuildError::run(&zigbuild))?;
     if !status.success() {
-        return Err(format!("cargo zigbuild failed ({status})"));
+        return Err(BuildError::Tool {
+            what: "cargo zigbuild".to_string(),
+            status,
+        });
     }
     let lib = target
         .join(TRIPLE)
         .join("release")
         .join(rehab_fmu::SHARED_LIBRARY);
     if !lib.is_file() {
-        return Err(format!("{} was not built", lib.display()));
+        return Err(BuildError::Missing { path: lib });
     }
     Ok(lib)
 }

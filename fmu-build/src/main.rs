@@ -17,10 +17,12 @@
 mod archive;
 mod cosim;
 mod crosscheck;
+mod error;
 mod figures;
 mod library;
 mod ssp;
 
+use error::BuildError;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -86,7 +88,7 @@ fn target_dir(root: &Path) -> PathBuf {
         .unwrap_or_else(|| root.join("target"))
 }
 
-fn run() -> Result<(), String> {
+fn run() -> Result<(), BuildError> {
     let args = parse_args()?;
     let root = workspace_root();
     // Fail before the long steps when the figures cannot be rendered.
@@ -100,8 +102,8 @@ fn run() -> Result<(), String> {
         .out
         .clone()
         .unwrap_or_else(|| target_dir(&root).join("fmu"));
-    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let so = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+    std::fs::create_dir_all(&out).map_err(BuildError::io(&out))?;
+    let so = std::fs::read(&lib).map_err(BuildError::io(&lib))?;
     let mut fmus = Vec::new();
     for entry in rehab_fmu::models::REGISTRY {
         let path = archive::write_fmu(entry, &so, &root, &out, &[])?;

@@ -21,6 +21,7 @@
 //! more step of delay from the controller to the leg.
 
 use crate::archive::{self, Entry};
+use crate::error::BuildError;
 use fmi_import::master::{CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER};
 use fmi_import::{ModelDescription, VarType};
 use std::path::{Path, PathBuf};
@@ -229,7 +230,7 @@ pub fn ssd(controller: &Model, leg: &Model) -> Result<String, String> {
 }
 
 /// The .ssp archive bytes (deterministic: the same FMUs give the same bytes).
-pub fn ssp_bytes(controller: &Model, leg: &Model) -> Result<Vec<u8>, String> {
+pub fn ssp_bytes(controller: &Model, leg: &Model) -> Result<Vec<u8>, BuildError> {
     let files: Vec<Entry> = vec![
         (
             "SystemStructure.ssd".into(),
@@ -252,15 +253,15 @@ pub fn ssp_bytes(controller: &Model, leg: &Model) -> Result<Vec<u8>, String> {
 }
 
 /// Write `<out>/RehabSystem.ssp` from the packaged FMUs in `out`.
-pub fn write(out: &Path) -> Result<PathBuf, String> {
-    let read = |p: PathBuf| std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()));
+pub fn write(out: &Path) -> Result<PathBuf, BuildError> {
+    let read = |p: PathBuf| std::fs::read(&p).map_err(BuildError::io(&p));
     let c_fmu = read(out.join(format!("{CONTROLLER}.fmu")))?;
     let l_fmu = read(out.join(format!("{LEG}.fmu")))?;
-    let xml = |id: &str| -> Result<String, String> {
+    let xml = |id: &str| -> Result<String, BuildError> {
         rehab_fmu::models::find(id)
             .ok_or_else(|| format!("no model {id}"))?
             .model_description()
-            .map_err(|e| e.to_string())
+            .map_err(BuildError::Model)
     };
     let (c_xml, l_xml) = (xml(CONTROLLER)?, xml(LEG)?);
     let bytes = ssp_bytes(
@@ -276,7 +277,7 @@ pub fn write(out: &Path) -> Result<PathBuf, String> {
         },
     )?;
     let path = out.join(format!("{SYSTEM}.ssp"));
-    std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(&path, bytes).map_err(BuildError::io(&path))?;
     Ok(path)
 }
 
