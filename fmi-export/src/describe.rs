@@ -335,28 +335,32 @@ fn element<'a>(name: &'a str, attributes: &[(&'a str, String)]) -> BytesStart<'a
     e
 }
 
-fn flag(b: bool) -> String {
+pub(crate) fn flag(b: bool) -> String {
     b.to_string()
 }
 
-struct Xml(Writer<Vec<u8>>);
+pub(crate) struct Xml(pub(crate) Writer<Vec<u8>>);
 
 impl Xml {
-    fn event(&mut self, e: Event<'_>) -> Result<(), String> {
+    pub(crate) fn event(&mut self, e: Event<'_>) -> Result<(), String> {
         self.0
             .write_event(e)
             .map_err(|e| format!("writing modelDescription.xml: {e}"))
     }
 
-    fn empty(&mut self, name: &str, attributes: &[(&str, String)]) -> Result<(), String> {
+    pub(crate) fn empty(
+        &mut self,
+        name: &str,
+        attributes: &[(&str, String)],
+    ) -> Result<(), String> {
         self.event(Event::Empty(element(name, attributes)))
     }
 
-    fn open(&mut self, name: &str, attributes: &[(&str, String)]) -> Result<(), String> {
+    pub(crate) fn open(&mut self, name: &str, attributes: &[(&str, String)]) -> Result<(), String> {
         self.event(Event::Start(element(name, attributes)))
     }
 
-    fn close(&mut self, name: &str) -> Result<(), String> {
+    pub(crate) fn close(&mut self, name: &str) -> Result<(), String> {
         self.event(Event::End(BytesEnd::new(name)))
     }
 }

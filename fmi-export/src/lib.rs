@@ -12,12 +12,16 @@
 //! * modelDescription.xml ([`model_description`]), the GUID ([`guid`]), a table check
 //!   ([`check_variables`]) and documentation/index.html ([`documentation_html`]), all from the
 //!   same variable table the code uses;
-//! * `terminalsAndIcons/` ([`terminals`]): terminals over the table's variables and the icons.
+//! * `terminalsAndIcons/` ([`terminals`]): terminals over the table's variables and the icons;
+//! * the same models as FMI 3.0 Co-Simulation FMUs ([`fmi3`], [`export_fmi3!`]): the FMI 3.0
+//!   state machine and C API over the same tables, values, FMU-state bytes and logging, and
+//!   the FMI 3.0 modelDescription.xml.
 
 mod boundary;
 pub mod describe;
 mod documentation;
 mod export;
+pub mod fmi3;
 mod fmu_state;
 pub mod functions;
 mod hash;

@@ -12,10 +12,19 @@ use super::variables::LogCategory;
 use std::ffi::{CStr, CString};
 use std::fmt;
 
+/// The importer's callback: FMI 2.0's variadic logger, FMI 3.0's plain one, or none (FMI 3.0
+/// lets an importer pass NULL, and then nothing is told).
+#[derive(Clone, Copy)]
+enum Callback {
+    Fmi2(fmi2CallbackLogger),
+    Fmi3(fmi_sys::fmi3::fmi3LogMessageCallback),
+    Silent,
+}
+
 #[derive(Clone)]
 pub(crate) struct Logger {
     name: CString,
-    callback: fmi2CallbackLogger,
+    callback: Callback,
     environment: fmi2ComponentEnvironment,
     /// Indexed like `LogCategory::ALL`.
     enabled: [bool; LogCategory::ALL.len()],
@@ -53,7 +62,22 @@ impl Logger {
     ) -> Self {
         Logger {
             name: lossless_cstring(name),
-            callback,
+            callback: Callback::Fmi2(callback),
+            environment,
+            enabled: [logging_on; LogCategory::ALL.len()],
+        }
+    }
+
+    /// The logger of an FMI 3.0 instance: `fmi3LogMessageCallback`, which may be absent.
+    pub(crate) fn new_fmi3(
+        name: &str,
+        callback: Option<fmi_sys::fmi3::fmi3LogMessageCallback>,
+        environment: fmi2ComponentEnvironment,
+        logging_on: bool,
+    ) -> Self {
+        Logger {
+            name: lossless_cstring(name),
+            callback: callback.map_or(Callback::Silent, Callback::Fmi3),
             environment,
             enabled: [logging_on; LogCategory::ALL.len()],
         }
@@ -128,6 +152,9 @@ impl Logger {
     }
 
     fn emit(&self, status: Fmi2Status, category: LogCategory, message: fmt::Arguments<'_>) {
+        if matches!(self.callback, Callback::Silent) {
+            return;
+        }
         let mut text = LineBuffer::new();
         // Writing to a LineBuffer cannot fail; a Display impl that errs leaves a partial line,
         // which is still worth passing on.
@@ -137,15 +164,28 @@ impl Logger {
         // which must stay callable until fmi2FreeInstance. The message goes in as the
         // argument of a constant "%s" format, so a '%' in it is never interpreted; every
         // pointer passed points to a NUL-terminated string alive for the whole call.
-        unsafe {
-            (self.callback)(
-                self.environment,
-                self.name.as_ptr(),
-                status.raw(),
-                category_cstr(category).as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            );
+        match self.callback {
+            Callback::Fmi2(callback) => unsafe {
+                callback(
+                    self.environment,
+                    self.name.as_ptr(),
+                    status.raw(),
+                    category_cstr(category).as_ptr(),
+                    c"%s".as_ptr(),
+                    text.as_ptr(),
+                );
+            },
+            // SAFETY: as above; FMI 3.0's callback is not variadic and takes the text as is.
+            // The status values 0 (OK) to 4 (Fatal) are the same in both versions.
+            Callback::Fmi3(callback) => unsafe {
+                callback(
+                    self.environment,
+                    status.raw(),
+                    category_cstr(category).as_ptr(),
+                    text.as_ptr(),
+                );
+            },
+            Callback::Silent => {}
         }
     }
 }

@@ -12,6 +12,8 @@ use std::path::PathBuf;
 
 type TerminalsAndIcons = fn(&[TerminalGroup]) -> Result<Vec<(String, Vec<u8>)>, String>;
 type Instantiate = fn(Logger, Option<PathBuf>) -> Result<Box<dyn AnyInstance>, String>;
+type InstantiateFmi3 =
+    fn(Logger, Option<PathBuf>) -> Result<Box<dyn crate::fmi3::AnyInstance>, String>;
 
 /// One model of the registry, built with [`entry`]. Everything the packager needs is reachable
 /// from here without naming the model type.
@@ -22,6 +24,8 @@ pub struct ModelEntry {
     documentation_html: fn(&str) -> String,
     terminals_and_icons: TerminalsAndIcons,
     instantiate: Instantiate,
+    model_description_fmi3: fn() -> Result<String, String>,
+    instantiate_fmi3: InstantiateFmi3,
 }
 
 fn model_identifier<M: FmuModel>() -> &'static str {
@@ -35,6 +39,13 @@ fn instantiate<M: FmuModel>(
     Ok(Box::new(Instance::<M>::new(log, resources)?))
 }
 
+fn instantiate_fmi3<M: FmuModel>(
+    log: Logger,
+    resources: Option<PathBuf>,
+) -> Result<Box<dyn crate::fmi3::AnyInstance>, String> {
+    Ok(Box::new(crate::fmi3::Instance::<M>::new(log, resources)?))
+}
+
 /// The registry entry of `M`; `const` so the registry can be a plain `static` array.
 pub const fn entry<M: FmuModel>() -> ModelEntry {
     ModelEntry {
@@ -44,6 +55,8 @@ pub const fn entry<M: FmuModel>() -> ModelEntry {
         documentation_html: describe::documentation_html::<M>,
         terminals_and_icons: terminals::terminals_and_icons::<M>,
         instantiate: instantiate::<M>,
+        model_description_fmi3: crate::fmi3::model_description::<M>,
+        instantiate_fmi3: instantiate_fmi3::<M>,
     }
 }
 
@@ -73,6 +86,19 @@ impl ModelEntry {
         groups: &[TerminalGroup],
     ) -> Result<Vec<(String, Vec<u8>)>, String> {
         (self.terminals_and_icons)(groups)
+    }
+
+    /// The FMI 3.0 modelDescription.xml; see [`fmi3::model_description`](crate::fmi3::model_description).
+    pub fn model_description_fmi3(&self) -> Result<String, String> {
+        (self.model_description_fmi3)()
+    }
+
+    pub(crate) fn instantiate_fmi3(
+        &self,
+        log: Logger,
+        resources: Option<PathBuf>,
+    ) -> Result<Box<dyn crate::fmi3::AnyInstance>, String> {
+        (self.instantiate_fmi3)(log, resources)
     }
 
     pub(crate) fn instantiate(

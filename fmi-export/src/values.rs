@@ -49,7 +49,7 @@ impl GetValues<'_> {
 }
 
 /// A saved assignment: the old value of a variable, to put back when a change is refused.
-enum Write<M> {
+pub(crate) enum Write<M> {
     Real(fn(&mut M, f64), f64),
     Integer(fn(&mut M, i32), i32),
     Boolean(fn(&mut M, bool), bool),
@@ -57,7 +57,7 @@ enum Write<M> {
 }
 
 impl<M> Write<M> {
-    fn apply(&self, model: &mut M) {
+    pub(crate) fn apply(&self, model: &mut M) {
         match self {
             Write::Real(set, v) => set(model, *v),
             Write::Integer(set, v) => set(model, *v),
@@ -67,7 +67,7 @@ impl<M> Write<M> {
     }
 
     /// The assignment that puts the variable back to its current value.
-    fn current(var: &Variable<M>, model: &M) -> Option<Write<M>> {
+    pub(crate) fn current(var: &Variable<M>, model: &M) -> Option<Write<M>> {
         Some(match &var.access {
             Access::Real(get, Some(set)) => Write::Real(*set, get(model)),
             Access::Integer(get, Some(set)) => Write::Integer(*set, get(model)),
@@ -84,14 +84,14 @@ const UNDO_INLINE: usize = 16;
 
 /// The values a tunable change overwrites, to put back if the model refuses the change.
 /// Kept on the stack so that a clinician's change during a run does not allocate either.
-struct Undo<M> {
+pub(crate) struct Undo<M> {
     inline: [Option<Write<M>>; UNDO_INLINE],
     len: usize,
     spill: Vec<Write<M>>,
 }
 
 impl<M> Undo<M> {
-    fn new() -> Self {
+    pub(crate) fn new() -> Self {
         Undo {
             inline: [const { None }; UNDO_INLINE],
             len: 0,
@@ -99,7 +99,7 @@ impl<M> Undo<M> {
         }
     }
 
-    fn push(&mut self, w: Write<M>) {
+    pub(crate) fn push(&mut self, w: Write<M>) {
         match self.inline.get_mut(self.len) {
             Some(slot) => {
                 *slot = Some(w);
@@ -110,7 +110,7 @@ impl<M> Undo<M> {
     }
 
     /// In reverse order, so a variable named twice in the call ends at its old value.
-    fn put_back(&self, model: &mut M) {
+    pub(crate) fn put_back(&self, model: &mut M) {
         for w in self.spill.iter().rev() {
             w.apply(model);
         }
@@ -120,7 +120,7 @@ impl<M> Undo<M> {
     }
 }
 
-fn who<M>(var: &Variable<M>, vr: u32) -> String {
+pub(crate) fn who<M>(var: &Variable<M>, vr: u32) -> String {
     format!("\"{}\" (vr {vr})", var.name)
 }
 
@@ -164,7 +164,7 @@ fn lookup_error<M>(
 
 /// Refuses a value `values[i]` that `var` cannot take.
 #[inline]
-fn check_value<M>(
+pub(crate) fn check_value<M>(
     var: &Variable<M>,
     vr: u32,
     values: &SetValues<'_>,
@@ -219,7 +219,7 @@ fn value_error<M>(var: &Variable<M>, vr: u32, values: &SetValues<'_>, i: usize) 
 }
 
 /// Writes `values[i]` to `var`, which `check_value` accepted: nothing is checked again.
-fn write<M>(var: &Variable<M>, values: &SetValues<'_>, i: usize, model: &mut M) {
+pub(crate) fn write<M>(var: &Variable<M>, values: &SetValues<'_>, i: usize, model: &mut M) {
     match (&var.access, values) {
         (Access::Real(_, Some(set)), SetValues::Real(v)) => set(model, v[i]),
         (Access::Integer(_, Some(set)), SetValues::Integer(v)) => set(model, v[i]),

@@ -11,7 +11,7 @@ mod xml;
     not(target_vendor = "apple"),
     not(windows)
 ))]
-mod c_api;
+pub(crate) mod c_api;
 
 /// The fixtures exported the way a product exports its models: through the macro, into this
 /// test binary.

@@ -1,7 +1,7 @@
 //! The extern "C" functions called in-process, the way an importer calls them.
 
 mod fmu_states;
-mod harness;
+pub(crate) mod harness;
 mod life_cycle;
 mod stepping;
 mod values;

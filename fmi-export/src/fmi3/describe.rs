@@ -1,0 +1,200 @@
+//! modelDescription.xml for FMI 3.0, from the same `M::INFO` and `M::VARIABLES` as the FMI 2.0
+//! one (`crate::describe`), with the same checks, start values, units and log categories.
+//!
+//! What differs: every variable is an element named by its type (`<Float64>`, `<Int32>`,
+//! `<Boolean>`, `<String>` whose start is a `<Start value=…/>` child); the GUID is the
+//! `instantiationToken`; the independent variable `time` is declared (FMI 3.0 requires it),
+//! with the value reference one past the table's last row so that every other variable keeps
+//! its FMI 2.0 value reference; `ModelStructure` names variables by value reference.
+
+use super::values::{time_vr, type_name, TIME_DESCRIPTION, TIME_NAME};
+use crate::describe::{
+    check_variables, flag, format_real, guid, is_initial_unknown, start_values, Xml,
+};
+use crate::model::FmuModel;
+use crate::variables::{Causality, LogCategory, VarType, Variable};
+use quick_xml::events::{BytesDecl, Event};
+use quick_xml::Writer;
+
+/// The value references of the inputs an output depends on, ascending.
+fn dependency_vrs<M>(vars: &[Variable<M>], names: &[&str]) -> Vec<usize> {
+    let mut vrs: Vec<usize> = names
+        .iter()
+        .filter_map(|n| {
+            vars.iter()
+                .position(|v| v.name == *n && v.causality == Causality::Input)
+        })
+        .collect();
+    vrs.sort_unstable();
+    vrs.dedup();
+    vrs
+}
+
+/// The FMI 3.0 modelDescription.xml of `M`. `Err` when the variable table fails
+/// [`check_variables`] or the model cannot be instantiated to read its start values.
+pub fn model_description<M: FmuModel>() -> Result<String, String> {
+    check_variables::<M>()?;
+    let info = M::INFO;
+    let vars = M::VARIABLES;
+    if vars.iter().any(|v| v.name == TIME_NAME) {
+        return Err(format!(
+            "{}: a variable is named \"{TIME_NAME}\", the name of the independent variable the \
+             FMI 3.0 description adds",
+            info.model_identifier
+        ));
+    }
+    let starts = start_values::<M>()?;
+    let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+    x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    x.open(
+        "fmiModelDescription",
+        &[
+            ("fmiVersion", "3.0".into()),
+            ("modelName", info.model_name.into()),
+            ("instantiationToken", guid::<M>().into()),
+            ("description", info.description.into()),
+            ("generationTool", "rehab-fmu".into()),
+            ("variableNamingConvention", "flat".into()),
+        ],
+    )?;
+    x.empty(
+        "CoSimulation",
+        &[
+            ("modelIdentifier", info.model_identifier.into()),
+            ("canBeInstantiatedOnlyOncePerProcess", flag(false)),
+            ("canGetAndSetFMUState", flag(info.can_get_and_set_fmu_state)),
+            ("canSerializeFMUState", flag(info.can_serialize_fmu_state)),
+            ("providesDirectionalDerivatives", flag(false)),
+            ("providesAdjointDerivatives", flag(false)),
+            (
+                "canHandleVariableCommunicationStepSize",
+                flag(info.can_handle_variable_communication_step_size),
+            ),
+            ("maxOutputDerivativeOrder", "0".into()),
+            ("providesIntermediateUpdate", flag(false)),
+            ("mightReturnEarlyFromDoStep", flag(false)),
+            ("canReturnEarlyAfterIntermediateUpdate", flag(false)),
+            ("hasEventMode", flag(false)),
+            ("providesEvaluateDiscreteStates", flag(false)),
+        ],
+    )?;
+    if !info.units.is_empty() {
+        x.open("UnitDefinitions", &[])?;
+        for unit in info.units {
+            x.open("Unit", &[("name", unit.name.into())])?;
+            let exponents: Vec<(&str, String)> = [
+                ("kg", unit.kg),
+                ("m", unit.m),
+                ("s", unit.s),
+                ("rad", unit.rad),
+            ]
+            .into_iter()
+            .filter(|(_, e)| *e != 0)
+            .map(|(k, e)| (k, e.to_string()))
+            .collect();
+            x.empty("BaseUnit", &exponents)?;
+            x.close("Unit")?;
+        }
+        x.close("UnitDefinitions")?;
+    }
+    x.open("LogCategories", &[])?;
+    for c in LogCategory::ALL {
+        x.empty(
+            "Category",
+            &[
+                ("name", c.name().into()),
+                ("description", c.description().into()),
+            ],
+        )?;
+    }
+    x.close("LogCategories")?;
+    let (start, stop, step) = info.default_experiment;
+    x.empty(
+        "DefaultExperiment",
+        &[
+            ("startTime", format_real(start)),
+            ("stopTime", format_real(stop)),
+            ("stepSize", format_real(step)),
+        ],
+    )?;
+    x.open("ModelVariables", &[])?;
+    x.empty(
+        "Float64",
+        &[
+            ("name", TIME_NAME.into()),
+            ("valueReference", time_vr::<M>().to_string()),
+            ("description", TIME_DESCRIPTION.into()),
+            ("causality", "independent".into()),
+            ("variability", "continuous".into()),
+        ],
+    )?;
+    for (vr, (var, start)) in vars.iter().zip(&starts).enumerate() {
+        let mut attrs = vec![
+            ("name", var.name.to_string()),
+            ("valueReference", vr.to_string()),
+        ];
+        if !var.description.is_empty() {
+            attrs.push(("description", var.description.to_string()));
+        }
+        attrs.push(("causality", var.causality.xml_name().into()));
+        attrs.push(("variability", var.variability.xml_name().into()));
+        if let Some(initial) = var.initial {
+            attrs.push(("initial", initial.xml_name().into()));
+        }
+        let bound = |v: f64| match var.var_type() {
+            VarType::Integer => format!("{}", v as i64),
+            _ => format_real(v),
+        };
+        if let Some(unit) = var.unit {
+            attrs.push(("unit", unit.to_string()));
+        }
+        if let Some(min) = var.min.filter(|v| v.is_finite()) {
+            attrs.push(("min", bound(min)));
+        }
+        if let Some(max) = var.max.filter(|v| v.is_finite()) {
+            attrs.push(("max", bound(max)));
+        }
+        let element = type_name(var.var_type());
+        match (var.var_type(), start) {
+            (VarType::String, Some(start)) => {
+                x.open(element, &attrs)?;
+                x.empty("Start", &[("value", start.clone())])?;
+                x.close(element)?;
+            }
+            (_, start) => {
+                if let Some(start) = start {
+                    attrs.push(("start", start.clone()));
+                }
+                x.empty(element, &attrs)?;
+            }
+        }
+    }
+    x.close("ModelVariables")?;
+    x.open("ModelStructure", &[])?;
+    for (vr, var) in vars.iter().enumerate() {
+        if var.causality != Causality::Output {
+            continue;
+        }
+        let mut attrs = vec![("valueReference", vr.to_string())];
+        if let Some(names) = var.depends_on {
+            let deps = dependency_vrs(vars, names);
+            let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
+            attrs.push(("dependencies", list.join(" ")));
+            if !deps.is_empty() {
+                attrs.push(("dependenciesKind", vec!["dependent"; deps.len()].join(" ")));
+            }
+        }
+        x.empty("Output", &attrs)?;
+    }
+    for (vr, var) in vars.iter().enumerate() {
+        if is_initial_unknown(var) {
+            x.empty("InitialUnknown", &[("valueReference", vr.to_string())])?;
+        }
+    }
+    x.close("ModelStructure")?;
+    x.close("fmiModelDescription")?;
+    let mut text = String::from_utf8(x.0.into_inner())
+        .map_err(|e| format!("modelDescription.xml is not UTF-8: {e}"))?;
+    text.push('\n');
+    Ok(text)
+}

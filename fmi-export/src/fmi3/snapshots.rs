@@ -1,0 +1,265 @@
+//! fmi3GetFMUState & co., on `FmuModel::snapshot`/`restore` and the versioned byte format of
+//! `fmu_state.rs`, the one FMI 2.0 uses. The FMI version is part of the identity the format
+//! stores in place of the GUID (`FMI 3.0 {…}`), so an FMI 2.0 state is refused by an FMI 3.0
+//! instance by name, and an FMI 3.0 state by an FMI 2.0 instance as a state of another model.
+//!
+//! The layer's own state maps onto the FMI 2.0 codes the format stores: Instantiated,
+//! InitializationMode and Terminated to themselves, StepMode to StepComplete (the state a
+//! step leaves an FMI 2.0 instance in). Configuration mode cannot be saved.
+
+use super::instance::{Instance, Saved};
+use super::state::{Call, State};
+use crate::describe::guid;
+use crate::fmu_state::{self, LayerState};
+use crate::model::FmuModel;
+use crate::state::FmiState;
+use crate::types::{fmi2FMUstate as fmi3FMUState, Fmi2Status as Status};
+
+/// What the format stores as the owner of an FMI 3.0 state.
+pub(crate) fn identity<M: FmuModel>() -> String {
+    format!("FMI 3.0 {}", guid::<M>())
+}
+
+fn key(state: fmi3FMUState) -> usize {
+    state as usize
+}
+
+fn to_stored(state: State) -> FmiState {
+    match state {
+        State::Instantiated => FmiState::Instantiated,
+        State::InitializationMode => FmiState::InitializationMode,
+        State::Terminated => FmiState::Terminated,
+        // GetFMUState is refused in every other state before it gets here.
+        _ => FmiState::StepComplete,
+    }
+}
+
+fn from_stored(state: FmiState) -> Option<State> {
+    match state {
+        FmiState::Instantiated => Some(State::Instantiated),
+        FmiState::InitializationMode => Some(State::InitializationMode),
+        FmiState::StepComplete => Some(State::StepMode),
+        FmiState::Terminated => Some(State::Terminated),
+        _ => None,
+    }
+}
+
+fn before_initialization(state: State) -> bool {
+    matches!(state, State::Instantiated | State::InitializationMode)
+}
+
+/// Checks `bytes` as an FMI 3.0 state of `M`; an FMI 2.0 state of the same model is named.
+fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState, State, &[u8]), String> {
+    match fmu_state::decode(&identity::<M>(), bytes) {
+        Ok((layer, model)) => match from_stored(layer.fmi_state) {
+            Some(state) => Ok((layer, state, model)),
+            None => Err(format!(
+                "corrupted FMU state: state {} has no FMI 3.0 counterpart",
+                layer.fmi_state.name()
+            )),
+        },
+        Err(_) if fmu_state::decode(guid::<M>(), bytes).is_ok() => Err(
+            "this is an FMI 2.0 FMU state of this model; an FMI 3.0 instance restores FMI 3.0 \
+             states only"
+                .to_string(),
+        ),
+        Err(message) => Err(message),
+    }
+}
+
+impl<M: FmuModel> Instance<M> {
+    fn enter_fmu_state_call(&mut self, call: Call, serialize: bool) -> bool {
+        if !self.enter(call) {
+            return false;
+        }
+        let info = M::INFO;
+        if !info.can_get_and_set_fmu_state {
+            self.fail(
+                call,
+                "not supported: this FMU cannot save and restore its state \
+                 (canGetAndSetFMUState = false)",
+            );
+            return false;
+        }
+        if serialize && !info.can_serialize_fmu_state {
+            self.fail(
+                call,
+                "not supported: this FMU cannot serialize its state (canSerializeFMUState = false)",
+            );
+            return false;
+        }
+        true
+    }
+
+    fn store(&mut self, call: Call, slot: &mut fmi3FMUState, bytes: Vec<u8>) -> Status {
+        if slot.is_null() {
+            let mut saved = Box::new(Saved(bytes));
+            let handle = (&mut *saved as *mut Saved).cast::<libc::c_void>();
+            self.saved.insert(key(handle), saved);
+            *slot = handle;
+            return Status::Ok;
+        }
+        match self.saved.get_mut(&key(*slot)) {
+            Some(saved) => {
+                saved.0 = bytes;
+                Status::Ok
+            }
+            None => self.fail(
+                call,
+                "*FMUState is neither NULL nor a state of this instance",
+            ),
+        }
+    }
+
+    pub(crate) fn get_fmu_state(&mut self, state: Option<&mut fmi3FMUState>) -> Status {
+        let call = Call::GetFMUState;
+        if !self.enter_fmu_state_call(call, false) {
+            return Status::Error;
+        }
+        let Some(slot) = state else {
+            return self.null(call, "FMUState");
+        };
+        let layer = LayerState {
+            fmi_state: to_stored(self.state),
+            start_time: self.start_time,
+            time: self.time,
+            stop_time: self.stop_time,
+            step_size: self.step_size,
+        };
+        let bytes = fmu_state::encode(&identity::<M>(), &layer, &self.model.snapshot());
+        self.store(call, slot, bytes)
+    }
+
+    pub(crate) fn set_fmu_state(&mut self, state: fmi3FMUState) -> Status {
+        let call = Call::SetFMUState;
+        if !self.enter_fmu_state_call(call, false) {
+            return Status::Error;
+        }
+        let restored = match self.saved.get(&key(state)) {
+            None => Err("FMUState is not a state of this instance (or was freed)".to_string()),
+            Some(saved) => decode::<M>(&saved.0).and_then(|(layer, fmi_state, model)| {
+                let restored = if before_initialization(fmi_state) {
+                    self.model.restore_before_initialization(model)
+                } else {
+                    self.model.restore(model)
+                };
+                restored.map(|()| (layer, fmi_state))
+            }),
+        };
+        let (layer, fmi_state) = match restored {
+            Ok(r) => r,
+            Err(message) => return self.fail(call, message),
+        };
+        self.state = fmi_state;
+        self.start_time = layer.start_time;
+        self.time = layer.time;
+        self.stop_time = layer.stop_time;
+        self.step_size = layer.step_size;
+        if before_initialization(self.state) {
+            self.model.refresh_outputs();
+        }
+        Status::Ok
+    }
+
+    pub(crate) fn free_fmu_state(&mut self, state: Option<&mut fmi3FMUState>) -> Status {
+        let call = Call::FreeFMUState;
+        if !self.enter_fmu_state_call(call, false) {
+            return Status::Error;
+        }
+        let Some(slot) = state else {
+            return self.null(call, "FMUState");
+        };
+        if slot.is_null() {
+            return Status::Ok;
+        }
+        if self.saved.remove(&key(*slot)).is_none() {
+            return self.fail(
+                call,
+                "*FMUState is not a state of this instance (or was freed)",
+            );
+        }
+        *slot = std::ptr::null_mut();
+        Status::Ok
+    }
+
+    fn saved_len(&mut self, call: Call, state: fmi3FMUState) -> Option<usize> {
+        let len = self.saved.get(&key(state)).map(|s| s.0.len());
+        if len.is_none() {
+            self.fail(
+                call,
+                "FMUState is not a state of this instance (or was freed)",
+            );
+        }
+        len
+    }
+
+    pub(crate) fn serialized_fmu_state_size(
+        &mut self,
+        state: fmi3FMUState,
+        size: Option<&mut usize>,
+    ) -> Status {
+        let call = Call::SerializedFMUStateSize;
+        if !self.enter_fmu_state_call(call, true) {
+            return Status::Error;
+        }
+        let Some(len) = self.saved_len(call, state) else {
+            return Status::Error;
+        };
+        let Some(size) = size else {
+            return self.null(call, "size");
+        };
+        *size = len;
+        Status::Ok
+    }
+
+    pub(crate) fn serialize_fmu_state(
+        &mut self,
+        state: fmi3FMUState,
+        out: Option<&mut [u8]>,
+    ) -> Status {
+        let call = Call::SerializeFMUState;
+        if !self.enter_fmu_state_call(call, true) {
+            return Status::Error;
+        }
+        let Some(len) = self.saved_len(call, state) else {
+            return Status::Error;
+        };
+        let Some(out) = out else {
+            return self.null(call, "serializedState");
+        };
+        if out.len() != len {
+            return self.fail(
+                call,
+                format_args!(
+                    "size = {} differs from the {len} bytes fmi3SerializedFMUStateSize gave",
+                    out.len()
+                ),
+            );
+        }
+        if let Some(saved) = self.saved.get(&key(state)) {
+            out.copy_from_slice(&saved.0);
+        }
+        Status::Ok
+    }
+
+    pub(crate) fn deserialize_fmu_state(
+        &mut self,
+        bytes: Option<&[u8]>,
+        state: Option<&mut fmi3FMUState>,
+    ) -> Status {
+        let call = Call::DeserializeFMUState;
+        if !self.enter_fmu_state_call(call, true) {
+            return Status::Error;
+        }
+        let Some(bytes) = bytes else {
+            return self.null(call, "serializedState");
+        };
+        let Some(slot) = state else {
+            return self.null(call, "FMUState");
+        };
+        if let Err(message) = decode::<M>(bytes) {
+            return self.fail(call, message);
+        }
+        self.store(call, slot, bytes.to_vec())
+    }
+}
