@@ -29,7 +29,8 @@ fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
 
 step "fmpy validate"
-.venv/bin/python tests/python/validate.py target/fmu/RehabController.fmu target/fmu/Leg2Dof.fmu
+.venv/bin/python tests/python/validate.py target/fmu/RehabController.fmu target/fmu/Leg2Dof.fmu \
+  target/fmu/fmi3/RehabController.fmu target/fmu/fmi3/Leg2Dof.fmu
 
 step "pytest"
 .venv/bin/python -m pytest -q tests/python

@@ -58,7 +58,7 @@ fn figures_html(figures: &[Figure]) -> String {
 /// (path in the archive, bytes, executable?)
 pub type Entry = (String, Vec<u8>, bool);
 
-fn contents(
+pub(crate) fn contents(
     entry: &ModelEntry,
     so: &[u8],
     root: &Path,

@@ -12,7 +12,7 @@ use std::process::Command;
 
 /// The Rust target, and the same with the glibc version zig links against, as cargo-zigbuild
 /// takes it (it builds into `target/<TRIPLE>/`, without the suffix).
-const TRIPLE: &str = "x86_64-unknown-linux-gnu";
+pub(crate) const TRIPLE: &str = "x86_64-unknown-linux-gnu";
 pub const ZIG_TARGET: &str = "x86_64-unknown-linux-gnu.2.17";
 /// Pinned versions of the two wheels, the pair the build is tested with.
 const ZIGLANG: &str = "ziglang==0.15.2";
@@ -42,7 +42,7 @@ fn missing_tools(why: &str, dir: &Path) -> String {
 }
 
 /// The installed tools, `(cargo-zigbuild, zig)`; installs them first if they are missing.
-fn tools(target: &Path) -> Result<(PathBuf, PathBuf), String> {
+pub(crate) fn tools(target: &Path) -> Result<(PathBuf, PathBuf), String> {
     let dir = tools_dir(target);
     let zigbuild = dir.join("bin").join("cargo-zigbuild");
     let zig = dir.join("ziglang").join("zig");

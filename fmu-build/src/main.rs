@@ -18,6 +18,7 @@ mod archive;
 mod cosim;
 mod crosscheck;
 mod figures;
+mod fmi3;
 mod library;
 mod ssp;
 
@@ -107,6 +108,9 @@ fn run() -> Result<(), String> {
         let path = archive::write_fmu(entry, &so, &root, &out, &[])?;
         eprintln!("fmu-build: wrote {}", path.display());
         fmus.push(path);
+    }
+    for path in fmi3::write_all(&root, &target_dir(&root), &out)? {
+        eprintln!("fmu-build: wrote {}", path.display());
     }
     // By name, not by the registry's order: the paper run couples these two.
     let model = |id: &str| {
