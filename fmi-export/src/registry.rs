@@ -3,25 +3,29 @@
 //! fmi2Instantiate picks the model by the GUID the importer read from the archive's
 //! modelDescription.xml.
 
-use super::describe;
+use super::describe::{self, DescribeError};
 use super::instance::{AnyInstance, Instance};
 use super::log::Logger;
-use super::model::FmuModel;
+use super::model::{FmuModel, ModelError};
 use super::terminals::{self, TerminalGroup};
 use std::path::PathBuf;
 
 type TerminalsAndIcons = fn(&[TerminalGroup]) -> Result<Vec<(String, Vec<u8>)>, String>;
-type Instantiate = fn(Logger, Option<PathBuf>) -> Result<Box<dyn AnyInstance>, String>;
+type Instantiate = fn(Logger, Option<PathBuf>) -> Result<Box<dyn AnyInstance>, ModelError>;
+type InstantiateFmi3 =
+    fn(Logger, Option<PathBuf>) -> Result<Box<dyn crate::fmi3::AnyInstance>, ModelError>;
 
 /// One model of the registry, built with [`entry`]. Everything the packager needs is reachable
 /// from here without naming the model type.
 pub struct ModelEntry {
     identifier: fn() -> &'static str,
     guid: fn() -> &'static str,
-    model_description: fn() -> Result<String, String>,
+    model_description: fn() -> Result<String, DescribeError>,
     documentation_html: fn(&str) -> String,
     terminals_and_icons: TerminalsAndIcons,
     instantiate: Instantiate,
+    model_description_fmi3: fn() -> Result<String, DescribeError>,
+    instantiate_fmi3: InstantiateFmi3,
 }
 
 fn model_identifier<M: FmuModel>() -> &'static str {
@@ -31,8 +35,15 @@ fn model_identifier<M: FmuModel>() -> &'static str {
 fn instantiate<M: FmuModel>(
     log: Logger,
     resources: Option<PathBuf>,
-) -> Result<Box<dyn AnyInstance>, String> {
+) -> Result<Box<dyn AnyInstance>, ModelError> {
     Ok(Box::new(Instance::<M>::new(log, resources)?))
+}
+
+fn instantiate_fmi3<M: FmuModel>(
+    log: Logger,
+    resources: Option<PathBuf>,
+) -> Result<Box<dyn crate::fmi3::AnyInstance>, ModelError> {
+    Ok(Box::new(crate::fmi3::Instance::<M>::new(log, resources)?))
 }
 
 /// The registry entry of `M`; `const` so the registry can be a plain `static` array.
@@ -44,6 +55,8 @@ pub const fn entry<M: FmuModel>() -> ModelEntry {
         documentation_html: describe::documentation_html::<M>,
         terminals_and_icons: terminals::terminals_and_icons::<M>,
         instantiate: instantiate::<M>,
+        model_description_fmi3: crate::fmi3::model_description::<M>,
+        instantiate_fmi3: instantiate_fmi3::<M>,
     }
 }
 
@@ -58,7 +71,7 @@ impl ModelEntry {
     }
 
     /// See [`describe::model_description`].
-    pub fn model_description(&self) -> Result<String, String> {
+    pub fn model_description(&self) -> Result<String, DescribeError> {
         (self.model_description)()
     }
 
@@ -75,11 +88,24 @@ impl ModelEntry {
         (self.terminals_and_icons)(groups)
     }
 
+    /// The FMI 3.0 modelDescription.xml; see [`fmi3::model_description`](crate::fmi3::model_description).
+    pub fn model_description_fmi3(&self) -> Result<String, DescribeError> {
+        (self.model_description_fmi3)()
+    }
+
+    pub(crate) fn instantiate_fmi3(
+        &self,
+        log: Logger,
+        resources: Option<PathBuf>,
+    ) -> Result<Box<dyn crate::fmi3::AnyInstance>, ModelError> {
+        (self.instantiate_fmi3)(log, resources)
+    }
+
     pub(crate) fn instantiate(
         &self,
         log: Logger,
         resources: Option<PathBuf>,
-    ) -> Result<Box<dyn AnyInstance>, String> {
+    ) -> Result<Box<dyn AnyInstance>, ModelError> {
         (self.instantiate)(log, resources)
     }
 }

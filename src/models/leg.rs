@@ -4,10 +4,10 @@
 use super::table::{self, continuous, fixed_int, fixed_real, out_real, real_input};
 use crate::dynamics::Robot;
 use crate::plant::leg::{Leg, Q0};
-use crate::plant::scenario::Scenario;
+use crate::plant::scenario::{Scenario, ScenarioError};
 use crate::plant::sensor::MAX_DELAY;
 use crate::range::Range;
-use fmi_export::model::{EventSink, FmuModel, ModelInfo, StepOutcome};
+use fmi_export::model::{EventSink, FmuModel, ModelError, ModelInfo, StepOutcome};
 use fmi_export::variables::{Access, Causality, Variability, Variable};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -321,25 +321,28 @@ static TABLE: [Variable<Leg2Dof>; ROWS] = table::concat(&[
 ]);
 
 impl Leg2Dof {
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), ModelError> {
         for p in PARAMS {
             let v = (p.get)(self);
             if !p.range.contains(v) {
-                return Err(format!("parameter {}: {}, is {v}", p.name, p.range));
+                return Err(ModelError::parameter(
+                    p.name,
+                    format_args!("{}, is {v}", p.range),
+                ));
             }
         }
         let sp = &self.leg.sensor.params;
         if sp.delay > MAX_DELAY {
-            return Err(format!(
-                "parameter delay_steps: must lie in [0, {MAX_DELAY}], is {}",
-                sp.delay as i64
+            return Err(ModelError::parameter(
+                "delay_steps",
+                format_args!("must lie in [0, {MAX_DELAY}], is {}", sp.delay as i64),
             ));
         }
         Ok(())
     }
 
     /// Loads the scenario the parameter names, unless it is the one loaded already.
-    fn load_scenario(&mut self) -> Result<(), String> {
+    fn load_scenario(&mut self) -> Result<(), ScenarioError> {
         if self.loaded.as_deref() != Some(self.scenario.as_str()) {
             self.leg.scenario = Scenario::find(&self.scenario, self.resources.as_deref())?;
             self.loaded = Some(self.scenario.clone());
@@ -348,18 +351,20 @@ impl Leg2Dof {
     }
 
     /// What a state restored from bytes must hold beyond valid parameters.
-    fn check_state(&self) -> Result<(), String> {
+    fn check_state(&self) -> Result<(), ModelError> {
         self.check()?;
         if !self.leg.sensor.is_consistent() {
-            return Err("the sensor delay line does not match delay_steps".to_string());
+            return Err(ModelError::new(
+                "the sensor delay line does not match delay_steps",
+            ));
         }
         Ok(())
     }
 
     /// A snapshot's leg, with this instance's resources folder (which is not part of a state).
-    fn decode(&self, bytes: &[u8]) -> Result<Leg2Dof, String> {
+    fn decode(&self, bytes: &[u8]) -> Result<Leg2Dof, ModelError> {
         let mut m: Leg2Dof = postcard::from_bytes(bytes)
-            .map_err(|e| format!("Leg2Dof state does not decode: {e}"))?;
+            .map_err(|e| ModelError::new(format!("Leg2Dof state does not decode: {e}")))?;
         m.resources = self.resources.clone();
         Ok(m)
     }
@@ -378,7 +383,7 @@ impl FmuModel for Leg2Dof {
     const INFO: &'static ModelInfo = &INFO;
     const VARIABLES: &'static [Variable<Self>] = &TABLE;
 
-    fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
+    fn instantiate(resources: Option<&Path>) -> Result<Self, ModelError> {
         let scenario = Scenario::built_in("paper").expect("the paper scenario is built in");
         Ok(Leg2Dof {
             leg: Leg::new(Robot::default(), scenario, 0.0),
@@ -398,10 +403,10 @@ impl FmuModel for Leg2Dof {
         }
     }
 
-    fn exit_initialization(&mut self, start_time: f64) -> Result<(), String> {
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
         self.check()?;
         self.load_scenario()
-            .map_err(|e| format!("parameter scenario: {e}"))?;
+            .map_err(|e| ModelError::parameter("scenario", e))?;
         self.place(start_time);
         Ok(())
     }
@@ -443,15 +448,15 @@ impl FmuModel for Leg2Dof {
         postcard::to_allocvec(self).expect("the leg state serializes")
     }
 
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let m = self.decode(bytes)?;
         m.check_state()
-            .map_err(|e| format!("Leg2Dof state holds invalid parameters: {e}"))?;
+            .map_err(|e| e.context("Leg2Dof state holds invalid parameters"))?;
         *self = m;
         Ok(())
     }
 
-    fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), String> {
+    fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         *self = self.decode(bytes)?;
         Ok(())
     }

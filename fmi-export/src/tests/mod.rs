@@ -5,7 +5,7 @@
 pub(crate) mod fixture;
 mod xml;
 
-mod c_api;
+pub(crate) mod c_api;
 
 /// The fixtures exported the way a product exports its models: through the macro, into this
 /// test binary.
