@@ -3,7 +3,7 @@
 //! (no timestamp, fixed attribute order) so that rebuilding gives byte-identical archives.
 
 use super::hash::Fnv1a;
-use super::model::{FmuModel, ModelError};
+use super::model::{FmuModel, ModelError, ModelInfo};
 use super::variables::{Access, Causality, Initial, LogCategory, VarType, Variability, Variable};
 use quick_xml::events::attributes::Attribute;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
@@ -509,45 +509,12 @@ pub(crate) fn is_initial_unknown<M>(var: &Variable<M>) -> bool {
         || var.causality == Causality::CalculatedParameter
 }
 
-/// modelDescription.xml for `M`. `Err` when the variable table fails [`check_variables`] or
-/// the model cannot be instantiated to read its start values.
-pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
-    check_variables::<M>()?;
-    let info = M::INFO;
-    let vars = M::VARIABLES;
-    let starts = start_values::<M>()?;
-    let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
-    x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    x.open(
-        "fmiModelDescription",
-        &[
-            ("fmiVersion", "2.0".into()),
-            ("modelName", info.model_name.into()),
-            ("guid", guid::<M>().into()),
-            ("description", info.description.into()),
-            ("generationTool", "rehab-fmu".into()),
-            ("variableNamingConvention", "flat".into()),
-            ("numberOfEventIndicators", "0".into()),
-        ],
-    )?;
-    x.empty(
-        "CoSimulation",
-        &[
-            ("modelIdentifier", info.model_identifier.into()),
-            (
-                "canHandleVariableCommunicationStepSize",
-                flag(info.can_handle_variable_communication_step_size),
-            ),
-            ("canInterpolateInputs", flag(false)),
-            ("maxOutputDerivativeOrder", "0".into()),
-            ("canRunAsynchronuously", flag(false)),
-            ("canBeInstantiatedOnlyOncePerProcess", flag(false)),
-            ("canNotUseMemoryManagementFunctions", flag(true)),
-            ("canGetAndSetFMUstate", flag(info.can_get_and_set_fmu_state)),
-            ("canSerializeFMUstate", flag(info.can_serialize_fmu_state)),
-            ("providesDirectionalDerivative", flag(false)),
-        ],
-    )?;
+/// `UnitDefinitions`, `LogCategories` and `DefaultExperiment`: the same in the FMI 2.0 and
+/// FMI 3.0 descriptions.
+pub(crate) fn write_units_categories_experiment(
+    x: &mut Xml,
+    info: &ModelInfo,
+) -> Result<(), DescribeError> {
     if !info.units.is_empty() {
         x.open("UnitDefinitions", &[])?;
         for unit in info.units {
@@ -587,6 +554,49 @@ pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
             ("stepSize", format_real(step)),
         ],
     )?;
+    Ok(())
+}
+
+/// modelDescription.xml for `M`. `Err` when the variable table fails [`check_variables`] or
+/// the model cannot be instantiated to read its start values.
+pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
+    check_variables::<M>()?;
+    let info = M::INFO;
+    let vars = M::VARIABLES;
+    let starts = start_values::<M>()?;
+    let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+    x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    x.open(
+        "fmiModelDescription",
+        &[
+            ("fmiVersion", "2.0".into()),
+            ("modelName", info.model_name.into()),
+            ("guid", guid::<M>().into()),
+            ("description", info.description.into()),
+            ("generationTool", "rehab-fmu".into()),
+            ("variableNamingConvention", "flat".into()),
+            ("numberOfEventIndicators", "0".into()),
+        ],
+    )?;
+    x.empty(
+        "CoSimulation",
+        &[
+            ("modelIdentifier", info.model_identifier.into()),
+            (
+                "canHandleVariableCommunicationStepSize",
+                flag(info.can_handle_variable_communication_step_size),
+            ),
+            ("canInterpolateInputs", flag(false)),
+            ("maxOutputDerivativeOrder", "0".into()),
+            ("canRunAsynchronuously", flag(false)),
+            ("canBeInstantiatedOnlyOncePerProcess", flag(false)),
+            ("canNotUseMemoryManagementFunctions", flag(true)),
+            ("canGetAndSetFMUstate", flag(info.can_get_and_set_fmu_state)),
+            ("canSerializeFMUstate", flag(info.can_serialize_fmu_state)),
+            ("providesDirectionalDerivative", flag(false)),
+        ],
+    )?;
+    write_units_categories_experiment(&mut x, info)?;
     x.open("ModelVariables", &[])?;
     for (vr, (var, start)) in vars.iter().zip(&starts).enumerate() {
         let mut attrs = vec![

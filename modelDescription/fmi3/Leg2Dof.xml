@@ -84,31 +84,31 @@
     <Float64 name="Fh_y" valueReference="11" description="interaction force of the patient at the robot end, y; sampled at each communication point and held over the step (delayed with the joint sensors)" causality="output" variability="discrete" initial="calculated" unit="N"/>
     <Float64 name="x" valueReference="12" description="end point x = l1 cos q1 + l2 cos(q1+q2)" causality="output" variability="continuous" initial="calculated" unit="m"/>
     <Float64 name="y" valueReference="13" description="end point y = l1 sin q1 + l2 sin(q1+q2)" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="m1" valueReference="14" description="thigh mass" causality="parameter" variability="fixed" unit="kg" start="8"/>
-    <Float64 name="m2" valueReference="15" description="calf mass" causality="parameter" variability="fixed" unit="kg" start="8"/>
-    <Float64 name="l1" valueReference="16" description="thigh length" causality="parameter" variability="fixed" unit="m" start="0.5"/>
-    <Float64 name="l2" valueReference="17" description="calf length" causality="parameter" variability="fixed" unit="m" start="0.6"/>
-    <Float64 name="lc1" valueReference="18" description="hip to thigh centre of mass" causality="parameter" variability="fixed" unit="m" start="0.3"/>
-    <Float64 name="lc2" valueReference="19" description="knee to calf centre of mass" causality="parameter" variability="fixed" unit="m" start="0.4"/>
-    <Float64 name="g" valueReference="20" description="acceleration of gravity" causality="parameter" variability="fixed" unit="m/s2" start="9.81"/>
-    <Float64 name="I1c" valueReference="21" description="thigh inertia about its centre of mass (Eq 55: 0, point masses)" causality="parameter" variability="fixed" unit="kg.m2" start="0"/>
-    <Float64 name="I2c" valueReference="22" description="calf inertia about its centre of mass (Eq 55: 0, point masses)" causality="parameter" variability="fixed" unit="kg.m2" start="0"/>
-    <Float64 name="b1" valueReference="23" description="viscous damping of the hip" causality="parameter" variability="fixed" unit="N.m.s/rad" start="0"/>
-    <Float64 name="b2" valueReference="24" description="viscous damping of the knee" causality="parameter" variability="fixed" unit="N.m.s/rad" start="0"/>
-    <Float64 name="fc1" valueReference="25" description="Coulomb friction of the hip, fc1 tanh(dq1/fc_speed)" causality="parameter" variability="fixed" unit="N.m" start="0"/>
-    <Float64 name="fc2" valueReference="26" description="Coulomb friction of the knee, fc2 tanh(dq2/fc_speed)" causality="parameter" variability="fixed" unit="N.m" start="0"/>
-    <Float64 name="fc_speed" valueReference="27" description="speed over which the Coulomb friction rises to its full value" causality="parameter" variability="fixed" unit="rad/s" start="0.01"/>
-    <Float64 name="k1" valueReference="28" description="passive elastic moment of the hip, -k1 (q1 - q1_rest)" causality="parameter" variability="fixed" unit="N.m/rad" start="0"/>
-    <Float64 name="k2" valueReference="29" description="passive elastic moment of the knee, -k2 (q2 - q2_rest)" causality="parameter" variability="fixed" unit="N.m/rad" start="0"/>
+    <Float64 name="m1" valueReference="14" description="thigh mass" causality="parameter" variability="fixed" unit="kg" min="0" start="8"/>
+    <Float64 name="m2" valueReference="15" description="calf mass" causality="parameter" variability="fixed" unit="kg" min="0" start="8"/>
+    <Float64 name="l1" valueReference="16" description="thigh length" causality="parameter" variability="fixed" unit="m" min="0" start="0.5"/>
+    <Float64 name="l2" valueReference="17" description="calf length" causality="parameter" variability="fixed" unit="m" min="0" start="0.6"/>
+    <Float64 name="lc1" valueReference="18" description="hip to thigh centre of mass" causality="parameter" variability="fixed" unit="m" min="0" start="0.3"/>
+    <Float64 name="lc2" valueReference="19" description="knee to calf centre of mass" causality="parameter" variability="fixed" unit="m" min="0" start="0.4"/>
+    <Float64 name="g" valueReference="20" description="acceleration of gravity" causality="parameter" variability="fixed" unit="m/s2" min="0" start="9.81"/>
+    <Float64 name="I1c" valueReference="21" description="thigh inertia about its centre of mass (Eq 55: 0, point masses)" causality="parameter" variability="fixed" unit="kg.m2" min="0" start="0"/>
+    <Float64 name="I2c" valueReference="22" description="calf inertia about its centre of mass (Eq 55: 0, point masses)" causality="parameter" variability="fixed" unit="kg.m2" min="0" start="0"/>
+    <Float64 name="b1" valueReference="23" description="viscous damping of the hip" causality="parameter" variability="fixed" unit="N.m.s/rad" min="0" start="0"/>
+    <Float64 name="b2" valueReference="24" description="viscous damping of the knee" causality="parameter" variability="fixed" unit="N.m.s/rad" min="0" start="0"/>
+    <Float64 name="fc1" valueReference="25" description="Coulomb friction of the hip, fc1 tanh(dq1/fc_speed)" causality="parameter" variability="fixed" unit="N.m" min="0" start="0"/>
+    <Float64 name="fc2" valueReference="26" description="Coulomb friction of the knee, fc2 tanh(dq2/fc_speed)" causality="parameter" variability="fixed" unit="N.m" min="0" start="0"/>
+    <Float64 name="fc_speed" valueReference="27" description="speed over which the Coulomb friction rises to its full value" causality="parameter" variability="fixed" unit="rad/s" min="0" start="0.01"/>
+    <Float64 name="k1" valueReference="28" description="passive elastic moment of the hip, -k1 (q1 - q1_rest)" causality="parameter" variability="fixed" unit="N.m/rad" min="0" start="0"/>
+    <Float64 name="k2" valueReference="29" description="passive elastic moment of the knee, -k2 (q2 - q2_rest)" causality="parameter" variability="fixed" unit="N.m/rad" min="0" start="0"/>
     <Float64 name="q1_rest" valueReference="30" description="hip angle where the passive moment vanishes" causality="parameter" variability="fixed" unit="rad" start="0.5235987755982989"/>
     <Float64 name="q2_rest" valueReference="31" description="knee angle where the passive moment vanishes" causality="parameter" variability="fixed" unit="rad" start="-1.0471975511965979"/>
-    <Float64 name="noise_q" valueReference="32" description="standard deviation of the Gaussian noise on the measured angles q1, q2" causality="parameter" variability="fixed" unit="rad" start="0"/>
-    <Float64 name="noise_dq" valueReference="33" description="standard deviation of the Gaussian noise on the measured speeds dq1, dq2" causality="parameter" variability="fixed" unit="rad/s" start="0"/>
+    <Float64 name="noise_q" valueReference="32" description="standard deviation of the Gaussian noise on the measured angles q1, q2" causality="parameter" variability="fixed" unit="rad" min="0" start="0"/>
+    <Float64 name="noise_dq" valueReference="33" description="standard deviation of the Gaussian noise on the measured speeds dq1, dq2" causality="parameter" variability="fixed" unit="rad/s" min="0" start="0"/>
     <Int32 name="noise_seed" valueReference="34" description="seed of the sensor noise (the same seed gives the same noise)" causality="parameter" variability="fixed" start="1"/>
     <Int32 name="delay_steps" valueReference="35" description="sensor delay in communication steps (0 to 1000): the outputs q, dq, Fh are those of that many steps ago" causality="parameter" variability="fixed" start="0"/>
     <Float64 name="q1_0" valueReference="36" description="initial hip angle (7 pi/36)" causality="parameter" variability="fixed" unit="rad" start="0.6108652381980153"/>
     <Float64 name="q2_0" valueReference="37" description="initial knee angle (-13 pi/36)" causality="parameter" variability="fixed" unit="rad" start="-1.1344640137963142"/>
-    <Float64 name="max_substep" valueReference="38" description="longest RK4 sub-step inside a communication step" causality="parameter" variability="fixed" unit="s" start="0.00025"/>
+    <Float64 name="max_substep" valueReference="38" description="longest RK4 sub-step inside a communication step" causality="parameter" variability="fixed" unit="s" min="0" start="0.00025"/>
     <String name="scenario" valueReference="39" description="virtual patient scenario: paper, passive, weak, strong, or a file &lt;name&gt;.toml in resources/" causality="parameter" variability="fixed">
       <Start value="paper"/>
     </String>

@@ -9,10 +9,11 @@
 
 use super::values::{time_vr, type_name, TIME_DESCRIPTION, TIME_NAME};
 use crate::describe::{
-    check_variables, flag, format_real, guid, is_initial_unknown, start_values, DescribeError, Xml,
+    check_variables, flag, format_real, guid, is_initial_unknown, start_values,
+    write_units_categories_experiment, DescribeError, Xml,
 };
 use crate::model::FmuModel;
-use crate::variables::{Causality, LogCategory, VarType, Variable};
+use crate::variables::{Causality, VarType, Variable};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
@@ -80,45 +81,7 @@ pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
             ("providesEvaluateDiscreteStates", flag(false)),
         ],
     )?;
-    if !info.units.is_empty() {
-        x.open("UnitDefinitions", &[])?;
-        for unit in info.units {
-            x.open("Unit", &[("name", unit.name.into())])?;
-            let exponents: Vec<(&str, String)> = [
-                ("kg", unit.kg),
-                ("m", unit.m),
-                ("s", unit.s),
-                ("rad", unit.rad),
-            ]
-            .into_iter()
-            .filter(|(_, e)| *e != 0)
-            .map(|(k, e)| (k, e.to_string()))
-            .collect();
-            x.empty("BaseUnit", &exponents)?;
-            x.close("Unit")?;
-        }
-        x.close("UnitDefinitions")?;
-    }
-    x.open("LogCategories", &[])?;
-    for c in LogCategory::ALL {
-        x.empty(
-            "Category",
-            &[
-                ("name", c.name().into()),
-                ("description", c.description().into()),
-            ],
-        )?;
-    }
-    x.close("LogCategories")?;
-    let (start, stop, step) = info.default_experiment;
-    x.empty(
-        "DefaultExperiment",
-        &[
-            ("startTime", format_real(start)),
-            ("stopTime", format_real(stop)),
-            ("stepSize", format_real(step)),
-        ],
-    )?;
+    write_units_categories_experiment(&mut x, info)?;
     x.open("ModelVariables", &[])?;
     x.empty(
         "Float64",
