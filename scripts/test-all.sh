@@ -54,7 +54,9 @@ else
   if ! cargo fuzz --version >/dev/null 2>&1; then
     echo "fuzz: skipped: no cargo-fuzz"
   else
-    for target in call_sequence deserialize_state; do
+    # every target fuzz/Cargo.toml declares (the FMI 2.0 and FMI 3.0 call sequences, the
+    # FMU-state bytes)
+    for target in $(cd fuzz && cargo fuzz list); do
       # A crash, a failed check or a leak stops the run and fails the step; the input that
       # caused it is kept in fuzz/artifacts/. The default optimized build (with debug
       # assertions and AddressSanitizer): a --dev build compiles in half the time but runs
