@@ -38,16 +38,20 @@ WATCH = [
 INPUTS = [("resume", CONTROLLER, "resume")]
 
 
-def _copy_fmus(directory):
+def _copy_fmus(directory, source=None):
     directory.mkdir(parents=True, exist_ok=True)
     for name in (CONTROLLER, LEG):
-        shutil.copyfile(built(name), directory / name)
+        shutil.copyfile(built(f"{source}/{name}" if source else name), directory / name)
 
 
-def build_container(directory, *, sequential, mt=False, name=None, step_size=STEP):
+def build_container(
+    directory, *, sequential, mt=False, name=None, step_size=STEP, source=None, fmi_version=2
+):
     """A container of the two FMUs (controller first), linked by the contract's names, with
-    the WATCH outputs and the `resume` input at its boundary; returns the .fmu's path."""
-    _copy_fmus(directory)
+    the WATCH outputs and the `resume` input at its boundary; returns the .fmu's path.
+    `source` is the folder of target/fmu the two come from ("fmi3" for the FMI 3.0 ones),
+    `fmi_version` the container's own interface (2 or 3)."""
+    _copy_fmus(directory, source)
     name = name or ("RehabLoopSequential.fmu" if sequential else "RehabLoopParallel.fmu")
     node = AssemblyNode(
         name,
@@ -68,7 +72,7 @@ def build_container(directory, *, sequential, mt=False, name=None, step_size=STE
         node.add_output(fmu, port, exposed)
     for exposed, fmu, port in INPUTS:
         node.add_input(exposed, fmu, port)
-    node.make_fmu(directory)
+    node.make_fmu(directory, fmi_version=fmi_version)
     return directory / name
 
 
