@@ -8,12 +8,12 @@
 use super::describe::guid;
 use super::log::Logger;
 use super::model::{FmuModel, ModelError, StepOutcome};
-use super::snapshots::SavedState;
+use super::snapshots::{FmuStates, SavedState};
 use super::state::{Call, FmiState};
 use super::types::{
-    fmi2DoStepStatus, fmi2FMUstate, fmi2False, fmi2LastSuccessfulTime, fmi2Terminated, Fmi2Status,
+    fmi2DoStepStatus, fmi2False, fmi2LastSuccessfulTime, fmi2Terminated, Fmi2Status,
 };
-use super::values::{GetValues, SetValues};
+use super::values::Values;
 use libc::c_int;
 use std::collections::HashMap;
 use std::ffi::{CStr, CString};
@@ -41,10 +41,11 @@ pub(crate) enum StatusOut<'a> {
     String,
 }
 
-/// The object-safe face of `Instance<M>` that the extern functions call through. Slices and
+/// The object-safe face of `Instance<M>` that the extern functions call through; the value
+/// and FMU-state functions are its supertraits, implemented in `values.rs` and `snapshots.rs`. Slices and
 /// references stand for the master's arrays and out-parameters; `None` means the master
 /// passed NULL where something was needed, which the instance reports after its state check.
-pub(crate) trait AnyInstance {
+pub(crate) trait AnyInstance: Values + FmuStates {
     fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Fmi2Status;
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Fmi2Status;
     fn enter_initialization_mode(&mut self) -> Fmi2Status;
@@ -53,32 +54,6 @@ pub(crate) trait AnyInstance {
     fn reset(&mut self) -> Fmi2Status;
     /// True when fmi2FreeInstance is allowed; the caller then drops the instance.
     fn may_free(&mut self) -> bool;
-    fn get_values(
-        &mut self,
-        call: Call,
-        vr: Option<&[u32]>,
-        out: Option<GetValues<'_>>,
-    ) -> Fmi2Status;
-    fn set_values(
-        &mut self,
-        call: Call,
-        vr: Option<&[u32]>,
-        values: Option<SetValues<'_>>,
-    ) -> Fmi2Status;
-    fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status;
-    fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Fmi2Status;
-    fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status;
-    fn serialized_fmu_state_size(
-        &mut self,
-        state: fmi2FMUstate,
-        size: Option<&mut usize>,
-    ) -> Fmi2Status;
-    fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: Option<&mut [u8]>) -> Fmi2Status;
-    fn deserialize_fmu_state(
-        &mut self,
-        bytes: Option<&[u8]>,
-        state: Option<&mut fmi2FMUstate>,
-    ) -> Fmi2Status;
     /// Directional derivatives, input/output derivatives, asynchronous steps.
     fn unsupported(&mut self, call: Call) -> Fmi2Status;
     fn do_step(&mut self, t: f64, h: f64) -> Fmi2Status;
@@ -274,56 +249,6 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
 
     fn may_free(&mut self) -> bool {
         self.enter(Call::FreeInstance)
-    }
-
-    fn get_values(
-        &mut self,
-        call: Call,
-        vr: Option<&[u32]>,
-        out: Option<GetValues<'_>>,
-    ) -> Fmi2Status {
-        Instance::get_values(self, call, vr, out)
-    }
-
-    fn set_values(
-        &mut self,
-        call: Call,
-        vr: Option<&[u32]>,
-        values: Option<SetValues<'_>>,
-    ) -> Fmi2Status {
-        Instance::set_values(self, call, vr, values)
-    }
-
-    fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status {
-        Instance::get_fmu_state(self, state)
-    }
-
-    fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Fmi2Status {
-        Instance::set_fmu_state(self, state)
-    }
-
-    fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status {
-        Instance::free_fmu_state(self, state)
-    }
-
-    fn serialized_fmu_state_size(
-        &mut self,
-        state: fmi2FMUstate,
-        size: Option<&mut usize>,
-    ) -> Fmi2Status {
-        Instance::serialized_fmu_state_size(self, state, size)
-    }
-
-    fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: Option<&mut [u8]>) -> Fmi2Status {
-        Instance::serialize_fmu_state(self, state, out)
-    }
-
-    fn deserialize_fmu_state(
-        &mut self,
-        bytes: Option<&[u8]>,
-        state: Option<&mut fmi2FMUstate>,
-    ) -> Fmi2Status {
-        Instance::deserialize_fmu_state(self, bytes, state)
     }
 
     fn unsupported(&mut self, call: Call) -> Fmi2Status {

@@ -24,6 +24,24 @@ fn before_initialization(state: FmiState) -> bool {
     matches!(state, FmiState::Instantiated | FmiState::InitializationMode)
 }
 
+/// The FMU-state functions: what the extern functions call.
+pub(crate) trait FmuStates {
+    fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status;
+    fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Fmi2Status;
+    fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status;
+    fn serialized_fmu_state_size(
+        &mut self,
+        state: fmi2FMUstate,
+        size: Option<&mut usize>,
+    ) -> Fmi2Status;
+    fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: Option<&mut [u8]>) -> Fmi2Status;
+    fn deserialize_fmu_state(
+        &mut self,
+        bytes: Option<&[u8]>,
+        state: Option<&mut fmi2FMUstate>,
+    ) -> Fmi2Status;
+}
+
 impl<M: FmuModel> Instance<M> {
     fn layer_state(&self) -> LayerState {
         LayerState {
@@ -81,7 +99,17 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    pub(crate) fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status {
+    fn saved_len(&mut self, call: Call, state: fmi2FMUstate) -> Option<usize> {
+        let len = self.saved.get(&key(state)).map(|s| s.bytes.len());
+        if len.is_none() {
+            self.fail(call, StateError::UnknownHandle);
+        }
+        len
+    }
+}
+
+impl<M: FmuModel> FmuStates for Instance<M> {
+    fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status {
         let call = Call::GetFMUstate;
         if !self.enter_fmu_state_call(call, false) {
             return Fmi2Status::Error;
@@ -93,7 +121,7 @@ impl<M: FmuModel> Instance<M> {
         self.store(call, slot, bytes)
     }
 
-    pub(crate) fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Fmi2Status {
+    fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Fmi2Status {
         let call = Call::SetFMUstate;
         if !self.enter_fmu_state_call(call, false) {
             return Fmi2Status::Error;
@@ -126,7 +154,7 @@ impl<M: FmuModel> Instance<M> {
         Fmi2Status::Ok
     }
 
-    pub(crate) fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status {
+    fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status {
         let call = Call::FreeFMUstate;
         if !self.enter_fmu_state_call(call, false) {
             return Fmi2Status::Error;
@@ -147,15 +175,7 @@ impl<M: FmuModel> Instance<M> {
         Fmi2Status::Ok
     }
 
-    fn saved_len(&mut self, call: Call, state: fmi2FMUstate) -> Option<usize> {
-        let len = self.saved.get(&key(state)).map(|s| s.bytes.len());
-        if len.is_none() {
-            self.fail(call, StateError::UnknownHandle);
-        }
-        len
-    }
-
-    pub(crate) fn serialized_fmu_state_size(
+    fn serialized_fmu_state_size(
         &mut self,
         state: fmi2FMUstate,
         size: Option<&mut usize>,
@@ -174,11 +194,7 @@ impl<M: FmuModel> Instance<M> {
         Fmi2Status::Ok
     }
 
-    pub(crate) fn serialize_fmu_state(
-        &mut self,
-        state: fmi2FMUstate,
-        out: Option<&mut [u8]>,
-    ) -> Fmi2Status {
+    fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: Option<&mut [u8]>) -> Fmi2Status {
         let call = Call::SerializeFMUstate;
         if !self.enter_fmu_state_call(call, true) {
             return Fmi2Status::Error;
@@ -207,7 +223,7 @@ impl<M: FmuModel> Instance<M> {
     /// The bytes are checked completely (format, version, model, length, checksum) before a
     /// state is made of them. The model's own part is checked by `restore` when the state is
     /// set, since only the model knows its format.
-    pub(crate) fn deserialize_fmu_state(
+    fn deserialize_fmu_state(
         &mut self,
         bytes: Option<&[u8]>,
         state: Option<&mut fmi2FMUstate>,

@@ -233,6 +233,22 @@ pub(crate) fn write<M>(var: &Variable<M>, values: &SetValues<'_>, i: usize, mode
     }
 }
 
+/// fmi2Get*/fmi2Set*, for every variable type: what the extern functions call.
+pub(crate) trait Values {
+    fn get_values(
+        &mut self,
+        call: Call,
+        vr: Option<&[u32]>,
+        out: Option<GetValues<'_>>,
+    ) -> Fmi2Status;
+    fn set_values(
+        &mut self,
+        call: Call,
+        vr: Option<&[u32]>,
+        values: Option<SetValues<'_>>,
+    ) -> Fmi2Status;
+}
+
 impl<M: FmuModel> Instance<M> {
     /// Whether the current state lets the master set `var` (FMI 2.0 §4.2.4 and the
     /// causality/variability tables).
@@ -278,8 +294,10 @@ impl<M: FmuModel> Instance<M> {
             ),
         }
     }
+}
 
-    pub(crate) fn get_values(
+impl<M: FmuModel> Values for Instance<M> {
+    fn get_values(
         &mut self,
         call: Call,
         vr: Option<&[u32]>,
@@ -349,7 +367,7 @@ impl<M: FmuModel> Instance<M> {
         Fmi2Status::Ok
     }
 
-    pub(crate) fn set_values(
+    fn set_values(
         &mut self,
         call: Call,
         vr: Option<&[u32]>,
