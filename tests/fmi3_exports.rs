@@ -1,23 +1,17 @@
 //! The packaged FMI 3.0 binary exports exactly the functions of the FMI 3.0 header (Model
 //! Exchange and Scheduled Execution ones included: they answer fmi3Error, their instantiation
-//! functions NULL) and no FMI 2.0 function. Build the FMUs first with
-//! `cargo run --release -p fmu-build -- --no-cosim`.
+//! functions NULL) and no FMI 2.0 function. The archives are built first when missing or stale
+//! (`tests/common/packaged.rs`).
+
+mod common;
 
 use object::{Object, ObjectSymbol};
 use std::collections::BTreeSet;
 use std::io::Read;
-use std::path::Path;
 
 fn binary(name: &str) -> Vec<u8> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("target/fmu/fmi3")
-        .join(format!("{name}.fmu"));
-    let file = std::fs::File::open(&path).unwrap_or_else(|e| {
-        panic!(
-            "{}: {e}; build the FMUs with `cargo run --release -p fmu-build -- --no-cosim`",
-            path.display()
-        )
-    });
+    let path = common::packaged::packaged_fmi3(name);
+    let file = std::fs::File::open(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut zip = zip::ZipArchive::new(file).expect("an FMU is a zip");
     let mut entry = zip
         .by_name(&format!("binaries/x86_64-linux/{name}.so"))

@@ -23,7 +23,8 @@ pub enum Error {
     /// A zip entry would land outside the extraction directory (absolute
     /// path, `..` component, drive letter or NUL byte).
     UnsafeZipEntry(String),
-    /// `modelDescription.xml` is malformed or violates FMI 2.0.
+    /// `modelDescription.xml` is malformed or violates FMI 2.0 (or FMI 3.0, for
+    /// [`crate::fmi3::Fmu3`]).
     ModelDescription(String),
     /// The two FMUs cannot be coupled or set up as asked (a missing contract variable, a
     /// refused parameter, an initialization that failed).
@@ -46,6 +47,20 @@ pub enum Error {
     },
     /// `fmi2Instantiate` returned NULL.
     Instantiate {
+        /// The instance name that was asked for.
+        instance_name: String,
+        /// What the FMU logged before giving up; usually the reason.
+        log: Vec<LogLine>,
+    },
+    /// The library lacks FMI 3.0 functions; every missing name is listed.
+    MissingFmi3Symbols {
+        /// The library that was opened.
+        path: PathBuf,
+        /// The C names of the functions that were not found.
+        symbols: Vec<&'static str>,
+    },
+    /// `fmi3InstantiateCoSimulation` returned NULL.
+    Instantiate3 {
         /// The instance name that was asked for.
         instance_name: String,
         /// What the FMU logged before giving up; usually the reason.
@@ -86,6 +101,22 @@ impl fmt::Display for Error {
             ),
             Error::Instantiate { instance_name, log } => {
                 write!(f, "fmi2Instantiate failed for {instance_name:?}")?;
+                if let Some(last) = log.last() {
+                    write!(f, " (last log message: {})", last.message)?;
+                }
+                Ok(())
+            }
+            Error::MissingFmi3Symbols { path, symbols } => write!(
+                f,
+                "{} lacks FMI 3.0 functions: {}",
+                path.display(),
+                symbols.join(", ")
+            ),
+            Error::Instantiate3 { instance_name, log } => {
+                write!(
+                    f,
+                    "fmi3InstantiateCoSimulation failed for {instance_name:?}"
+                )?;
                 if let Some(last) = log.last() {
                     write!(f, " (last log message: {})", last.message)?;
                 }

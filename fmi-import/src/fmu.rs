@@ -33,7 +33,7 @@ pub const LIBRARY_EXTENSION: &str = if cfg!(target_os = "macos") {
 /// A directory that is removed, with everything in it, on drop.
 #[derive(Debug)]
 pub(crate) struct TempDir {
-    path: PathBuf,
+    pub(crate) path: PathBuf,
 }
 
 impl TempDir {
@@ -93,16 +93,7 @@ impl Fmu {
     /// inspected.
     pub fn unpack(path: impl AsRef<Path>) -> Result<Fmu, Error> {
         let path = path.as_ref();
-        let file = fs::File::open(path).map_err(io_error(format!("opening {}", path.display())))?;
-        let mut archive = zip::ZipArchive::new(io::BufReader::new(file))?;
-        let dir = TempDir::new("fmi-import")?;
-        extract(&mut archive, &dir.path)?;
-
-        let md_path = dir.path.join("modelDescription.xml");
-        let xml = fs::read_to_string(&md_path).map_err(io_error(format!(
-            "reading modelDescription.xml of {}",
-            path.display()
-        )))?;
+        let (dir, xml) = unpack_archive(path)?;
         let model_description = ModelDescription::parse(&xml)?;
         let binary = dir.path.join("binaries").join(PLATFORM).join(format!(
             "{}.{LIBRARY_EXTENSION}",
@@ -150,6 +141,21 @@ impl Fmu {
         }
         Library::open_inner(&self.binary, Some(Arc::clone(&self.dir)))
     }
+}
+
+/// Unzips `path` into a fresh temporary directory and reads its `modelDescription.xml`; shared
+/// by the FMI 2.0 [`Fmu`] and the FMI 3.0 [`crate::fmi3::Fmu3`].
+pub(crate) fn unpack_archive(path: &Path) -> Result<(TempDir, String), Error> {
+    let file = fs::File::open(path).map_err(io_error(format!("opening {}", path.display())))?;
+    let mut archive = zip::ZipArchive::new(io::BufReader::new(file))?;
+    let dir = TempDir::new("fmi-import")?;
+    extract(&mut archive, &dir.path)?;
+    let md_path = dir.path.join("modelDescription.xml");
+    let xml = fs::read_to_string(&md_path).map_err(io_error(format!(
+        "reading modelDescription.xml of {}",
+        path.display()
+    )))?;
+    Ok((dir, xml))
 }
 
 /// Whether a zip entry name stays inside the extraction directory.

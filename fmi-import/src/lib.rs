@@ -1,4 +1,4 @@
-//! A small, safe importer for FMI 2.0 Co-Simulation FMUs.
+//! A small, safe importer for FMI 2.0 Co-Simulation FMUs, and for FMI 3.0 ones in [`fmi3`].
 //!
 //! ```no_run
 //! use fmi_import::{Fmu, Status};
@@ -31,6 +31,7 @@
 //! [`ECHO_ENV_VAR`] also echoes them to stderr.
 
 mod error;
+pub mod fmi3;
 /// The FMI 2.0 C types and signatures, shared with the exporter.
 pub use fmi_sys::fmi2 as ffi;
 mod fmu;

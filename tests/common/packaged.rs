@@ -38,11 +38,16 @@ fn newest_source(root: &Path) -> Option<(SystemTime, PathBuf)> {
     SOURCES.iter().filter_map(|s| newest(&root.join(s))).max()
 }
 
-/// Is every packaged FMU there and newer than every source?
+/// Is every packaged FMU (FMI 2.0 and FMI 3.0) there and newer than every source?
 fn packaged_and_fresh(root: &Path) -> Result<(), String> {
     let source = newest_source(root);
-    for name in ["RehabController", "Leg2Dof"] {
-        let path = fmu_dir(root).join(format!("{name}.fmu"));
+    let archives = ["RehabController", "Leg2Dof"].into_iter().flat_map(|name| {
+        [
+            fmu_dir(root).join(format!("{name}.fmu")),
+            fmu_dir(root).join("fmi3").join(format!("{name}.fmu")),
+        ]
+    });
+    for path in archives {
         let built = std::fs::metadata(&path)
             .and_then(|m| m.modified())
             .map_err(|_| format!("{} is missing", path.display()))?;
@@ -105,6 +110,14 @@ pub fn packaged(name: &str) -> PathBuf {
     let root = workspace_root();
     ensure_packaged(&root);
     fmu_dir(&root).join(format!("{name}.fmu"))
+}
+
+/// `target/fmu/fmi3/<name>.fmu`, the FMI 3.0 archive, built first if need be (the packager
+/// writes both versions' archives at once).
+pub fn packaged_fmi3(name: &str) -> PathBuf {
+    let root = workspace_root();
+    ensure_packaged(&root);
+    fmu_dir(&root).join("fmi3").join(format!("{name}.fmu"))
 }
 
 fn fmu_dir(root: &Path) -> PathBuf {

@@ -1,0 +1,585 @@
+//! One FMI 3.0 Co-Simulation instance of a loaded library.
+//!
+//! As in the FMI 2.0 [`crate::Instance`], every wrapper returns the raw [`Status`] the FMU
+//! answered, errors included (the FMI 3.0 statuses `fmi3OK` … `fmi3Fatal` have the values of
+//! their FMI 2.0 namesakes).
+
+use std::ffi::{c_char, CString};
+use std::io::Write;
+use std::path::Path;
+use std::ptr;
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use super::ffi::{
+    self, fmi3FMUState, fmi3Instance, fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3Status,
+    fmi3String, Functions,
+};
+use super::Library3;
+use crate::library::c_str_to_string;
+use crate::{Error, LogLine, Status, ECHO_ENV_VAR};
+
+/// An `fmi3Status` as a [`Status`]; anything outside `fmi3OK` … `fmi3Fatal` stays a number.
+pub fn status3(raw: fmi3Status) -> Status {
+    match raw {
+        ffi::fmi3OK..=ffi::fmi3Fatal => Status::from_raw(raw),
+        other => Status::Unknown(other),
+    }
+}
+
+#[track_caller]
+fn same_length(what: &str, vrs: usize, values: usize) {
+    assert_eq!(
+        vrs, values,
+        "{what}: {vrs} value references but {values} values"
+    );
+}
+
+/// Where the logger of one instance records its messages; boxed, since its address is the
+/// instance environment.
+#[derive(Debug)]
+struct Sink3 {
+    instance: String,
+    lines: Arc<Mutex<Vec<LogLine>>>,
+    echo: bool,
+}
+
+impl Sink3 {
+    fn lock(&self) -> MutexGuard<'_, Vec<LogLine>> {
+        self.lines.lock().unwrap_or_else(|p| p.into_inner())
+    }
+}
+
+/// The recording `fmi3LogMessageCallback`: unlike FMI 2.0's, not variadic, so plain Rust.
+///
+/// # Safety
+///
+/// `env` is a live [`Sink3`]; the strings are NULL or NUL-terminated.
+unsafe extern "C" fn record_message(
+    env: fmi3InstanceEnvironment,
+    status: fmi3Status,
+    category: fmi3String,
+    message: fmi3String,
+) {
+    if env.is_null() {
+        return;
+    }
+    // SAFETY: the FMU passes back the environment it was given: the instance's boxed sink.
+    let sink = unsafe { &*(env as *const Sink3) };
+    // SAFETY: NULL or NUL-terminated, by the FMI 3.0 contract.
+    let (category, message) = unsafe {
+        (
+            c_str_to_string(category).unwrap_or_default(),
+            c_str_to_string(message).unwrap_or_default(),
+        )
+    };
+    let line = LogLine {
+        instance: sink.instance.clone(),
+        status: status3(status),
+        category,
+        message,
+    };
+    if sink.echo {
+        // Not eprintln!: a panic cannot unwind out of this callback.
+        let _ = writeln!(
+            std::io::stderr(),
+            "[{}] {} {}: {}",
+            line.status,
+            line.instance,
+            line.category,
+            line.message
+        );
+    }
+    sink.lock().push(line);
+}
+
+/// What `fmi3DoStep` answered: its status and its out-arguments.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DoStep {
+    /// The returned status.
+    pub status: Status,
+    /// `eventHandlingNeeded`.
+    pub event_handling_needed: bool,
+    /// `terminateSimulation`.
+    pub terminate_simulation: bool,
+    /// `earlyReturn`.
+    pub early_return: bool,
+    /// `lastSuccessfulTime`.
+    pub last_successful_time: f64,
+}
+
+/// A live `fmi3Instance` from `fmi3InstantiateCoSimulation`, freed with `fmi3FreeInstance`
+/// on drop. `Send` but not `Sync`, which keeps calls from overlapping.
+#[derive(Debug)]
+pub struct Instance3 {
+    library: Library3,
+    instance: fmi3Instance,
+    name: String,
+    sink: Box<Sink3>,
+    _strings: (CString, CString, Option<CString>),
+}
+
+// SAFETY: the instance pointer is only used through &Instance3, which is not Sync, so calls
+// never overlap; FMI 3.0 does not tie an instance to a thread. The record is behind a Mutex.
+unsafe impl Send for Instance3 {}
+
+impl Instance3 {
+    pub(crate) fn new(
+        library: Library3,
+        instance_name: &str,
+        instantiation_token: &str,
+        resource_path: Option<&Path>,
+        logging_on: bool,
+        logger: Option<(fmi3InstanceEnvironment, fmi3LogMessageCallback)>,
+    ) -> Result<Instance3, Error> {
+        use std::os::unix::ffi::OsStrExt;
+        let name_c = CString::new(instance_name)?;
+        let token_c = CString::new(instantiation_token)?;
+        let resource_c = resource_path
+            .map(|p| CString::new(p.as_os_str().as_bytes()))
+            .transpose()?;
+        let sink = Box::new(Sink3 {
+            instance: instance_name.to_owned(),
+            lines: Arc::default(),
+            echo: std::env::var_os(ECHO_ENV_VAR).is_some_and(|v| !v.is_empty() && v != "0"),
+        });
+        let (env, log_message) = logger.unwrap_or((
+            (&*sink as *const Sink3).cast_mut().cast(),
+            record_message as fmi3LogMessageCallback,
+        ));
+        // SAFETY: the strings are NUL-terminated and kept alive in the instance, as is the
+        // boxed sink the default environment points at; a caller's logger is valid for the
+        // instance's life by the contract of instantiate_co_simulation_with_logger.
+        let instance = unsafe {
+            (library.functions().instantiate_co_simulation)(
+                name_c.as_ptr(),
+                token_c.as_ptr(),
+                resource_c.as_ref().map_or(ptr::null(), |r| r.as_ptr()),
+                false,
+                logging_on,
+                false,
+                false,
+                ptr::null(),
+                0,
+                env,
+                Some(log_message),
+                None,
+            )
+        };
+        if instance.is_null() {
+            let log = std::mem::take(&mut *sink.lock());
+            return Err(Error::Instantiate3 {
+                instance_name: instance_name.to_owned(),
+                log,
+            });
+        }
+        Ok(Instance3 {
+            library,
+            instance,
+            name: instance_name.to_owned(),
+            sink,
+            _strings: (name_c, token_c, resource_c),
+        })
+    }
+
+    /// The instance name given to `fmi3InstantiateCoSimulation`.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The library this instance came from.
+    pub fn library(&self) -> &Library3 {
+        &self.library
+    }
+
+    /// The raw function table; see [`Instance3::raw`].
+    pub fn functions(&self) -> &Functions {
+        self.library.functions()
+    }
+
+    /// The raw `fmi3Instance`, for calls the wrappers would refuse. Calling
+    /// `fmi3FreeInstance` on it is a double free when the `Instance3` drops.
+    pub fn raw(&self) -> fmi3Instance {
+        self.instance
+    }
+
+    /// Every message logged so far (a copy; the record is kept).
+    pub fn log_lines(&self) -> Vec<LogLine> {
+        self.sink.lock().clone()
+    }
+
+    /// Every message logged so far, clearing the record.
+    pub fn take_log(&self) -> Vec<LogLine> {
+        std::mem::take(&mut *self.sink.lock())
+    }
+
+    /// The shared record of log lines.
+    pub fn log_handle(&self) -> Arc<Mutex<Vec<LogLine>>> {
+        Arc::clone(&self.sink.lines)
+    }
+
+    /// `fmi3SetDebugLogging`. Fails before calling the FMU only if a category contains NUL.
+    pub fn set_debug_logging(
+        &self,
+        logging_on: bool,
+        categories: &[&str],
+    ) -> Result<Status, Error> {
+        let owned = categories
+            .iter()
+            .map(|c| CString::new(*c))
+            .collect::<Result<Vec<_>, _>>()?;
+        let pointers: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: pointers.len() NUL-terminated strings that outlive the call.
+        Ok(status3(unsafe {
+            (self.functions().set_debug_logging)(
+                self.instance,
+                logging_on,
+                pointers.len(),
+                pointers.as_ptr(),
+            )
+        }))
+    }
+
+    /// `fmi3EnterInitializationMode`; `None` means "not defined".
+    pub fn enter_initialization_mode(
+        &self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Status {
+        // SAFETY: plain values; the instance is live.
+        status3(unsafe {
+            (self.functions().enter_initialization_mode)(
+                self.instance,
+                tolerance.is_some(),
+                tolerance.unwrap_or(0.0),
+                start_time,
+                stop_time.is_some(),
+                stop_time.unwrap_or(0.0),
+            )
+        })
+    }
+
+    /// `fmi3ExitInitializationMode`.
+    pub fn exit_initialization_mode(&self) -> Status {
+        // SAFETY: the instance is live.
+        status3(unsafe { (self.functions().exit_initialization_mode)(self.instance) })
+    }
+
+    /// `fmi3Terminate`.
+    pub fn terminate(&self) -> Status {
+        // SAFETY: the instance is live.
+        status3(unsafe { (self.functions().terminate)(self.instance) })
+    }
+
+    /// `fmi3Reset`.
+    pub fn reset(&self) -> Status {
+        // SAFETY: the instance is live.
+        status3(unsafe { (self.functions().reset)(self.instance) })
+    }
+
+    /// `fmi3DoStep`, with its out-arguments.
+    pub fn do_step(
+        &self,
+        current_communication_point: f64,
+        communication_step_size: f64,
+        no_set_fmu_state_prior_to_current_point: bool,
+    ) -> DoStep {
+        let mut event_handling_needed = false;
+        let mut terminate_simulation = false;
+        let mut early_return = false;
+        let mut last_successful_time = 0.0;
+        // SAFETY: plain values and pointers to locals; the instance is live.
+        let raw = unsafe {
+            (self.functions().do_step)(
+                self.instance,
+                current_communication_point,
+                communication_step_size,
+                no_set_fmu_state_prior_to_current_point,
+                &mut event_handling_needed,
+                &mut terminate_simulation,
+                &mut early_return,
+                &mut last_successful_time,
+            )
+        };
+        DoStep {
+            status: status3(raw),
+            event_handling_needed,
+            terminate_simulation,
+            early_return,
+            last_successful_time,
+        }
+    }
+
+    /// `fmi3GetFloat64` of scalars.
+    ///
+    /// # Panics
+    ///
+    /// If `vrs` and `values` differ in length (so for every getter and setter).
+    pub fn get_float64(&self, vrs: &[u32], values: &mut [f64]) -> Status {
+        same_length("fmi3GetFloat64", vrs.len(), values.len());
+        // SAFETY: both arrays have vrs.len() elements.
+        status3(unsafe {
+            (self.functions().get_float64)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_mut_ptr(),
+                values.len(),
+            )
+        })
+    }
+
+    /// `fmi3SetFloat64` of scalars.
+    pub fn set_float64(&self, vrs: &[u32], values: &[f64]) -> Status {
+        same_length("fmi3SetFloat64", vrs.len(), values.len());
+        // SAFETY: both arrays have vrs.len() elements.
+        status3(unsafe {
+            (self.functions().set_float64)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        })
+    }
+
+    /// `fmi3GetInt32` of scalars.
+    pub fn get_int32(&self, vrs: &[u32], values: &mut [i32]) -> Status {
+        same_length("fmi3GetInt32", vrs.len(), values.len());
+        // SAFETY: both arrays have vrs.len() elements.
+        status3(unsafe {
+            (self.functions().get_int32)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_mut_ptr(),
+                values.len(),
+            )
+        })
+    }
+
+    /// `fmi3SetInt32` of scalars.
+    pub fn set_int32(&self, vrs: &[u32], values: &[i32]) -> Status {
+        same_length("fmi3SetInt32", vrs.len(), values.len());
+        // SAFETY: both arrays have vrs.len() elements.
+        status3(unsafe {
+            (self.functions().set_int32)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        })
+    }
+
+    /// `fmi3GetBoolean` of scalars (C `bool` is Rust's `bool`: no conversion, no allocation;
+    /// the FMU, as `fmi3Boolean` requires, writes 0 or 1 only).
+    pub fn get_boolean(&self, vrs: &[u32], values: &mut [bool]) -> Status {
+        same_length("fmi3GetBoolean", vrs.len(), values.len());
+        // SAFETY: both arrays have vrs.len() elements.
+        status3(unsafe {
+            (self.functions().get_boolean)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_mut_ptr(),
+                values.len(),
+            )
+        })
+    }
+
+    /// `fmi3SetBoolean` of scalars.
+    pub fn set_boolean(&self, vrs: &[u32], values: &[bool]) -> Status {
+        same_length("fmi3SetBoolean", vrs.len(), values.len());
+        // SAFETY: both arrays have vrs.len() elements.
+        status3(unsafe {
+            (self.functions().set_boolean)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        })
+    }
+
+    /// `fmi3GetString` of scalars, copied (NULL becomes `None`).
+    pub fn get_string(&self, vrs: &[u32], values: &mut [Option<String>]) -> Status {
+        same_length("fmi3GetString", vrs.len(), values.len());
+        let mut pointers: Vec<fmi3String> = vec![ptr::null(); vrs.len()];
+        // SAFETY: both arrays have vrs.len() elements.
+        let status = status3(unsafe {
+            (self.functions().get_string)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                pointers.as_mut_ptr(),
+                pointers.len(),
+            )
+        });
+        for (value, &p) in values.iter_mut().zip(&pointers) {
+            // SAFETY: NULL or a string the FMU keeps valid until its next call.
+            *value = unsafe { c_str_to_string(p) };
+        }
+        status
+    }
+
+    /// `fmi3SetString` of scalars. Fails before calling the FMU only if a value contains NUL.
+    pub fn set_string(&self, vrs: &[u32], values: &[&str]) -> Result<Status, Error> {
+        same_length("fmi3SetString", vrs.len(), values.len());
+        let owned = values
+            .iter()
+            .map(|v| CString::new(*v))
+            .collect::<Result<Vec<_>, _>>()?;
+        let pointers: Vec<fmi3String> = owned.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: both arrays have vrs.len() elements; the strings outlive the call.
+        Ok(status3(unsafe {
+            (self.functions().set_string)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                pointers.as_ptr(),
+                pointers.len(),
+            )
+        }))
+    }
+
+    /// `fmi3GetFMUState` into a new state, owned by the returned handle.
+    pub fn get_fmu_state(&self) -> (Status, Option<FmuState3<'_>>) {
+        let mut state: fmi3FMUState = ptr::null_mut();
+        // SAFETY: a pointer to a NULL local asks for a new state.
+        let status =
+            status3(unsafe { (self.functions().get_fmu_state)(self.instance, &mut state) });
+        (status, self.adopt(status, state))
+    }
+
+    /// `fmi3GetFMUState` into an existing state (the FMU overwrites it).
+    pub fn update_fmu_state(&self, state: &mut FmuState3<'_>) -> Status {
+        self.assert_owns(state);
+        // SAFETY: the state is live and this instance's.
+        let status =
+            status3(unsafe { (self.functions().get_fmu_state)(self.instance, &mut state.raw) });
+        if state.raw.is_null() {
+            state.freed = true;
+        }
+        status
+    }
+
+    /// `fmi3SetFMUState`.
+    pub fn set_fmu_state(&self, state: &FmuState3<'_>) -> Status {
+        self.assert_owns(state);
+        // SAFETY: the state is live and this instance's.
+        status3(unsafe { (self.functions().set_fmu_state)(self.instance, state.raw) })
+    }
+
+    /// `fmi3FreeFMUState`, with its status (dropping the state frees it too, silently).
+    pub fn free_fmu_state(&self, state: FmuState3<'_>) -> Status {
+        self.assert_owns(&state);
+        state.free()
+    }
+
+    /// `fmi3SerializedFMUStateSize` then `fmi3SerializeFMUState`; the bytes are empty unless
+    /// both succeed.
+    pub fn serialize_fmu_state(&self, state: &FmuState3<'_>) -> (Status, Vec<u8>) {
+        self.assert_owns(state);
+        let mut size = 0usize;
+        // SAFETY: the state is live and this instance's; size is a local.
+        let status = status3(unsafe {
+            (self.functions().serialized_fmu_state_size)(self.instance, state.raw, &mut size)
+        });
+        if !status.is_success() {
+            return (status, Vec::new());
+        }
+        let mut bytes = vec![0u8; size];
+        // SAFETY: bytes has exactly size bytes.
+        let status = status3(unsafe {
+            (self.functions().serialize_fmu_state)(
+                self.instance,
+                state.raw,
+                bytes.as_mut_ptr(),
+                size,
+            )
+        });
+        if !status.is_success() {
+            bytes.clear();
+        }
+        (status, bytes)
+    }
+
+    /// `fmi3DeserializeFMUState` into a new state.
+    pub fn deserialize_fmu_state(&self, bytes: &[u8]) -> (Status, Option<FmuState3<'_>>) {
+        let mut state: fmi3FMUState = ptr::null_mut();
+        // SAFETY: bytes.len() readable bytes; a NULL local asks for a new state.
+        let status = status3(unsafe {
+            (self.functions().deserialize_fmu_state)(
+                self.instance,
+                bytes.as_ptr(),
+                bytes.len(),
+                &mut state,
+            )
+        });
+        (status, self.adopt(status, state))
+    }
+
+    fn adopt(&self, status: Status, raw: fmi3FMUState) -> Option<FmuState3<'_>> {
+        (status.is_success() && !raw.is_null()).then_some(FmuState3 {
+            instance: self,
+            raw,
+            freed: false,
+        })
+    }
+
+    #[track_caller]
+    fn assert_owns(&self, state: &FmuState3<'_>) {
+        assert!(
+            ptr::eq(state.instance, self),
+            "an FMU state belongs to the instance that made it"
+        );
+    }
+}
+
+impl Drop for Instance3 {
+    fn drop(&mut self) {
+        // SAFETY: live and freed exactly once; every FmuState3 borrows self, so none is left.
+        unsafe { (self.functions().free_instance)(self.instance) }
+    }
+}
+
+/// An FMU state of one [`Instance3`], freed with `fmi3FreeFMUState` on drop.
+#[derive(Debug)]
+pub struct FmuState3<'a> {
+    instance: &'a Instance3,
+    raw: fmi3FMUState,
+    freed: bool,
+}
+
+impl FmuState3<'_> {
+    /// The raw `fmi3FMUState`.
+    pub fn as_raw(&self) -> fmi3FMUState {
+        self.raw
+    }
+
+    /// `fmi3FreeFMUState`, with its status.
+    pub fn free(mut self) -> Status {
+        self.free_now()
+    }
+
+    fn free_now(&mut self) -> Status {
+        if self.freed {
+            return Status::Ok;
+        }
+        self.freed = true;
+        // SAFETY: the state is live and its instance too (borrowed by self).
+        status3(unsafe {
+            (self.instance.functions().free_fmu_state)(self.instance.instance, &mut self.raw)
+        })
+    }
+}
+
+impl Drop for FmuState3<'_> {
+    fn drop(&mut self) {
+        let _ = self.free_now();
+    }
+}
