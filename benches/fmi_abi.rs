@@ -5,12 +5,17 @@
 //!
 //! Build the FMUs first: `cargo run --release -p fmu-build -- --no-cosim && cargo bench`.
 //!
+//! The controller's step is also timed through the FMI 3.0 archive (`target/fmu/fmi3/`,
+//! `<mode>/fmi3` next to `<mode>/fmi` in `controller_step`), with fmi-import's FMI 3.0
+//! importer: one run compares the two versions' C ABI on the same steps.
+//!
 //! A step in a given mode is measured on the paper's own closed loop: the run is taken to a
 //! stretch where the controller stays in that mode, the FMU state is saved there and the
 //! inputs of the stretch are recorded; each timed chunk restores the state (untimed) and
 //! replays the recorded inputs, so every timed step is a real step in that mode.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, SamplingMode};
+use fmi_import::fmi3::{Fmu3, FmuState3, Instance3};
 use fmi_import::master::{Master, Options};
 use fmi_import::{Fmu, FmuState, Instance, Library, Status};
 use rehab_fmu::controller::modes::Mode;
@@ -66,17 +71,15 @@ fn newest(dir: &Path) -> std::time::SystemTime {
     t
 }
 
-/// The packaged FMU, refusing one older than the sources the in-process figures are built
+/// `path`, refusing an archive older than the sources the in-process figures are built
 /// from (fmu-build packs the library it builds for the glibc baseline, not the one `cargo
 /// bench` builds): timing yesterday's code would be worse than no figure.
-fn packaged(name: &str) -> Fmu {
-    let path = target_dir().join("fmu").join(format!("{name}.fmu"));
+fn fresh(path: PathBuf) -> PathBuf {
     assert!(
         path.is_file(),
         "{} is missing: run `cargo run --release -p fmu-build -- --no-cosim` first",
         path.display()
     );
-    let fmu = Fmu::unpack(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let packed = std::fs::metadata(&path).and_then(|m| m.modified());
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let sources = ["src", "fmi-export/src", "fmi-sys/src"]
@@ -91,7 +94,24 @@ fn packaged(name: &str) -> Fmu {
             path.display()
         );
     }
-    fmu
+    path
+}
+
+/// The packaged FMI 2.0 FMU, fresh.
+fn packaged(name: &str) -> Fmu {
+    let path = fresh(target_dir().join("fmu").join(format!("{name}.fmu")));
+    Fmu::unpack(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The packaged FMI 3.0 FMU, fresh.
+fn packaged_fmi3(name: &str) -> Fmu3 {
+    let path = fresh(
+        target_dir()
+            .join("fmu")
+            .join("fmi3")
+            .join(format!("{name}.fmu")),
+    );
+    Fmu3::unpack(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// Both FMUs loaded once; instances are made from the libraries as needed.
@@ -186,6 +206,84 @@ fn couple(c: &Instance, l: &Instance, v: &Vrs, t: f64, x: &mut [f64; 6], u: &mut
     ok(c.get_real(&v.ctrl_out, u));
     ok(l.set_real(&v.leg_in, u));
     ok(l.do_step(t, H, true));
+}
+
+/// The FMI 3.0 pair, initialized, with the value references of the coupling.
+struct Pair3 {
+    ctrl: Instance3,
+    leg: Instance3,
+    v: Vrs,
+}
+
+fn instantiate3(fmu: &Fmu3, name: &str) -> Instance3 {
+    let i = fmu
+        .load()
+        .unwrap()
+        .instantiate_co_simulation(
+            name,
+            &fmu.model_description().instantiation_token,
+            Some(&fmu.resource_path()),
+            false,
+        )
+        .unwrap();
+    ok(i.enter_initialization_mode(None, 0.0, None));
+    ok(i.exit_initialization_mode());
+    i
+}
+
+impl Pair3 {
+    fn load() -> Pair3 {
+        let (ctrl, leg) = (packaged_fmi3("RehabController"), packaged_fmi3("Leg2Dof"));
+        let vrs = |fmu: &Fmu3, names: [&str; 6]| {
+            names.map(|n| {
+                let md = fmu.model_description();
+                md.vr(n).unwrap_or_else(|| panic!("no variable {n}")).0
+            })
+        };
+        let v = Vrs {
+            leg_out: vrs(&leg, LEG_TO_CONTROLLER),
+            ctrl_in: vrs(&ctrl, LEG_TO_CONTROLLER),
+            ctrl_out: vrs(&ctrl, CONTROLLER_TO_LEG),
+            leg_in: vrs(&leg, CONTROLLER_TO_LEG),
+            mode: [ctrl.model_description().vr("mode").unwrap().0],
+        };
+        Pair3 {
+            ctrl: instantiate3(&ctrl, "controller"),
+            leg: instantiate3(&leg, "leg"),
+            v,
+        }
+    }
+
+    /// [`couple`] through FMI 3.0.
+    #[inline(always)]
+    fn couple(&self, t: f64, x: &mut [f64; 6], u: &mut [f64; 6]) {
+        let (c, l, v) = (&self.ctrl, &self.leg, &self.v);
+        ok(l.get_float64(&v.leg_out, x));
+        ok(c.set_float64(&v.ctrl_in, x));
+        ok(c.do_step(t, H, true).status);
+        ok(c.get_float64(&v.ctrl_out, u));
+        ok(l.set_float64(&v.leg_in, u));
+        ok(l.do_step(t, H, true).status);
+    }
+
+    /// The controller's state at the first step of each window, reached on the paper run
+    /// through the FMI 3.0 pair; `windows` (recorded through FMI 2.0) must see the same
+    /// inputs there, which the `fmi3_cosim` test pins bit for bit.
+    fn record(&self, windows: &[Window<'_>]) -> Vec<FmuState3<'_>> {
+        let (mut x, mut u) = ([0.0; 6], [0.0; 6]);
+        let mut k = 0u64;
+        let mut states = Vec::new();
+        for w in windows {
+            while k < w.k0 {
+                self.couple(k as f64 * H, &mut x, &mut u);
+                k += 1;
+            }
+            states.push(self.ctrl.get_fmu_state().1.unwrap());
+            ok(self.leg.get_float64(&self.v.leg_out, &mut x));
+            assert_eq!(x, w.x[0], "{}: FMI 3.0 and FMI 2.0 inputs differ", w.name);
+        }
+        states
+    }
 }
 
 /// A stretch of the paper run: the states at its first step and every coupling value in it.
@@ -285,8 +383,11 @@ fn steps(cr: &mut Criterion) {
     let l = fmus.initialized(false);
     let windows = record(&c, &l, &v);
 
+    let pair3 = Pair3::load();
+    let states3 = pair3.record(&windows);
+
     let mut g = cr.benchmark_group("controller_step");
-    for w in &windows {
+    for (w, state3) in windows.iter().zip(&states3) {
         g.bench_function(format!("{}/fmi", w.name), |b| {
             let mut u = [0.0; 6];
             b.iter_custom(|iters| {
@@ -300,6 +401,25 @@ fn steps(cr: &mut Criterion) {
                         ok(c.set_real(&v.ctrl_in, black_box(&w.x[i])));
                         ok(c.do_step(t, H, true));
                         ok(c.get_real(&v.ctrl_out, u));
+                        black_box(u);
+                    },
+                )
+            })
+        });
+        g.bench_function(format!("{}/fmi3", w.name), |b| {
+            let c3 = &pair3.ctrl;
+            let mut u = [0.0; 6];
+            b.iter_custom(|iters| {
+                replay(
+                    iters,
+                    w.x.len(),
+                    &mut u,
+                    |_| ok(c3.set_fmu_state(state3)),
+                    |u, i| {
+                        let t = (w.k0 + i as u64) as f64 * H;
+                        ok(c3.set_float64(&pair3.v.ctrl_in, black_box(&w.x[i])));
+                        ok(c3.do_step(t, H, true).status);
+                        ok(c3.get_float64(&pair3.v.ctrl_out, u));
                         black_box(u);
                     },
                 )
