@@ -5,7 +5,10 @@
 //! step for step next to the FMI 2.0 pair driven by that master, over the whole 280 s; every
 //! column of every row compared with `f64::to_bits`, and the controller's event lines too.
 //! When `target/fmu/paper.csv` is there and newer than the archives (written by
-//! `fmu-build` without `--no-cosim`), its rows are compared as well.
+//! `fmu-build` without `--no-cosim`), its rows are compared as well: the CSV holds every
+//! `--every`-th row, each number printed in the shortest form that reads back to the same
+//! bits, and a `--stop` run compares as far as it goes. A CSV from a run with `--set` is a
+//! different run and fails the comparison; run `fmu-build` without `--set` again.
 
 mod common;
 
