@@ -583,3 +583,18 @@ impl Drop for FmuState3<'_> {
         let _ = self.free_now();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fmi3_statuses_keep_their_names_and_values() {
+        assert_eq!(status3(ffi::fmi3Discard), Status::Discard);
+        assert_eq!(status3(5), Status::Unknown(5), "FMI 3.0 has no fmi3Pending");
+        let err = status3(ffi::fmi3Error).check("fmi3DoStep").unwrap_err();
+        assert_eq!(err.to_string(), "fmi3DoStep returned fmi3Error");
+        let err = status3(9).check("fmi3DoStep").unwrap_err();
+        assert_eq!(err.to_string(), "fmi3DoStep returned invalid fmi3Status 9");
+    }
+}
