@@ -91,6 +91,8 @@ fn drives_the_leg_through_every_wrapper() {
     // Instantiated with loggingOn, the call traces are recorded, with the instance's name.
     let lines = leg.take_log();
     assert!(lines.iter().all(|l| l.instance == "leg"));
+    // ... and nothing else: the resource path (a folder, as FMI 3.0 passes it) was taken.
+    assert!(lines.iter().all(|l| l.status == Status::Ok), "{lines:?}");
 
     let scenario = vr(&fmu, "scenario", VarType3::String);
     let seed = vr(&fmu, "noise_seed", VarType3::Int32);
