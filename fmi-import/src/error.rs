@@ -23,7 +23,8 @@ pub enum Error {
     /// A zip entry would land outside the extraction directory (absolute
     /// path, `..` component, drive letter or NUL byte).
     UnsafeZipEntry(String),
-    /// `modelDescription.xml` is malformed or violates FMI 2.0.
+    /// `modelDescription.xml` is malformed or violates FMI 2.0 (or FMI 3.0, for
+    /// [`crate::fmi3::Fmu3`]).
     ModelDescription(String),
     /// The two FMUs cannot be coupled or set up as asked (a missing contract variable, a
     /// refused parameter, an initialization that failed).
@@ -46,6 +47,20 @@ pub enum Error {
     },
     /// `fmi2Instantiate` returned NULL.
     Instantiate {
+        /// The instance name that was asked for.
+        instance_name: String,
+        /// What the FMU logged before giving up; usually the reason.
+        log: Vec<LogLine>,
+    },
+    /// The library lacks FMI 3.0 functions; every missing name is listed.
+    MissingFmi3Symbols {
+        /// The library that was opened.
+        path: PathBuf,
+        /// The C names of the functions that were not found.
+        symbols: Vec<&'static str>,
+    },
+    /// `fmi3InstantiateCoSimulation` returned NULL.
+    Instantiate3 {
         /// The instance name that was asked for.
         instance_name: String,
         /// What the FMU logged before giving up; usually the reason.
@@ -91,7 +106,41 @@ impl fmt::Display for Error {
                 }
                 Ok(())
             }
+            Error::MissingFmi3Symbols { path, symbols } => write!(
+                f,
+                "{} lacks FMI 3.0 functions: {}",
+                path.display(),
+                symbols.join(", ")
+            ),
+            Error::Instantiate3 { instance_name, log } => {
+                write!(
+                    f,
+                    "fmi3InstantiateCoSimulation failed for {instance_name:?}"
+                )?;
+                if let Some(last) = log.last() {
+                    write!(f, " (last log message: {})", last.message)?;
+                }
+                Ok(())
+            }
             Error::Nul(e) => write!(f, "string passed to the FMU contains NUL: {e}"),
+            // An FMI 3.0 function answered an fmi3Status: named as such.
+            Error::Status { function, status } if function.starts_with("fmi3") => {
+                let name = match status {
+                    Status::Ok => "fmi3OK",
+                    Status::Warning => "fmi3Warning",
+                    Status::Discard => "fmi3Discard",
+                    Status::Error => "fmi3Error",
+                    Status::Fatal => "fmi3Fatal",
+                    Status::Pending | Status::Unknown(_) => {
+                        return write!(
+                            f,
+                            "{function} returned invalid fmi3Status {}",
+                            status.to_raw()
+                        )
+                    }
+                };
+                write!(f, "{function} returned {name}")
+            }
             Error::Status { function, status } => write!(f, "{function} returned {status}"),
         }
     }
