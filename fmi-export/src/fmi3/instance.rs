@@ -68,9 +68,6 @@ pub(crate) trait AnyInstance {
     fn do_step(&mut self, t: f64, h: f64, out: Result<StepOut<'_>, &'static str>) -> Status;
     /// A panic escaped the model: log it and refuse everything but fmi3FreeInstance.
     fn panicked(&mut self, call: Call, message: &str);
-    /// Read-only; only the layer's own state-machine tests read it.
-    #[allow(dead_code)]
-    fn state(&self) -> State;
 }
 
 pub(crate) struct Instance<M: FmuModel> {
@@ -423,9 +420,5 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
             "{}: internal error: {message}; the instance can only be freed",
             call.name()
         ));
-    }
-
-    fn state(&self) -> State {
-        self.state
     }
 }

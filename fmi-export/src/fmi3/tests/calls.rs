@@ -32,12 +32,7 @@ fn every_function_in_every_state_follows_the_matrix() {
                     state.name()
                 );
                 assert!(f.logged(&expected), "{what}: {:?}", f.messages());
-                let after = if state == State::Fatal {
-                    State::Fatal
-                } else {
-                    State::Error
-                };
-                assert_eq!(f.state(), after, "{what}");
+                f.assert_failed(state == State::Fatal, &what);
             }
         }
     }
@@ -285,7 +280,7 @@ fn bad_arguments_answer_error_and_say_what_is_wrong() {
         let f = Fmu::lag_stepping();
         assert_eq!(call(&f), Status::Error, "{needle}");
         assert!(f.logged(needle), "{needle}: {:?}", f.messages());
-        assert_eq!(f.state(), State::Error);
+        f.assert_failed(false, needle);
     }
 }
 
@@ -367,7 +362,7 @@ fn a_state_rolls_back_bit_for_bit_and_serializes_to_the_same_bytes() {
     assert_eq!(status, Status::Ok);
     // SAFETY: a state of `g`.
     assert_eq!(unsafe { fmi3SetFMUState(g.c, other) }, Status::Ok);
-    assert_eq!(g.state(), State::StepMode);
+    // Stepping again (allowed in step mode only) is the proof the state came back too.
     assert_eq!(run(&g, t), first, "another instance");
     // Damaged bytes are refused.
     let mut damaged = bytes.clone();

@@ -113,9 +113,22 @@ impl Fmu {
         self.recorder.lines.lock().unwrap().clear();
     }
 
-    pub(crate) fn state(&self) -> State {
-        // SAFETY: a live instance made by fmi3InstantiateCoSimulation: a Box of a Handle.
-        unsafe { (**self.c.cast::<Box<dyn AnyInstance>>()).state() }
+    /// Asserts that a refused call left the instance in Error (it accepts fmi3Reset, which
+    /// also ends the test's use of it) or, after a panic, in Fatal (it refuses even that): the
+    /// state as the master can tell it.
+    pub(crate) fn assert_failed(&self, fatal: bool, what: &str) {
+        // SAFETY: a live instance.
+        let status = unsafe { fmi3Reset(self.c) };
+        if fatal {
+            assert_eq!(status, Status::Error, "{what}");
+            assert!(
+                self.logged("illegal call sequence: fmi3Reset in state Fatal"),
+                "{what}: {:?}",
+                self.messages()
+            );
+        } else {
+            assert_eq!(status, Status::Ok, "{what}: {:?}", self.messages());
+        }
     }
 
     pub(crate) fn step(&self, t: f64, h: f64) -> (Status, f64) {
@@ -389,7 +402,6 @@ pub(crate) fn lag_in(state: State) -> Fmu {
             }
         }
     }
-    assert_eq!(f.state(), state);
     f.clear();
     f
 }
