@@ -399,6 +399,7 @@ impl Call {
         }
     }
 
+    #[inline]
     pub(crate) fn allowed_in(self, state: State) -> bool {
         self.mask() & state.bit() != 0
     }

@@ -110,10 +110,22 @@ enum Row<M: 'static> {
 /// How many booleans a set converts on the stack; longer calls convert on the heap.
 const BOOLEANS_INLINE: usize = 16;
 
+// The hit is the hot path of every get and set: inlined, and the misses' messages built out
+// of line (an outlined lookup returning the message's String cost more than the values'
+// own reads and writes).
+#[inline]
 fn lookup<M: FmuModel>(vr: u32, expected: VarType) -> Result<Row<M>, String> {
+    match M::VARIABLES.get(vr as usize) {
+        Some(var) if var.var_type() == expected => Ok(Row::Variable(var)),
+        _ => lookup_miss::<M>(vr, expected),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn lookup_miss<M: FmuModel>(vr: u32, expected: VarType) -> Result<Row<M>, String> {
     let table = M::VARIABLES;
     match table.get(vr as usize) {
-        Some(var) if var.var_type() == expected => Ok(Row::Variable(var)),
         Some(var) => Err(format!(
             "{} is a {} variable, not {}",
             who(var, vr),
@@ -287,13 +299,15 @@ impl<M: FmuModel> Instance<M> {
             return Status::Ok;
         }
         let var_type = values.var_type();
-        let mut inline = [0 as fmi2Boolean; BOOLEANS_INLINE];
+        // Filled only for Booleans: zeroing it on every Float64 set is a cost of its own.
+        let mut inline: [fmi2Boolean; BOOLEANS_INLINE];
         let spilled: Vec<fmi2Boolean>;
         let values = match values {
             Set::Float64(v) => SetValues::Real(v),
             Set::Int32(v) => SetValues::Integer(v),
             Set::String(v) => SetValues::String(v),
             Set::Boolean(v) if v.len() <= BOOLEANS_INLINE => {
+                inline = [0; BOOLEANS_INLINE];
                 for (slot, &b) in inline.iter_mut().zip(v) {
                     *slot = fmi2Boolean::from(b != 0);
                 }
