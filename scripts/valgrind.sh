@@ -26,8 +26,20 @@ if ! command -v valgrind >/dev/null; then
 fi
 
 cargo run --release --quiet -p fmu-build -- --no-cosim
-exe=$(cargo test --release --test reliability_memory --no-run --message-format=json 2>/dev/null |
-  grep -o '"executable":"[^"]*"' | tail -n 1 | cut -d'"' -f4)
+# The test binary by its target's name: the build also lists other executables (the crate's
+# binaries), in an order that is not fixed.
+exe=$(cargo test --release -p rehab-fmu --test reliability_memory --no-run --message-format=json 2>/dev/null |
+  python3 -c '
+import json, sys
+for line in sys.stdin:
+    try:
+        m = json.loads(line)
+    except ValueError:
+        continue
+    if m.get("reason") == "compiler-artifact" and m.get("executable") \
+            and m.get("target", {}).get("name") == "reliability_memory":
+        print(m["executable"])
+' | tail -n 1)
 [[ -x "$exe" ]] || { echo "test binary not found" >&2; exit 2; }
 
 log=$(mktemp)
