@@ -25,12 +25,7 @@ pub mod report;
 pub mod sim;
 pub mod trajectory;
 
-// One binary exports one FMI version: FMI 2.0 by default, FMI 3.0 with the `fmi3` feature
-// (the binary of the FMI 3.0 FMUs, which fmu-build builds into a target directory of its own).
-#[cfg(not(feature = "fmi3"))]
+// One binary serves both FMI versions: the fmi2* and fmi3* names do not clash, an importer
+// resolves only its own version's, and one build per platform serves both archives.
 fmi_export::export_fmi2!(models::REGISTRY);
-#[cfg(feature = "fmi3")]
 fmi_export::export_fmi3!(models::REGISTRY);
-
-/// The file name of this crate's shared library on Linux, the FMUs' binary.
-pub const SHARED_LIBRARY: &str = concat!("lib", env!("CARGO_CRATE_NAME"), ".so");

@@ -1,5 +1,7 @@
-//! The packaged shared library exports exactly the FMI 2.0 common and Co-Simulation API: every
-//! function fmpy resolves at load, and nothing else an importer could trip on.
+//! The packaged shared library exports exactly the FMI 2.0 common and Co-Simulation API and the
+//! FMI 3.0 API (one library serves both versions' archives): every function fmpy resolves at
+//! load, and nothing else an importer could trip on. `platform_binaries.rs` checks the same of
+//! every platform's binary.
 
 mod common;
 
@@ -7,9 +9,16 @@ use std::collections::BTreeSet;
 use std::process::Command;
 
 #[test]
-fn the_binary_exports_every_fmi2_function_and_nothing_else() {
-    let expected: BTreeSet<&str> = fmi_import::ffi::FUNCTION_NAMES.iter().copied().collect();
-    assert_eq!(expected.len(), 34);
+fn the_binary_exports_every_fmi2_and_fmi3_function_and_nothing_else() {
+    let fmi2: BTreeSet<&str> = fmi_import::ffi::FUNCTION_NAMES.iter().copied().collect();
+    assert_eq!(fmi2.len(), 34);
+    let mut expected = fmi2;
+    expected.extend(fmi_export::fmi3::FUNCTION_NAMES.iter().copied());
+    assert_eq!(
+        expected.len(),
+        34 + 75,
+        "the names of the two versions do not clash"
+    );
     for name in ["RehabController", "Leg2Dof"] {
         let fmu = common::fmu(name);
         // Every symbol resolves (the importer refuses a library that lacks one).

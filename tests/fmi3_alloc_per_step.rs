@@ -4,10 +4,10 @@
 //! allocator (per thread) over the paper's whole run (every mode and every switch between
 //! them), a resume and a supervisor stop, as `alloc_per_step.rs` does for FMI 2.0.
 //!
-//! The product's library exports FMI 3.0 only with the `fmi3` feature, so this test binary
-//! exports the FMI 3.0 functions of the same models itself (`export_fmi3!` over
-//! `rehab_fmu::models::REGISTRY`) and drives them in-process with fmi-import's FMI 3.0
-//! importer ([`Library3::in_process`]): the code an importer calls, counted.
+//! The product's library exports the FMI 3.0 functions beside the FMI 2.0 ones; this test
+//! binary links it and drives them in-process (`rehab_fmu::fmi3_functions()`) with
+//! fmi-import's FMI 3.0 importer ([`Library3::in_process`]): the code an importer calls,
+//! counted.
 //!
 //! Run with `--nocapture` to see the per-mode table.
 
@@ -19,8 +19,6 @@ use fmi_import::fmi3::{Instance3, Library3, ModelDescription3};
 use fmi_import::Status;
 use std::cell::Cell;
 use std::ffi::CStr;
-
-fmi_export::export_fmi3!(rehab_fmu::models::REGISTRY);
 
 const H: f64 = 1e-3;
 const MODES: [&str; 3] = ["safety-stop", "robot-dominant", "patient-dominant"];
@@ -79,7 +77,7 @@ impl Fmu {
         let log = Box::<Log>::default();
         // SAFETY: the table is this test binary's own exports, the FMI 3.0 functions of the
         // product's models.
-        let library = unsafe { Library3::in_process(fmi3_functions()) };
+        let library = unsafe { Library3::in_process(rehab_fmu::fmi3_functions()) };
         let before = allocations();
         // SAFETY: count_line only reads the boxed Log, which outlives the instance.
         let inst = unsafe {

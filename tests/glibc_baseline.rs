@@ -1,15 +1,51 @@
-//! The shared library inside both FMUs loads on glibc 2.17 or newer: no symbol it imports asks
-//! for a newer symbol version (read from the ELF's dynamic symbols and their version needs, as
-//! the dynamic loader reads them).
+//! The Linux libraries inside the FMUs (x86_64 and aarch64, in both FMI versions' archives)
+//! load on glibc 2.17 or newer: no symbol they import asks for a newer symbol version (read from
+//! the ELF's dynamic symbols and their version needs, as the dynamic loader reads them).
 
 mod common;
 
 use object::elf;
 use object::read::elf::{ElfFile64, Sym};
 use object::{Endianness, SymbolIndex};
+use std::io::Read;
 
-/// The oldest glibc the FMUs support.
+/// The oldest glibc the FMUs support, the Linux rows' minimum of `fmi_sys::platform`.
 const BASELINE: (u32, u32) = (2, 17);
+
+/// `binaries/<folder>/<file>` of an archive.
+fn entry(archive: &std::path::Path, path: &str) -> Vec<u8> {
+    let file = std::fs::File::open(archive).expect("the archive");
+    let mut zip = zip::ZipArchive::new(file).expect("an FMU is a zip");
+    let mut entry = zip
+        .by_name(path)
+        .unwrap_or_else(|e| panic!("{}: {path}: {e}", archive.display()));
+    let mut bytes = Vec::new();
+    entry.read_to_end(&mut bytes).unwrap();
+    bytes
+}
+
+/// Every Linux library of every archive: (what, bytes).
+fn linux_libraries() -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    for name in ["RehabController", "Leg2Dof"] {
+        for p in fmi_sys::platform::PLATFORMS {
+            if p.os != fmi_sys::platform::Os::Linux {
+                continue;
+            }
+            assert_eq!(p.min_os, BASELINE, "{}: the baseline", p.fmi3);
+            let file = p.file_name(name);
+            let fmi3 = common::packaged::packaged_fmi3(name);
+            let path = format!("binaries/{}/{file}", p.fmi3);
+            out.push((format!("fmi3/{name}.fmu:{path}"), entry(&fmi3, &path)));
+            if let Some(folder) = p.fmi2 {
+                let fmi2 = common::packaged::packaged(name);
+                let path = format!("binaries/{folder}/{file}");
+                out.push((format!("{name}.fmu:{path}"), entry(&fmi2, &path)));
+            }
+        }
+    }
+    out
+}
 
 /// `GLIBC_2.14` → (2, 14); other version names → None.
 fn glibc_version(name: &str) -> Option<(u32, u32)> {
@@ -48,10 +84,14 @@ fn versioned_imports(so: &[u8]) -> Vec<(String, String)> {
 }
 
 #[test]
-fn the_shipped_library_needs_no_glibc_newer_than_2_17() {
-    for name in ["RehabController", "Leg2Dof"] {
-        let fmu = common::fmu(name);
-        let so = std::fs::read(fmu.binary_path()).expect("the FMU's binary");
+fn every_shipped_linux_library_needs_no_glibc_newer_than_2_17() {
+    let libraries = linux_libraries();
+    assert_eq!(
+        libraries.len(),
+        2 * 3,
+        "x86_64 in both versions, aarch64 in FMI 3.0"
+    );
+    for (name, so) in libraries {
         let imports = versioned_imports(&so);
         let glibc: Vec<_> = imports
             .iter()
@@ -66,7 +106,7 @@ fn the_shipped_library_needs_no_glibc_newer_than_2_17() {
             .collect();
         assert!(
             too_new.is_empty(),
-            "{name}: binaries/linux64/{name}.so needs symbol versions newer than GLIBC_{}.{}: {}",
+            "{name} needs symbol versions newer than GLIBC_{}.{}: {}",
             BASELINE.0,
             BASELINE.1,
             too_new.join(", ")

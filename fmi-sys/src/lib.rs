@@ -7,5 +7,6 @@
 pub mod fmi2;
 pub mod fmi3;
 mod keywords;
+pub mod platform;
 
 pub use keywords::{Causality, Initial, UnknownKeyword, VarType, Variability};

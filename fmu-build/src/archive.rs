@@ -1,7 +1,8 @@
-//! Writing an .fmu: a zip with `modelDescription.xml`, the binary, the documentation, the
+//! Writing an .fmu: a zip with `modelDescription.xml`, the binaries, the documentation, the
 //! terminals and icons, and the resources. Entries are sorted, stamped with the zip epoch and
 //! given fixed permissions, so the same inputs always give the same bytes.
 
+use crate::binaries::Binary;
 use crate::error::BuildError;
 use fmi_export::ModelEntry;
 use std::io::Write;
@@ -61,7 +62,7 @@ pub type Entry = (String, Vec<u8>, bool);
 
 pub(crate) fn contents(
     entry: &ModelEntry,
-    so: &[u8],
+    binaries: &[Binary],
     root: &Path,
     figures: &[Figure],
 ) -> Result<Vec<Entry>, BuildError> {
@@ -76,13 +77,16 @@ pub(crate) fn contents(
                 .into_bytes(),
             false,
         ),
-        (format!("binaries/linux64/{id}.so"), so.to_vec(), true),
         (
             "documentation/index.html".to_string(),
             entry.documentation_html(&prose).into_bytes(),
             false,
         ),
     ];
+    for b in binaries {
+        let path = format!("binaries/{}/{id}.{}", b.folder, b.extension);
+        files.push((path, b.bytes.clone(), true));
+    }
     for (path, bytes) in entry.terminals_and_icons(rehab_fmu::models::terminals::CONTRACT)? {
         files.push((path, bytes, false));
     }
@@ -154,13 +158,13 @@ pub fn zip_bytes(
 /// on the documentation page.
 pub fn write_fmu(
     entry: &ModelEntry,
-    so: &[u8],
+    binaries: &[Binary],
     root: &Path,
     out: &Path,
     figures: &[Figure],
 ) -> Result<PathBuf, BuildError> {
     let path = out.join(format!("{}.fmu", entry.identifier()));
-    let bytes = zip_bytes(contents(entry, so, root, figures)?, |_| false)?;
+    let bytes = zip_bytes(contents(entry, binaries, root, figures)?, |_| false)?;
     std::fs::write(&path, bytes).map_err(BuildError::io(&path))?;
     Ok(path)
 }

@@ -1,7 +1,9 @@
 //! FMI cross-check files for RehabController's open-loop run, in the cross-check layout
-//! `fmus/2.0/cs/linux64/<tool>/<version>/RehabController/`: the FMU, `_in.csv` (the leg held
-//! still at q0, F_h = 0, `resume` false), `_ref.csv` (the outputs an importer must reproduce),
-//! `_ref.opt` and a `ReadMe.txt`.
+//! `fmus/2.0/cs/<platform>/<tool>/<version>/RehabController/`, once for every FMI 2.0 platform
+//! the archive carries (`linux64`, `win64`, `win32`, `darwin64`): the FMU, `_in.csv` (the leg
+//! held still at q0, F_h = 0, `resume` false), `_ref.csv` (the outputs an importer must
+//! reproduce), `_ref.opt` and a `ReadMe.txt`. The reference is computed here, on the build
+//! machine, and is the same file in every platform's folder.
 //!
 //! The reference follows the importer's convention (fmpy, the cross-check tools): the row at t
 //! holds the outputs after `fmi2DoStep(t − h, h)`, and the row at the start time the outputs
@@ -43,10 +45,12 @@ fn quoted_header(names: &[&str]) -> String {
     h
 }
 
-/// The directory the files go to under `out`.
-pub fn dir(out: &Path) -> PathBuf {
+/// The directory the files for `platform` (an FMI 2.0 folder name) go to under `out`.
+pub fn dir(out: &Path, platform: &str) -> PathBuf {
     out.join("cross-check")
-        .join("fmus/2.0/cs/linux64/rehab-fmu")
+        .join("fmus/2.0/cs")
+        .join(platform)
+        .join("rehab-fmu")
         .join(env!("CARGO_PKG_VERSION"))
         .join("RehabController")
 }
@@ -159,39 +163,51 @@ fn open_loop(controller: &Path) -> Result<(String, String), String> {
     Ok((in_csv, ref_csv))
 }
 
-/// Write the cross-check directory for `controller` under `out`; returns its path.
-pub fn write(controller: &Path, out: &Path) -> Result<PathBuf, BuildError> {
+/// Write the cross-check directory for `controller` under `out` for each of `platforms` (FMI
+/// 2.0 folder names); returns their paths.
+pub fn write(
+    controller: &Path,
+    out: &Path,
+    platforms: &[&str],
+) -> Result<Vec<PathBuf>, BuildError> {
     let (in_csv, ref_csv) = open_loop(controller)?;
-    let dir = dir(out);
-    std::fs::create_dir_all(&dir).map_err(BuildError::io(&dir))?;
     let opt = format!(
         "StartTime, {START:?}\nStopTime, {STOP:?}\nStepSize, {STEP}\nRelTol, 0.0001\n\
          OutputIntervalLength, {}\n",
         STEP * EVERY as f64
     );
-    let readme = format!(
-        "RehabController.fmu, FMI 2.0 Co-Simulation, linux64, exported by rehab-fmu {}.\n\
+    let readme = |platform: &str| {
+        format!(
+            "RehabController.fmu, FMI 2.0 Co-Simulation, {platform}, exported by rehab-fmu {}.\n\
          \n\
          The controller alone, open loop: its inputs stay at their start values (the leg at\n\
          rest at q0 = [7 pi/36, -13 pi/36], no interaction force, resume false), see\n\
          RehabController_in.csv. It starts in safety-stop (|e| = 0.360 rad > a) and leaves it\n\
          at t = 4.435 s (beta < 1 from the row at 4.44 s); with the leg held still the error\n\
          then grows again. The reference was computed by the exporting tool with a fixed\n\
-         communication step of {STEP} s, recording the outputs after each step every {} s;\n\
-         an importer reproduces it exactly (same binary, constant inputs).\n",
-        env!("CARGO_PKG_VERSION"),
-        STEP * EVERY as f64
-    );
+         communication step of {STEP} s, recording the outputs after each step every {} s\n\
+         (on x86_64 Linux; the FMU carries the binaries of every platform, which compute the\n\
+         same digits); an importer reproduces it exactly (same binary, constant inputs).\n",
+            env!("CARGO_PKG_VERSION"),
+            STEP * EVERY as f64
+        )
+    };
     let fmu_bytes = std::fs::read(controller).map_err(BuildError::io(controller))?;
-    for (name, bytes) in [
-        ("RehabController.fmu", fmu_bytes),
-        ("RehabController_in.csv", in_csv.into_bytes()),
-        ("RehabController_ref.csv", ref_csv.into_bytes()),
-        ("RehabController_ref.opt", opt.into_bytes()),
-        ("ReadMe.txt", readme.into_bytes()),
-    ] {
-        let p = dir.join(name);
-        std::fs::write(&p, bytes).map_err(BuildError::io(&p))?;
+    let mut dirs = Vec::new();
+    for platform in platforms {
+        let dir = dir(out, platform);
+        std::fs::create_dir_all(&dir).map_err(BuildError::io(&dir))?;
+        for (name, bytes) in [
+            ("RehabController.fmu", fmu_bytes.as_slice()),
+            ("RehabController_in.csv", in_csv.as_bytes()),
+            ("RehabController_ref.csv", ref_csv.as_bytes()),
+            ("RehabController_ref.opt", opt.as_bytes()),
+            ("ReadMe.txt", readme(platform).as_bytes()),
+        ] {
+            let p = dir.join(name);
+            std::fs::write(&p, bytes).map_err(BuildError::io(&p))?;
+        }
+        dirs.push(dir);
     }
-    Ok(dir)
+    Ok(dirs)
 }

@@ -1,69 +1,18 @@
-//! The FMI 3.0 FMUs: the same models built a second time with the `fmi3` feature, so that the
-//! binary exports the FMI 3.0 API only, into a target directory of its own (`<target>/fmi3`),
-//! so that the two builds never overwrite each other; then `<out>/fmi3/<identifier>.fmu`, with
-//! the FMI 3.0 modelDescription.xml, the binary under the FMI 3.0 platform tuple
-//! (`binaries/x86_64-linux/`) and the same documentation, terminals and resources as the
-//! FMI 2.0 archive.
+//! The FMI 3.0 FMUs: `<out>/fmi3/<identifier>.fmu`, with the FMI 3.0 modelDescription.xml,
+//! the same libraries as the FMI 2.0 archives (each exports both versions' functions) under
+//! the FMI 3.0 platform tuples (`binaries/x86_64-linux/`, `binaries/aarch64-darwin/`, …) and
+//! the same documentation, terminals and resources.
 
 use super::archive;
+use super::binaries::Binary;
 use super::error::BuildError;
-use super::library::{self, TRIPLE, ZIG_TARGET};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-/// The FMI 3.0 platform tuple of the binary.
-pub const PLATFORM: &str = "x86_64-linux";
-
-/// Build the FMI 3.0 shared library (glibc 2.17 baseline, as the FMI 2.0 one) and return its path.
-fn build(root: &Path, target: &Path) -> Result<PathBuf, BuildError> {
-    let (zigbuild, zig) = library::tools(target)?;
-    let own = target.join("fmi3");
-    eprintln!("fmu-build: building the FMI 3.0 shared library for {ZIG_TARGET}");
-    let status = Command::new(&zigbuild)
-        .current_dir(root)
-        .args(["zigbuild", "--release", "--lib", "-p", "rehab-fmu"])
-        .args(["--features", "fmi3", "--target"])
-        .arg(ZIG_TARGET)
-        .arg("--target-dir")
-        .arg(&own)
-        .env("CARGO_ZIGBUILD_ZIG_PATH", &zig)
-        .env(
-            "CARGO_ZIGBUILD_CACHE_DIR",
-            target.join("tools").join("zigbuild-cache"),
-        )
-        .env(
-            "ZIG_GLOBAL_CACHE_DIR",
-            target.join("tools").join("zig-cache"),
-        )
-        .env(
-            "ZIG_LOCAL_CACHE_DIR",
-            target.join("tools").join("zig-cache"),
-        )
-        .status()
-        .map_err(BuildError::run(&zigbuild))?;
-    if !status.success() {
-        return Err(BuildError::Tool {
-            what: "cargo zigbuild --features fmi3".into(),
-            status,
-        });
-    }
-    let lib = own
-        .join(TRIPLE)
-        .join("release")
-        .join(rehab_fmu::SHARED_LIBRARY);
-    if !lib.is_file() {
-        return Err(BuildError::Missing { path: lib });
-    }
-    Ok(lib)
-}
-
-/// The FMI 2.0 archive's entries, turned into the FMI 3.0 ones.
+/// The archive's entries with the FMI 3.0 model description.
 fn fmi3_entries(
     entry: &fmi_export::ModelEntry,
     entries: Vec<archive::Entry>,
 ) -> Result<Vec<archive::Entry>, BuildError> {
-    let id = entry.identifier();
-    let fmi2_binary = format!("binaries/linux64/{id}.so");
     entries
         .into_iter()
         .map(|(path, bytes, exec)| {
@@ -76,8 +25,6 @@ fn fmi3_entries(
                         .into_bytes(),
                     exec,
                 )
-            } else if path == fmi2_binary {
-                (format!("binaries/{PLATFORM}/{id}.so"), bytes, exec)
             } else {
                 (path, bytes, exec)
             })
@@ -85,15 +32,13 @@ fn fmi3_entries(
         .collect()
 }
 
-/// Builds the FMI 3.0 binary and writes `<out>/fmi3/<identifier>.fmu` for every model.
-pub fn write_all(root: &Path, target: &Path, out: &Path) -> Result<Vec<PathBuf>, BuildError> {
-    let lib = build(root, target)?;
-    let so = std::fs::read(&lib).map_err(BuildError::io(&lib))?;
+/// Writes `<out>/fmi3/<identifier>.fmu` for every model, with `binaries`.
+pub fn write_all(root: &Path, binaries: &[Binary], out: &Path) -> Result<Vec<PathBuf>, BuildError> {
     let dir = out.join("fmi3");
     std::fs::create_dir_all(&dir).map_err(BuildError::io(&dir))?;
     let mut written = Vec::new();
     for entry in rehab_fmu::models::REGISTRY {
-        let files = fmi3_entries(entry, archive::contents(entry, &so, root, &[])?)?;
+        let files = fmi3_entries(entry, archive::contents(entry, binaries, root, &[])?)?;
         let path = dir.join(format!("{}.fmu", entry.identifier()));
         let bytes = archive::zip_bytes(files, |_| false)?;
         std::fs::write(&path, bytes).map_err(BuildError::io(&path))?;
@@ -110,8 +55,16 @@ mod tests {
     fn the_fmi3_archive_has_the_fmi3_description_and_platform_tuple() {
         let entry = rehab_fmu::models::find("Leg2Dof").unwrap();
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
-        let files =
-            fmi3_entries(entry, archive::contents(entry, b"ELF", root, &[]).unwrap()).unwrap();
+        let binary = Binary {
+            folder: "x86_64-linux",
+            extension: "so",
+            bytes: b"ELF".to_vec(),
+        };
+        let files = fmi3_entries(
+            entry,
+            archive::contents(entry, &[binary], root, &[]).unwrap(),
+        )
+        .unwrap();
         let names: Vec<&str> = files.iter().map(|f| f.0.as_str()).collect();
         assert!(
             names.contains(&"binaries/x86_64-linux/Leg2Dof.so"),

@@ -1,11 +1,14 @@
 //! `cargo run --release -p fmu-build [-- --no-cosim] [--stop S] [--every N] [--figures]
 //! [--set [FMU.]NAME=VALUE]... [--out DIR]`
 //!
-//! 1. builds the release shared library of `rehab-fmu` against glibc 2.17 (see [`library`]),
-//! 2. writes `target/fmu/RehabController.fmu` and `target/fmu/Leg2Dof.fmu` (byte-identical on
-//!    every rebuild),
+//! 1. builds the release shared library of `rehab-fmu` for every platform of
+//!    `fmi_sys::platform` (see [`library`]; `FMU_PLATFORMS=host` builds only this machine's),
+//! 2. writes `target/fmu/RehabController.fmu` and `target/fmu/Leg2Dof.fmu`, and their FMI 3.0
+//!    twins in `target/fmu/fmi3/`, each with every platform's binary (byte-identical on every
+//!    rebuild),
 //! 3. writes the FMI cross-check files of the controller's open-loop run
-//!    (`target/fmu/cross-check/fmus/2.0/cs/linux64/rehab-fmu/<version>/RehabController/`),
+//!    (`target/fmu/cross-check/fmus/2.0/cs/<platform>/rehab-fmu/<version>/RehabController/`,
+//!    for `linux64`, `win64`, `win32` and `darwin64`),
 //! 4. co-simulates the `paper` scenario through the two packaged FMUs, prints the mode timeline
 //!    and the per-cycle table, and writes `target/fmu/paper.csv` (and `paper_params.csv`, the
 //!    bounds the figures draw); `--set` changes a parameter of either FMU for this run,
@@ -13,8 +16,12 @@
 //!    and packs them into `documentation/figures/` of RehabController.fmu (without the flag
 //!    the archive has no figures; both ways a rebuild gives the same bytes),
 //! 6. writes `target/fmu/RehabSystem.ssp`, the closed loop as an SSP 1.0 package.
+//!
+//! `fmu-build --tool zig|cargo-zigbuild ARGS…` runs the pinned tools instead (installing them
+//! if need be): the tests cross-build their test master and a wine fixture with them.
 
 mod archive;
+mod binaries;
 mod cosim;
 mod crosscheck;
 mod error;
@@ -22,6 +29,7 @@ mod figures;
 mod fmi3;
 mod library;
 mod ssp;
+mod universal;
 
 use error::BuildError;
 use std::path::{Path, PathBuf};
@@ -37,7 +45,8 @@ struct Args {
 }
 
 const USAGE: &str = "usage: fmu-build [--no-cosim] [--stop S] [--every N] [--figures] \
-                     [--set [FMU.]NAME=VALUE]... [--out DIR]";
+                     [--set [FMU.]NAME=VALUE]... [--out DIR]\n   or: fmu-build --tool \
+                     zig|cargo-zigbuild ARGS... (the pinned tools, installed if need be)";
 
 fn parse_args() -> Result<Args, String> {
     let mut a = Args {
@@ -90,29 +99,49 @@ fn target_dir(root: &Path) -> PathBuf {
 }
 
 fn run() -> Result<(), BuildError> {
-    let args = parse_args()?;
     let root = workspace_root();
+    let mut raw = std::env::args().skip(1);
+    if raw.next().as_deref() == Some("--tool") {
+        let tool = raw.next().ok_or("--tool needs zig or cargo-zigbuild")?;
+        let rest: Vec<String> = raw.collect();
+        let here = std::env::current_dir().map_err(BuildError::io(Path::new(".")))?;
+        return library::run_tool(&target_dir(&root), &here, &tool, &rest);
+    }
+    let args = parse_args()?;
     // Fail before the long steps when the figures cannot be rendered.
     let python = if args.figures {
         Some(figures::python(&root)?)
     } else {
         None
     };
-    let lib = library::build(&root, &target_dir(&root))?;
+    let platforms = library::selected()?;
+    let mut built = Vec::new();
+    for (platform, lib) in library::build(&root, &target_dir(&root), &platforms)? {
+        built.push((platform, std::fs::read(&lib).map_err(BuildError::io(&lib))?));
+    }
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| target_dir(&root).join("fmu"));
     std::fs::create_dir_all(&out).map_err(BuildError::io(&out))?;
-    let so = std::fs::read(&lib).map_err(BuildError::io(&lib))?;
-    let mut fmus = Vec::new();
+    let fmi2_binaries = binaries::fmi2(&built)?;
     for entry in rehab_fmu::models::REGISTRY {
-        let path = archive::write_fmu(entry, &so, &root, &out, &[])?;
+        let path = archive::write_fmu(entry, &fmi2_binaries, &root, &out, &[])?;
         eprintln!("fmu-build: wrote {}", path.display());
-        fmus.push(path);
     }
-    for path in fmi3::write_all(&root, &target_dir(&root), &out)? {
+    for path in fmi3::write_all(&root, &binaries::fmi3(&built), &out)? {
         eprintln!("fmu-build: wrote {}", path.display());
+    }
+    if platforms.len() < fmi_sys::platform::PLATFORMS.len() {
+        eprintln!(
+            "fmu-build: {}: the archives carry only {}; unset it for every platform",
+            library::PLATFORMS_VAR,
+            platforms
+                .iter()
+                .map(|p| p.fmi3)
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
     }
     // By name, not by the registry's order: the paper run couples these two.
     let model = |id: &str| {
@@ -133,15 +162,17 @@ fn run() -> Result<(), BuildError> {
     }
     if let Some(py) = python {
         let figs = figures::render(&py, &root, &out.join("paper.csv"), &out.join("figures"))?;
-        archive::write_fmu(controller, &so, &root, &out, &figs)?;
+        archive::write_fmu(controller, &fmi2_binaries, &root, &out, &figs)?;
         eprintln!(
             "fmu-build: wrote {} figures into {}",
             figs.len(),
             controller_fmu.display()
         );
     }
-    let xc = crosscheck::write(&controller_fmu, &out)?;
-    eprintln!("fmu-build: wrote the cross-check files in {}", xc.display());
+    let folders: Vec<&str> = fmi2_binaries.iter().map(|b| b.folder).collect();
+    for xc in crosscheck::write(&controller_fmu, &out, &folders)? {
+        eprintln!("fmu-build: wrote the cross-check files in {}", xc.display());
+    }
     let system = ssp::write(&out)?;
     eprintln!("fmu-build: wrote {}", system.display());
     Ok(())

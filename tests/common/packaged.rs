@@ -38,16 +38,42 @@ fn newest_source(root: &Path) -> Option<(SystemTime, PathBuf)> {
     SOURCES.iter().filter_map(|s| newest(&root.join(s))).max()
 }
 
-/// Is every packaged FMU (FMI 2.0 and FMI 3.0) there and newer than every source?
+/// The platforms' folders that `archive` lacks under `binaries/` (a developer's
+/// `FMU_PLATFORMS=host` build has only the host's): the tests always test every platform.
+fn missing_platforms(archive: &Path, fmi3: bool) -> Result<Vec<&'static str>, String> {
+    let file = std::fs::File::open(archive).map_err(|e| format!("{}: {e}", archive.display()))?;
+    let zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", archive.display()))?;
+    let folders: Vec<&'static str> = if fmi3 {
+        fmi_sys::platform::PLATFORMS
+            .iter()
+            .map(|p| p.fmi3)
+            .collect()
+    } else {
+        fmi_sys::platform::fmi2_folders()
+            .into_iter()
+            .map(|f| f.0)
+            .collect()
+    };
+    Ok(folders
+        .into_iter()
+        .filter(|f| {
+            let prefix = format!("binaries/{f}/");
+            !zip.file_names().any(|n| n.starts_with(&prefix))
+        })
+        .collect())
+}
+
+/// Is every packaged FMU (FMI 2.0 and FMI 3.0) there, with every platform's binary, and newer
+/// than every source?
 fn packaged_and_fresh(root: &Path) -> Result<(), String> {
     let source = newest_source(root);
     let archives = ["RehabController", "Leg2Dof"].into_iter().flat_map(|name| {
         [
-            fmu_dir(root).join(format!("{name}.fmu")),
-            fmu_dir(root).join("fmi3").join(format!("{name}.fmu")),
+            (fmu_dir(root).join(format!("{name}.fmu")), false),
+            (fmu_dir(root).join("fmi3").join(format!("{name}.fmu")), true),
         ]
     });
-    for path in archives {
+    for (path, fmi3) in archives {
         let built = std::fs::metadata(&path)
             .and_then(|m| m.modified())
             .map_err(|_| format!("{} is missing", path.display()))?;
@@ -59,6 +85,14 @@ fn packaged_and_fresh(root: &Path) -> Result<(), String> {
                     file.display()
                 ));
             }
+        }
+        let missing = missing_platforms(&path, fmi3)?;
+        if !missing.is_empty() {
+            return Err(format!(
+                "{} has no binary for {}",
+                path.display(),
+                missing.join(", ")
+            ));
         }
     }
     Ok(())
@@ -86,6 +120,8 @@ fn ensure_packaged(root: &Path) {
                 "--",
                 "--no-cosim",
             ])
+            // every platform, whatever a developer's shell limits the build to
+            .env_remove("FMU_PLATFORMS")
             .status()
             .expect("cargo runs");
         assert!(status.success(), "fmu-build failed ({status})");

@@ -11,8 +11,8 @@
 /// ([`Functions`](crate::fmi3::Functions)): building it checks every exported signature
 /// against the standard's at compile time, and tests use it to call them in-process.
 ///
-/// Invoke it once per binary, and not together with `export_fmi2!` in a binary meant as an
-/// FMI 3.0 FMU: an FMU's binary exports one version's API.
+/// Invoke it once per binary: the symbols are unmangled. It may stand beside `export_fmi2!`
+/// (the names do not clash), so that one binary serves an FMI 2.0 and an FMI 3.0 archive.
 #[macro_export]
 macro_rules! export_fmi3 {
     ($models:expr) => {
