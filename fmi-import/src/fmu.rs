@@ -10,25 +10,25 @@ use std::time::{SystemTime, UNIX_EPOCH};
 use crate::error::io_error;
 use crate::{Error, Library, ModelDescription};
 
-/// The FMI 2.0 platform directory under `binaries/` for this build.
-pub const PLATFORM: &str = if cfg!(target_os = "macos") {
-    if cfg!(target_pointer_width = "64") {
-        "darwin64"
-    } else {
-        "darwin32"
-    }
-} else if cfg!(target_pointer_width = "64") {
-    "linux64"
-} else {
-    "linux32"
+/// This build's row of the platforms the FMUs ship for (fmi-sys's one list of them).
+const HOST: &fmi_sys::platform::Platform = match fmi_sys::platform::host() {
+    Some(p) => p,
+    None => panic!("fmi-import is built for a platform that fmi_sys::platform does not list"),
 };
 
-/// The shared-library suffix FMI 2.0 uses on this platform.
-pub const LIBRARY_EXTENSION: &str = if cfg!(target_os = "macos") {
-    "dylib"
-} else {
-    "so"
+/// The FMI 2.0 platform directory under `binaries/` for this build (`linux64`, `win64`,
+/// `darwin64`, …; aarch64 Linux, which FMI 2.0 names no folder for, looks in `aarch64-linux`,
+/// the FMI 3.0 name).
+pub const PLATFORM: &str = match HOST.fmi2 {
+    Some(folder) => folder,
+    None => HOST.fmi3,
 };
+
+/// The shared-library suffix on this platform (both FMI versions use the same).
+pub const LIBRARY_EXTENSION: &str = HOST.os.library_extension();
+
+/// The FMI 3.0 platform tuple of this build, the directory under `binaries/`.
+pub const PLATFORM3: &str = HOST.fmi3;
 
 /// A directory that is removed, with everything in it, on drop.
 #[derive(Debug)]
@@ -216,9 +216,16 @@ fn extract<R: io::Read + io::Seek>(
 /// A `file://` URI for an absolute path, percent-encoding what RFC 3986
 /// does not allow in a path segment.
 pub(crate) fn file_uri(path: &Path) -> String {
-    use std::os::unix::ffi::OsStrExt;
     let mut uri = String::from("file://");
-    for &byte in path.as_os_str().as_bytes() {
+    // Windows: C:\dir → /C:/dir (RFC 8089's file:///C:/dir); a path that is not Unicode is
+    // not one Windows programs name.
+    #[cfg(windows)]
+    let text = format!("/{}", path.to_string_lossy().replace('\\', "/"));
+    #[cfg(windows)]
+    let bytes = text.as_bytes();
+    #[cfg(unix)]
+    let bytes = std::os::unix::ffi::OsStrExt::as_bytes(path.as_os_str());
+    for &byte in bytes {
         let keep = byte.is_ascii_alphanumeric() || b"/-._~!$&'()*+,;=:@".contains(&byte);
         if keep {
             uri.push(byte as char);

@@ -30,6 +30,7 @@
 //! ([`Instance::log_lines`]); setting the environment variable named by
 //! [`ECHO_ENV_VAR`] also echoes them to stderr.
 
+mod dynlib;
 mod error;
 pub mod fmi3;
 /// The FMI 2.0 C types and signatures, shared with the exporter.

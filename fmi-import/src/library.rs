@@ -1,10 +1,10 @@
 //! Loading an FMU's shared library and resolving the FMI 2.0 functions.
 
-use std::ffi::{c_void, CStr, CString};
-use std::os::unix::ffi::OsStrExt;
+use std::ffi::{c_void, CStr};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use crate::dynlib;
 use crate::ffi::Functions;
 use crate::fmu::TempDir;
 use crate::{Error, Instance};
@@ -32,7 +32,7 @@ struct Inner {
     _unpacked: Option<Arc<TempDir>>,
 }
 
-// SAFETY: the handle is only passed to dlclose, once, on drop, and dlopen
+// SAFETY: the handle is only passed to dynlib::close, once, on drop, and loader
 // handles are not tied to a thread; the function pointers are plain code
 // addresses. The FMI functions that take no instance (version, platform) are
 // stateless, and everything instance-bound goes through `Instance`, which is
@@ -46,21 +46,9 @@ impl Drop for Inner {
         if self.handle.is_null() {
             return;
         }
-        // SAFETY: the handle came from a successful dlopen and no instance
+        // SAFETY: the handle came from a successful open and no instance
         // remains (each holds a clone of the Arc that owns this).
-        unsafe {
-            libc::dlclose(self.handle);
-        }
-    }
-}
-
-/// The thread's pending `dlerror()` message, if any.
-fn dlerror_message() -> Option<String> {
-    // SAFETY: dlerror returns NULL or a NUL-terminated string that stays valid
-    // until the next dl* call on this thread; it is copied at once.
-    unsafe {
-        let message = libc::dlerror();
-        (!message.is_null()).then(|| CStr::from_ptr(message).to_string_lossy().into_owned())
+        unsafe { dynlib::close(self.handle) };
     }
 }
 
@@ -107,34 +95,17 @@ impl Library {
                 message: "empty path".into(),
             });
         }
-        // dlopen searches the library path for a bare name; a path with a
-        // slash is taken as given, which is what a caller naming a file means.
-        let path = if path.components().count() == 1 && !path.is_absolute() {
-            Path::new(".").join(path)
-        } else {
-            path.to_path_buf()
-        };
-        let c_path = CString::new(path.as_os_str().as_bytes())?;
-        // Clear a stale message so the one read after a failure is ours.
-        dlerror_message();
-        // SAFETY: c_path is NUL-terminated. Loading runs the library's
-        // initialisers; trusting them is the documented premise of this type.
-        // RTLD_LOCAL keeps one FMU's symbols from satisfying another's.
-        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
-        if handle.is_null() {
-            return Err(Error::Load {
-                path,
-                message: dlerror_message().unwrap_or_else(|| "dlopen failed".into()),
-            });
-        }
+        let (path, handle) =
+            dynlib::open(path).map_err(|(path, message)| Error::Load { path, message })?;
         let lookup = |name: &CStr| {
-            // SAFETY: handle is a live dlopen handle and name is NUL-terminated.
-            unsafe { libc::dlsym(handle, name.as_ptr()) }
+            // SAFETY: handle is live (closed only below or on drop).
+            unsafe { dynlib::symbol(handle, name) }
         };
         // SAFETY: the names are the FMI 2.0 function names and the types their
         // FMI 2.0 signatures; a library exporting a symbol of that name with
         // another signature is not an FMU, which this type assumes it is. The
-        // addresses stay valid until dlclose, which only Inner's drop calls.
+        // addresses stay valid until the library is closed, which only Inner's
+        // drop does.
         match unsafe { Functions::resolve(lookup) } {
             Ok(functions) => Ok(Library {
                 inner: Arc::new(Inner {
@@ -145,11 +116,8 @@ impl Library {
                 }),
             }),
             Err(symbols) => {
-                // SAFETY: the handle came from dlopen above and nothing else
-                // holds it.
-                unsafe {
-                    libc::dlclose(handle);
-                }
+                // SAFETY: the handle came from open above and nothing else holds it.
+                unsafe { dynlib::close(handle) };
                 Err(Error::MissingSymbols { path, symbols })
             }
         }

@@ -131,11 +131,12 @@ impl Instance3 {
         logging_on: bool,
         logger: Option<(fmi3InstanceEnvironment, fmi3LogMessageCallback)>,
     ) -> Result<Instance3, Error> {
-        use std::os::unix::ffi::OsStrExt;
         let name_c = CString::new(instance_name)?;
         let token_c = CString::new(instantiation_token)?;
         let resource_c = resource_path
-            .map(|p| CString::new(p.as_os_str().as_bytes()))
+            .map(native_path_bytes)
+            .transpose()?
+            .map(CString::new)
             .transpose()?;
         let sink = Box::new(Sink3 {
             instance: instance_name.to_owned(),
@@ -581,6 +582,24 @@ impl FmuState3<'_> {
 impl Drop for FmuState3<'_> {
     fn drop(&mut self) {
         let _ = self.free_now();
+    }
+}
+
+/// A path as the FMU's C code reads it: its bytes on Unix, UTF-8 on Windows (FMI 3.0's
+/// `resourcePath` is a UTF-8 string).
+fn native_path_bytes(path: &Path) -> Result<Vec<u8>, Error> {
+    #[cfg(unix)]
+    {
+        Ok(std::os::unix::ffi::OsStrExt::as_bytes(path.as_os_str()).to_vec())
+    }
+    #[cfg(windows)]
+    {
+        path.to_str()
+            .map(|s| s.as_bytes().to_vec())
+            .ok_or_else(|| Error::Load {
+                path: path.to_path_buf(),
+                message: "the resource path is not Unicode".into(),
+            })
     }
 }
 

@@ -1,30 +1,17 @@
 //! An FMI 3.0 archive and its shared library, with the FMI 3.0 functions resolved.
 
-use std::ffi::{c_void, CStr, CString};
-use std::os::unix::ffi::OsStrExt;
+use std::ffi::{c_void, CStr};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::ffi::{fmi3InstanceEnvironment, fmi3LogMessageCallback, Functions};
 use super::{Instance3, ModelDescription3};
+use crate::dynlib;
 use crate::fmu::{unpack_archive, TempDir};
 use crate::library::c_str_to_string;
 use crate::{Error, LIBRARY_EXTENSION};
 
-/// The FMI 3.0 platform tuple of this build, the directory under `binaries/`.
-pub const PLATFORM3: &str = if cfg!(target_os = "macos") {
-    if cfg!(target_arch = "aarch64") {
-        "aarch64-darwin"
-    } else {
-        "x86_64-darwin"
-    }
-} else if cfg!(target_arch = "aarch64") {
-    "aarch64-linux"
-} else if cfg!(target_arch = "x86") {
-    "x86-linux"
-} else {
-    "x86_64-linux"
-};
+pub use crate::fmu::PLATFORM3;
 
 /// An FMI 3.0 FMU unpacked into a fresh temporary directory (the same unpacking as
 /// [`crate::Fmu`]), removed when the `Fmu3` and every [`Library3`] and [`Instance3`] loaded
@@ -117,18 +104,10 @@ impl Drop for Inner {
         if self.handle.is_null() {
             return;
         }
-        // SAFETY: the handle came from a successful dlopen and no instance remains (each
+        // SAFETY: the handle came from a successful open and no instance remains (each
         // holds a clone of the Arc that owns this).
-        unsafe {
-            libc::dlclose(self.handle);
-        }
+        unsafe { dynlib::close(self.handle) };
     }
-}
-
-fn dlerror_message() -> Option<String> {
-    // SAFETY: dlerror returns NULL or a NUL-terminated string valid until the next dl* call
-    // on this thread; it is copied at once.
-    unsafe { c_str_to_string(libc::dlerror()) }
 }
 
 impl Library3 {
@@ -163,27 +142,14 @@ impl Library3 {
                 message: "empty path".into(),
             });
         }
-        let path = if path.components().count() == 1 && !path.is_absolute() {
-            Path::new(".").join(path)
-        } else {
-            path.to_path_buf()
-        };
-        let c_path = CString::new(path.as_os_str().as_bytes())?;
-        dlerror_message();
-        // SAFETY: c_path is NUL-terminated; trusting the initialisers is this type's premise.
-        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
-        if handle.is_null() {
-            return Err(Error::Load {
-                path,
-                message: dlerror_message().unwrap_or_else(|| "dlopen failed".into()),
-            });
-        }
+        let (path, handle) =
+            dynlib::open(path).map_err(|(path, message)| Error::Load { path, message })?;
         let lookup = |name: &CStr| {
-            // SAFETY: a live dlopen handle and a NUL-terminated name.
-            unsafe { libc::dlsym(handle, name.as_ptr()) }
+            // SAFETY: a live handle (closed only below or on drop).
+            unsafe { dynlib::symbol(handle, name) }
         };
         // SAFETY: the names are the FMI 3.0 function names and the types their signatures;
-        // the addresses stay valid until dlclose, which only Inner's drop calls.
+        // the addresses stay valid until the library is closed, which only Inner's drop does.
         match unsafe { Functions::resolve(lookup) } {
             Ok(functions) => Ok(Library3 {
                 inner: Arc::new(Inner {
@@ -194,10 +160,8 @@ impl Library3 {
                 }),
             }),
             Err(symbols) => {
-                // SAFETY: the handle came from dlopen above and nothing else holds it.
-                unsafe {
-                    libc::dlclose(handle);
-                }
+                // SAFETY: the handle came from open above and nothing else holds it.
+                unsafe { dynlib::close(handle) };
                 Err(Error::MissingFmi3Symbols { path, symbols })
             }
         }
