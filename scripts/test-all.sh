@@ -6,11 +6,28 @@
 #
 # FUZZ_SECONDS (default 20) is each fuzz target's run; 0 skips them. What cannot run here
 # (valgrind that cannot be installed, no nightly toolchain, no cargo-fuzz) is skipped with a
-# line that says so and why.
+# line that says so and why. Every platform's binary is built and tested: FMU_PLATFORMS, the
+# developer's host-only build, is ignored here. The platform runners (wine, qemu) are installed
+# when missing, and their absence fails the run. Each step's wall time is printed at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+unset FMU_PLATFORMS
 
-step() { printf '\n== %s\n' "$*"; }
+timings=()
+started=$SECONDS
+current=""
+step() {
+  if [[ -n $current ]]; then timings+=("$((SECONDS - started)) s  $current"); fi
+  current="$*"
+  started=$SECONDS
+  printf '\n== %s\n' "$*"
+}
+report() {
+  if [[ -n $current ]]; then timings+=("$((SECONDS - started)) s  $current"); fi
+  printf '\n== wall time per step\n'
+  printf '%s\n' "${timings[@]}"
+}
+trap report EXIT
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
@@ -21,8 +38,11 @@ cargo clippy --workspace --all-targets -- -D warnings
 step "cargo doc"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 
-step "build the FMUs (target/fmu)"
+step "build the FMUs for every platform (target/fmu)"
 cargo run --release --quiet -p fmu-build -- --no-cosim
+
+step "platform runners: wine, qemu (scripts/platform-runners.sh)"
+./scripts/platform-runners.sh
 
 step "cargo test"
 cargo test --workspace --release
