@@ -191,7 +191,8 @@ def run(
         runner.find_fmu("RehabController", controller),
         runner.find_fmu("Leg2Dof", leg),
     )
-    tools = task.Tools(*(task.Artifact(Path(p).name, p) for p in paths))
+    cosim, controller, leg = (task.Artifact(Path(p).name, p) for p in paths)
+    tools = task.Tools({task.platform_tuple(): cosim}, controller, leg)
     result: dict[str, Any] = {"runs": runs, "stop_s": stop, "workers": workers}
 
     log(f"bench: {runs} runs of {stop} s simulated")

@@ -27,6 +27,16 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--leg", help="leg FMU (default: target/fmu/Leg2Dof.fmu)")
 
 
+def _platform_binary(text: str) -> tuple[str, str]:
+    """`PLATFORM=PATH` of --cosim-for."""
+    name, sep, path = text.partition("=")
+    if not sep or not name or not path:
+        raise ValueError(f"--cosim-for {text}: expected PLATFORM=PATH, e.g. aarch64-linux=cosim")
+    if not Path(path).is_file():
+        raise ValueError(f"--cosim-for {text}: {path} is not a file")
+    return name, path
+
+
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="rehab-sweep", description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="command", required=True)
@@ -55,6 +65,14 @@ def parser() -> argparse.ArgumentParser:
         dest="ship",
         action="store_false",
         help="workers use the paths as given (a shared file system)",
+    )
+    r.add_argument(
+        "--cosim-for",
+        action="append",
+        default=[],
+        metavar="PLATFORM=PATH",
+        help="rehab-cosim for workers of another platform (an FMI 3.0 tuple such as "
+        "aarch64-linux or x86_64-windows), cross-built for it; repeatable",
     )
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.add_argument("--no-report", action="store_true", help="do not write the plots")
@@ -100,6 +118,7 @@ def main(argv: list[str] | None = None) -> int:
                 scheduler=args.scheduler,
                 workers=args.workers,
                 ship=args.ship,
+                cosim_for=dict(_platform_binary(a) for a in args.cosim_for),
                 progress=not args.no_progress,
             )
             failed = [r for r in outcome.rows.values() if r.get("status") != "ok"]

@@ -161,6 +161,7 @@ def run_sweep(
     scheduler: str | None = None,
     workers: int | None = None,
     ship: bool | None = None,
+    cosim_for: dict[str, str] | None = None,
     client: Any = None,
     progress: bool = True,
     on_row: Callable[[dict[str, Any], Any], None] | None = None,
@@ -169,7 +170,8 @@ def run_sweep(
     """Run every run of `sweep` that `out` (the table, a CSV) does not already hold.
 
     `ship`: send the binary and the FMUs to the workers instead of passing paths (default:
-    only with a remote `scheduler`). `client`: an existing Dask client to use (it is left
+    only with a remote `scheduler`). `cosim_for`: rehab-cosim binaries for other platforms
+    than this one, by FMI 3.0 platform tuple; each worker runs the one for its platform. `client`: an existing Dask client to use (it is left
     open). `on_row(row, client)` is called in the client after each row is written.
     """
     from distributed import as_completed
@@ -206,7 +208,10 @@ def run_sweep(
     if ship is None:
         ship = scheduler is not None
     make = task.Artifact.ship if ship else (lambda p: task.Artifact(Path(p).name, p))
-    tools = task.Tools(*(make(p) for p in tools_paths))
+    binaries = {task.platform_tuple(): tools_paths[0], **(cosim_for or {})}
+    tools = task.Tools(
+        {p: make(path) for p, path in binaries.items()}, make(tools_paths[1]), make(tools_paths[2])
+    )
     if ship:
         # Once to every worker, not once per task.
         tools = client.scatter(tools, broadcast=True, hash=False)

@@ -6,6 +6,10 @@ The rehab-cosim binary and the two FMUs reach a worker one of two ways:
 - by path (a LocalCluster, or a cluster whose workers share the file system), or
 - shipped: their bytes are scattered to every worker once and written to a per-worker cache
   named by their hash (a cluster without a shared file system).
+
+The FMUs carry a binary for every platform, so any worker loads them; rehab-cosim is a program
+for one platform, so a sweep has one per platform its workers run on (the build's own, and
+others cross-built, `--cosim-for`), and each worker takes the one for its own platform.
 """
 
 from __future__ import annotations
@@ -13,7 +17,9 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import platform
 import socket
+import sys
 import subprocess
 import tempfile
 import time
@@ -90,9 +96,25 @@ class Artifact:
 
 @dataclass(frozen=True)
 class Tools:
-    cosim: Artifact
+    # rehab-cosim for each platform, by its FMI 3.0 platform tuple (`platform_tuple`)
+    cosim: dict[str, Artifact]
     controller: Artifact
     leg: Artifact
+
+
+_ARCH = {"x86_64": "x86_64", "amd64": "x86_64", "aarch64": "aarch64", "arm64": "aarch64",
+         "i386": "x86", "i686": "x86", "x86": "x86"}
+_SYSTEM = {"linux": "linux", "win32": "windows", "darwin": "darwin"}
+
+
+def platform_tuple(machine: str | None = None, system: str | None = None) -> str:
+    """This machine's FMI 3.0 platform tuple (`x86_64-linux`, `aarch64-darwin`, ...), the names
+    the FMUs' binaries folders use; `machine` and `system` as `platform.machine()` and
+    `sys.platform` name them."""
+    machine = (machine or platform.machine()).lower()
+    system = system or sys.platform
+    arch = _ARCH.get(machine, machine)
+    return f"{arch}-{_SYSTEM.get(system, system)}"
 
 
 _materialized: dict[str, str] = {}
@@ -189,8 +211,16 @@ def summary_row(run: Run, summary: dict[str, Any]) -> dict[str, Any]:
 def run_one(run: Run, tools: Tools) -> dict[str, Any]:
     """Run one co-simulation and return its row (an error row if it failed)."""
     t0 = time.perf_counter()
+    here = platform_tuple()
+    if here not in tools.cosim:
+        return error_row(
+            run,
+            f"this worker is {here}, and the sweep has no rehab-cosim for it (it has "
+            f"{', '.join(sorted(tools.cosim))}): cross-build one (cargo zigbuild --release "
+            f"-p rehab-cosim --target <its Rust target>) and pass --cosim-for {here}=PATH",
+        )
     try:
-        cosim = _local_path(tools.cosim)
+        cosim = _local_path(tools.cosim[here])
         controller = _local_path(tools.controller)
         leg = _local_path(tools.leg)
     except OSError as e:
