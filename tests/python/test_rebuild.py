@@ -1,11 +1,18 @@
-"""The build is reproducible: packaging again gives the same bytes (FMUs and SSP), the icons
+"""The build is reproducible: packaging again gives the same bytes (both versions' FMUs with every
+platform's binary, and the SSP), the icons
 drawn again included."""
 
 import subprocess
 
 from conftest import ROOT
 
-NAMES = ["RehabController.fmu", "Leg2Dof.fmu", "RehabSystem.ssp"]
+NAMES = [
+    "RehabController.fmu",
+    "Leg2Dof.fmu",
+    "fmi3/RehabController.fmu",
+    "fmi3/Leg2Dof.fmu",
+    "RehabSystem.ssp",
+]
 
 
 def build(out):
