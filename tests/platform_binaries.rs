@@ -423,3 +423,37 @@ fn every_fmi2_archive_carries_every_fmi2_platform_and_darwin64_is_universal() {
         }
     }
 }
+
+#[test]
+fn the_readme_table_lists_every_platform_with_its_folders_and_minimum_system() {
+    let readme = std::fs::read_to_string(common::packaged::workspace_root().join("README.md"))
+        .expect("README.md");
+    let section = readme
+        .split("\n## ")
+        .find(|s| s.starts_with("Platforms"))
+        .expect("a Platforms section");
+    let rows: Vec<&str> = section.lines().filter(|l| l.starts_with("| `")).collect();
+    assert_eq!(
+        rows.len(),
+        PLATFORMS.len(),
+        "one row per platform: {rows:#?}"
+    );
+    for (row, p) in rows.iter().zip(PLATFORMS) {
+        let folder = p.fmi2.map_or("—".to_string(), |f| format!("`{f}`"));
+        assert!(
+            row.starts_with(&format!("| `{}` / {folder}", p.fmi3)),
+            "{}: {row}",
+            p.fmi3
+        );
+        assert!(
+            row.contains(&format!("`{}", p.rust_target)),
+            "{}: {row}",
+            p.fmi3
+        );
+        assert!(
+            row.ends_with(&format!("| {} |", p.min_os_text())),
+            "{}: {row}",
+            p.fmi3
+        );
+    }
+}
