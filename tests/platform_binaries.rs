@@ -6,6 +6,7 @@
 //! - its architecture is the platform's (`darwin64`: a universal binary of x86_64 and arm64,
 //!   each slice the same bytes as the FMI 3.0 archive's `x86_64-darwin`/`aarch64-darwin`);
 //! - it exports exactly the FMI 2.0 and FMI 3.0 functions, nothing else;
+//! - a DLL carries no link time (`TimeDateStamp` 0), so that a rebuild gives the same bytes;
 //! - it imports only from the system: on Windows only DLLs that ship with Windows 10, on
 //!   macOS only `/usr/lib/libSystem.B.dylib`, on Linux only glibc's libraries (their symbol
 //!   versions are `glibc_baseline.rs`'s);

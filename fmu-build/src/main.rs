@@ -117,7 +117,10 @@ fn run() -> Result<(), BuildError> {
     let platforms = library::selected()?;
     let mut built = Vec::new();
     for (platform, lib) in library::build(&root, &target_dir(&root), &platforms)? {
-        built.push((platform, std::fs::read(&lib).map_err(BuildError::io(&lib))?));
+        let bytes = std::fs::read(&lib).map_err(BuildError::io(&lib))?;
+        let bytes = binaries::reproducible(platform, bytes)
+            .map_err(|e| BuildError::Other(format!("{}: {e}", lib.display())))?;
+        built.push((platform, bytes));
     }
     let out = args
         .out
