@@ -61,9 +61,9 @@ pub struct Posture {
 
 impl Posture {
     pub fn new(q: &Vector2<f64>) -> Posture {
-        let (s1, c1) = q[0].sin_cos();
-        let (s2, c2) = q[1].sin_cos();
-        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        let (s1, c1) = libm::sincos(q[0]);
+        let (s2, c2) = libm::sincos(q[1]);
+        let (s12, c12) = libm::sincos(q[0] + q[1]);
         Posture {
             s1,
             c1,
@@ -88,7 +88,7 @@ impl Robot {
     /// M(q), Eq 55.
     pub fn mass(&self, q: &Vector2<f64>) -> Matrix2<f64> {
         let (i1, i2) = self.inertias();
-        let k = self.m2 * self.l1 * self.lc2 * q[1].cos();
+        let k = self.m2 * self.l1 * self.lc2 * libm::cos(q[1]);
         let m11 = i1 + i2 + self.m2 * self.l1 * self.l1 + 2.0 * k;
         let m12 = i2 + k;
         Matrix2::new(m11, m12, m12, i2)
@@ -96,14 +96,14 @@ impl Robot {
 
     /// C(q, q̇), Eq 55, with C0 = m2·l1·lc2·sin q2.
     pub fn coriolis(&self, q: &Vector2<f64>, dq: &Vector2<f64>) -> Matrix2<f64> {
-        let c0 = self.m2 * self.l1 * self.lc2 * q[1].sin();
+        let c0 = self.m2 * self.l1 * self.lc2 * libm::sin(q[1]);
         Matrix2::new(-c0 * dq[1], -c0 * (dq[0] + dq[1]), c0 * dq[0], 0.0)
     }
 
     /// G(q), Eq 55.
     pub fn gravity(&self, q: &Vector2<f64>) -> Vector2<f64> {
-        let c1 = q[0].cos();
-        let c12 = (q[0] + q[1]).cos();
+        let c1 = libm::cos(q[0]);
+        let c12 = libm::cos(q[0] + q[1]);
         let g2 = self.m2 * self.lc2 * self.g * c12;
         Vector2::new(
             (self.m1 * self.lc1 + self.m2 * self.l1) * self.g * c1 + g2,
@@ -115,8 +115,8 @@ impl Robot {
     pub fn end_point(&self, q: &Vector2<f64>) -> Vector2<f64> {
         let q12 = q[0] + q[1];
         Vector2::new(
-            self.l1 * q[0].cos() + self.l2 * q12.cos(),
-            self.l1 * q[0].sin() + self.l2 * q12.sin(),
+            self.l1 * libm::cos(q[0]) + self.l2 * libm::cos(q12),
+            self.l1 * libm::sin(q[0]) + self.l2 * libm::sin(q12),
         )
     }
 
@@ -171,7 +171,7 @@ pub fn sym_eigenvalues(a: &Matrix2<f64>) -> (f64, f64) {
     let m = 0.5 * (a[(0, 0)] + a[(1, 1)]);
     let off = 0.5 * (a[(0, 1)] + a[(1, 0)]);
     let half_diff = 0.5 * (a[(0, 0)] - a[(1, 1)]);
-    let r = half_diff.hypot(off);
+    let r = libm::hypot(half_diff, off);
     (m - r, m + r)
 }
 
@@ -204,8 +204,8 @@ mod tests {
     fn gravity_is_the_gradient_of_potential_energy() {
         let r = Robot::default();
         let potential = |q: &Vector2<f64>| {
-            r.g * (r.m1 * r.lc1 * q[0].sin()
-                + r.m2 * (r.l1 * q[0].sin() + r.lc2 * (q[0] + q[1]).sin()))
+            r.g * (r.m1 * r.lc1 * libm::sin(q[0])
+                + r.m2 * (r.l1 * libm::sin(q[0]) + r.lc2 * libm::sin(q[0] + q[1])))
         };
         let q = Vector2::new(0.61, -1.13);
         let h = 1e-6;

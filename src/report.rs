@@ -213,7 +213,9 @@ impl Summary {
         c.n += 1;
         c.mode_samples[mode as usize] += 1;
         c.lambda_min_l = row[col("lambda_min_L")];
-        c.peak_tau = c.peak_tau.max(row[col("tau1")].hypot(row[col("tau2")]));
+        c.peak_tau = c
+            .peak_tau
+            .max(libm::hypot(row[col("tau1")], row[col("tau2")]));
         if let Some(prev) = self.last_mode {
             if prev != mode {
                 self.switches.push(Switch {

@@ -36,7 +36,7 @@ pub struct Desired {
 
 impl Trajectory {
     pub fn at(&self, t: f64) -> Desired {
-        let (s, c) = (self.omega * t).sin_cos();
+        let (s, c) = libm::sincos(self.omega * t);
         let [a1, a2] = self.amplitude;
         let w = self.omega;
         Desired {

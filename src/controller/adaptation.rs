@@ -90,7 +90,7 @@ pub fn parameters(r: &Robot) -> Theta {
 
 /// M(q) of an estimate (the inertial part of the module table).
 pub fn mass(th: &Theta, q: &Vector2<f64>) -> Matrix2<f64> {
-    mass_at(th, q[1].cos())
+    mass_at(th, libm::cos(q[1]))
 }
 
 /// M of an estimate at a posture whose cos q2 is known.
@@ -322,9 +322,9 @@ mod tests {
         // b1 starts at 0 and q̇r1 > 0 with s1 < 0 would take it below: clamped
         assert_eq!(th[5], 0.0);
         assert!(bound & (1 << 5) != 0);
-        let g4 = 1e-3 * p.gain_gravity * (q[0].cos() * s[0]);
+        let g4 = 1e-3 * p.gain_gravity * (libm::cos(q[0]) * s[0]);
         assert!((th[3] - (nominal[3] + g4)).abs() < 1e-12);
-        let g5 = 1e-3 * p.gain_gravity * ((q[0] + q[1]).cos() * (s[0] + s[1]));
+        let g5 = 1e-3 * p.gain_gravity * (libm::cos(q[0] + q[1]) * (s[0] + s[1]));
         assert!((th[4] - (nominal[4] + g5)).abs() < 1e-12);
         // k2 starts at 0 and s2 < 0 with q2 < 0 pushes it up; q1 > 0 with s1 < 0 would take
         // k1 below 0: clamped

@@ -32,7 +32,7 @@ mod tests {
             v = advance(&v, &tau, &m, &b, h);
         }
         // After one time constant (M/B = 2 s) the first-order response is at 1 − 1/e.
-        let expect = (1.0 - (-1.0f64).exp()) * 0.1;
+        let expect = (1.0 - libm::exp(-1.0f64)) * 0.1;
         assert!((v[0] - expect).abs() < 1e-4, "{}", v[0]);
         for _ in 0..100_000 {
             v = advance(&v, &tau, &m, &b, h);

@@ -10,7 +10,7 @@ pub fn mu(s_norm: f64, s_min: f64) -> f64 {
     if s_norm >= s_min {
         1.0
     } else {
-        (s_norm * PI / (2.0 * s_min)).sin().powi(2)
+        libm::sin(s_norm * PI / (2.0 * s_min)).powi(2)
     }
 }
 
@@ -22,17 +22,15 @@ pub fn c_of_tau(tau_h: &Vector2<f64>, s: &Vector2<f64>, theta_c: f64) -> Vector2
         return Vector2::zeros();
     }
     let cos = (tau_h.dot(s) / (nt * ns)).clamp(-1.0, 1.0);
-    let theta = cos.acos();
+    let theta = libm::acos(cos);
     if theta < theta_c {
         *tau_h
     } else if theta <= FRAC_PI_2 {
         let side = (s[0] * tau_h[1] - s[1] * tau_h[0]).signum();
-        let (sn, cs) = (side * theta_c).sin_cos();
+        let (sn, cs) = libm::sincos(side * theta_c);
         let u = s / ns;
         let s_c = Vector2::new(cs * u[0] - sn * u[1], sn * u[0] + cs * u[1]);
-        let fade = ((theta - theta_c) * PI / (2.0 * (FRAC_PI_2 - theta_c)))
-            .cos()
-            .powi(2);
+        let fade = libm::cos((theta - theta_c) * PI / (2.0 * (FRAC_PI_2 - theta_c))).powi(2);
         s_c * (nt * fade)
     } else {
         Vector2::zeros()
@@ -56,7 +54,7 @@ mod tests {
     const THETA_C: f64 = 4.0 * PI / 9.0;
 
     fn at_angle(theta: f64, len: f64) -> Vector2<f64> {
-        Vector2::new(theta.cos(), theta.sin()) * len
+        Vector2::new(libm::cos(theta), libm::sin(theta)) * len
     }
 
     #[test]
@@ -88,9 +86,9 @@ mod tests {
         let s = Vector2::new(0.0, 1.0);
         let theta = 0.5 * (THETA_C + FRAC_PI_2);
         // rotate s by +θ
-        let tau = Vector2::new(-theta.sin(), theta.cos()) * 2.0;
+        let tau = Vector2::new(-libm::sin(theta), libm::cos(theta)) * 2.0;
         let c = c_of_tau(&tau, &s, THETA_C);
-        let angle = (c.dot(&s) / c.norm()).acos();
+        let angle = libm::acos(c.dot(&s) / c.norm());
         assert!((angle - THETA_C).abs() < 1e-12);
         // Half-way through the band the fade is cos²(π/4) = 1/2.
         assert!((c.norm() - 1.0).abs() < 1e-12);

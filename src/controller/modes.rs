@@ -60,7 +60,7 @@ pub fn alpha(r_par: f64, c: f64, d: f64) -> f64 {
         1.0
     } else if r_par < c {
         let x = (r_par - d) * std::f64::consts::PI / (2.0 * (c - d));
-        1.0 - x.sin().powi(2)
+        1.0 - libm::sin(x).powi(2)
     } else {
         0.0
     }
@@ -123,7 +123,7 @@ impl AlphaSmoother {
             1.0
         };
         self.value =
-            self.start_value + (self.target - self.start_value) * (x * FRAC_PI_2).sin().powi(2);
+            self.start_value + (self.target - self.start_value) * libm::sin(x * FRAC_PI_2).powi(2);
         self.value
     }
 }
@@ -161,7 +161,7 @@ impl BetaExit {
             if x >= 1.0 {
                 0.0
             } else {
-                (x * FRAC_PI_2).cos().powi(2)
+                libm::cos(x * FRAC_PI_2).powi(2)
             }
         } else {
             0.0

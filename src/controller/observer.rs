@@ -108,7 +108,8 @@ mod tests {
             obs.sample(&th, &Posture::new(&q), &q, &dq, gain);
             let t = k as f64 * h;
             // a commanded torque that moves the leg about: gravity plus a wobble
-            let tau = robot.gravity(&q) + Vector2::new((3.0 * t).sin() * 5.0, (2.0 * t).cos());
+            let tau =
+                robot.gravity(&q) + Vector2::new(libm::sin(3.0 * t) * 5.0, libm::cos(2.0 * t));
             obs.apply(&tau, h);
             let n = 20;
             let dt = h / n as f64;

@@ -68,8 +68,8 @@ impl Homing {
         }
         let x = x.max(0.0);
         let u = x * FRAC_PI_2;
-        let sigma = u.sin().powi(2);
-        let sigma_dot = (2.0 * u).sin() * FRAC_PI_2 / self.duration;
+        let sigma = libm::sin(u).powi(2);
+        let sigma_dot = libm::sin(2.0 * u) * FRAC_PI_2 / self.duration;
         let offset = path.q - self.q_start;
         Some(Desired {
             q: self.q_start + offset * sigma,

@@ -35,8 +35,8 @@ impl Brake {
             return (Vector2::zeros(), Vector2::zeros());
         }
         let u = x * PI / 2.0;
-        let rho = u.cos().powi(2);
-        let rho_dot = -(2.0 * u).sin() * PI / (2.0 * t_brake);
+        let rho = libm::cos(u).powi(2);
+        let rho_dot = -libm::sin(2.0 * u) * PI / (2.0 * t_brake);
         (self.dq_stop * rho, self.dq_stop * rho_dot)
     }
 
@@ -49,7 +49,7 @@ impl Brake {
         if x >= 1.0 {
             return self.dq_stop * (t_brake / 2.0);
         }
-        self.dq_stop * (t_brake * (x / 2.0 + (PI * x).sin() / (2.0 * PI)))
+        self.dq_stop * (t_brake * (x / 2.0 + libm::sin(PI * x) / (2.0 * PI)))
     }
 
     /// The position hold of a stop anchored at `anchor` (docs/paper-flaws.md, the stop that
@@ -363,7 +363,7 @@ mod tests {
         assert!((a + b.dq_stop * (PI / (2.0 * TB))).norm() < 1e-12);
         // a quarter in: cos²(π/8)
         let (v, _) = b.reference(b.t_stop + TB / 4.0, TB);
-        let rho = (PI / 8.0).cos().powi(2);
+        let rho = libm::cos(PI / 8.0).powi(2);
         assert!((v - b.dq_stop * rho).norm() < 1e-15);
         let zero = (Vector2::zeros(), Vector2::zeros());
         assert_eq!(b.reference(b.t_stop + TB, TB), zero);

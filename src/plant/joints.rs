@@ -40,7 +40,7 @@ impl Joints {
     pub fn torque(&self, q: &Vector2<f64>, dq: &Vector2<f64>) -> Vector2<f64> {
         Vector2::from_fn(|j, _| {
             -self.b[j] * dq[j]
-                - self.fc[j] * (dq[j] / self.fc_speed).tanh()
+                - self.fc[j] * libm::tanh(dq[j] / self.fc_speed)
                 - self.k[j] * (q[j] - self.q_rest[j])
         })
     }
@@ -67,7 +67,7 @@ mod tests {
         let q = Vector2::new(0.7, -1.1);
         let dq = Vector2::new(0.2, -0.004);
         let tau = j.torque(&q, &dq);
-        let expected0 = -0.5 * 0.2 - 0.3 * (20.0f64).tanh() - 2.0 * 0.2;
+        let expected0 = -0.5 * 0.2 - 0.3 * libm::tanh(20.0f64) - 2.0 * 0.2;
         let expected1 = -0.2 * -0.004 - 5.0 * (-1.1 + 1.0);
         assert!((tau[0] - expected0).abs() < 1e-12);
         assert!((tau[1] - expected1).abs() < 1e-12);

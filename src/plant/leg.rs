@@ -175,8 +175,8 @@ mod tests {
             let kin = 0.5 * l.dq.dot(&(l.robot.mass(&l.q) * l.dq));
             let r = &l.robot;
             let pot = r.g
-                * (r.m1 * r.lc1 * l.q[0].sin()
-                    + r.m2 * (r.l1 * l.q[0].sin() + r.lc2 * (l.q[0] + l.q[1]).sin()));
+                * (r.m1 * r.lc1 * libm::sin(l.q[0])
+                    + r.m2 * (r.l1 * libm::sin(l.q[0]) + r.lc2 * libm::sin(l.q[0] + l.q[1])));
             kin + pot
         };
         let e0 = energy(&leg);

@@ -288,7 +288,7 @@ impl Scenario {
             }
             let edge = x.min(p.duration - x);
             let w = if p.ramp > 0.0 && edge < p.ramp {
-                (edge / p.ramp * std::f64::consts::FRAC_PI_2).sin().powi(2)
+                libm::sin(edge / p.ramp * std::f64::consts::FRAC_PI_2).powi(2)
             } else {
                 1.0
             };
