@@ -262,7 +262,7 @@
       <Real unit="1" min="0" max="1" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="L_max" valueReference="64" description="bound on lambda_max(L); default m_min/(2 ts) from the smallest inertia (beyond the paper)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0" start="55.05448013755076"/>
+      <Real unit="N.m.s/rad" min="0" start="55.05448013755121"/>
     </ScalarVariable>
     <ScalarVariable name="T_beta" valueReference="65" description="time over which beta leaves 1 at the end of a stop (beyond the paper)" causality="parameter" variability="fixed">
       <Real unit="s" min="0" start="2"/>

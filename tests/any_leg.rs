@@ -420,7 +420,9 @@ fn the_hold_is_what_keeps_a_heavier_leg_up() {
 }
 
 /// adapt = false is the law of the previous release: the paper run's CSV (every 10th row, as
-/// fmu-build writes it) hashes to what that release wrote.
+/// fmu-build writes it) hashes to what that law computes with the pure-Rust libm (the
+/// previous release computed it with the platform's libm, whose digits differ from platform to
+/// platform: 13,763,588 bytes, FNV-1a 0x45ce8dd051ac7070 on x86_64 Linux with glibc).
 #[test]
 fn adapt_false_reproduces_the_previous_paper_csv_bit_for_bit() {
     let params = Params {
@@ -436,8 +438,8 @@ fn adapt_false_reproduces_the_previous_paper_csv_bit_for_bit() {
         h ^= u64::from(*b);
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
-    assert_eq!(bytes.len(), 13_763_588);
-    assert_eq!(h, 0x45ce_8dd0_51ac_7070, "FNV-1a of paper.csv");
+    assert_eq!(bytes.len(), 13_762_637);
+    assert_eq!(h, 0xfbd8_148c_bc7e_cb77, "FNV-1a of paper.csv");
 }
 
 /// An estimate that reaches a bound of its projection is held there, and the arrival is

@@ -134,7 +134,7 @@
     <Float64 name="qd_omega" valueReference="61" description="Eq 56 angular frequency" causality="parameter" variability="fixed" unit="rad/s" start="0.6283185307179586"/>
     <Float64 name="ts" valueReference="62" description="controller sample time: resolution of the learning buffers (T must be a whole number of ts)" causality="parameter" variability="fixed" unit="s" min="0" start="0.001"/>
     <Float64 name="gamma_margin" valueReference="63" description="gamma_j is kept in [-1 + margin, 1 - margin] (beyond the paper)" causality="parameter" variability="fixed" unit="1" min="0" max="1" start="0.05"/>
-    <Float64 name="L_max" valueReference="64" description="bound on lambda_max(L); default m_min/(2 ts) from the smallest inertia (beyond the paper)" causality="parameter" variability="fixed" unit="N.m.s/rad" min="0" start="55.05448013755076"/>
+    <Float64 name="L_max" valueReference="64" description="bound on lambda_max(L); default m_min/(2 ts) from the smallest inertia (beyond the paper)" causality="parameter" variability="fixed" unit="N.m.s/rad" min="0" start="55.05448013755121"/>
     <Float64 name="T_beta" valueReference="65" description="time over which beta leaves 1 at the end of a stop (beyond the paper)" causality="parameter" variability="fixed" unit="s" min="0" start="2"/>
     <Float64 name="T_brake" valueReference="66" description="time over which q_dot_ref is braked to 0 when a stop begins (beyond the paper)" causality="parameter" variability="fixed" unit="s" min="0" start="0.5"/>
     <Float64 name="tau_max" valueReference="67" description="supervisor: per-joint torque limit" causality="parameter" variability="tunable" unit="N.m" min="0" start="200"/>
