@@ -98,7 +98,7 @@ pub fn gains(h: f64, p: &Params, seen: f64, start: Start) -> Gains {
     let tau = loop_delay(h, p, seen);
     let cut = if start.weight > 0.0 && start.delay > tau {
         let w = start.weight.min(1.0);
-        hold_cut(start.delay, p).powf(w) * hold_cut(tau, p).powf(1.0 - w)
+        libm::pow(hold_cut(start.delay, p), w) * libm::pow(hold_cut(tau, p), 1.0 - w)
     } else {
         hold_cut(tau, p)
     };
