@@ -1,7 +1,9 @@
-//! A Gauss–Seidel master for a controller FMU and a plant FMU that follow the rehab-fmu
-//! interface contract: at each communication point t it reads the plant's outputs, sets them
-//! on the controller, steps the controller over [t, t+h], sets the controller's command on the
-//! plant and steps the plant.
+//! A master for a controller FMU and a plant FMU that follow the rehab-fmu interface contract.
+//! Gauss–Seidel (the default): at each communication point t it reads the plant's outputs, sets
+//! them on the controller, steps the controller over [t, t+h], sets the controller's command on
+//! the plant and steps the plant. Jacobi ([`Coupling::Jacobi`]): both FMUs step on the values
+//! of the communication point, so the plant steps over [t, t+h] on the controller's outputs at
+//! t, those of its step over [t−h, t] (at the start time, those of initialization).
 
 use crate::{Error, Fmu, Instance, Library, ModelDescription, Status, VarType};
 
@@ -84,6 +86,19 @@ impl Group {
     }
 }
 
+/// How the master passes values between the two FMUs at a communication point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coupling {
+    /// the plant steps on the controller's outputs of the step just taken
+    #[default]
+    GaussSeidel,
+    /// both step on the values of the communication point: the plant on the controller's
+    /// outputs before the controller's step (at the start time, those of initialization, for
+    /// which the plant's initial outputs are set on the controller in initialization mode), as
+    /// a master that steps every FMU on the last point's values does
+    Jacobi,
+}
+
 /// Settings of one co-simulation.
 #[derive(Debug, Clone)]
 pub struct Options {
@@ -96,6 +111,7 @@ pub struct Options {
     pub plant_params: Vec<(String, String)>,
     /// log every category (logEvents is always on)
     pub log_all: bool,
+    pub coupling: Coupling,
 }
 
 impl Default for Options {
@@ -107,6 +123,7 @@ impl Default for Options {
             controller_params: Vec::new(),
             plant_params: Vec::new(),
             log_all: false,
+            coupling: Coupling::GaussSeidel,
         }
     }
 }
@@ -131,6 +148,8 @@ pub struct Master {
     controller_to_plant: Links,
     groups: [Group; 2],
     buf_in: Vec<f64>,
+    /// the controller's outputs at the communication point, for the plant under Jacobi
+    held: Vec<f64>,
     pub options: Options,
     k: u64,
 }
@@ -278,6 +297,17 @@ impl Master {
                 return Err(init_failure(inst, "fmi2EnterInitializationMode", s));
             }
         }
+        if options.coupling == Coupling::Jacobi {
+            // The plant steps first on the controller's outputs at the start time: let them
+            // answer the plant's initial outputs, as a master that applies its connections in
+            // initialization mode does (libcosim).
+            let mut buf = vec![0.0; plant_to_controller.from.len()];
+            ok(
+                p.get_real(&plant_to_controller.from, &mut buf),
+                "fmi2GetReal",
+            )?;
+            ok(c.set_real(&plant_to_controller.to, &buf), "fmi2SetReal")?;
+        }
         for inst in [&c, &p] {
             let s = inst.exit_initialization_mode();
             if !s.is_success() {
@@ -292,6 +322,7 @@ impl Master {
             controller_to_plant,
             groups,
             buf_in: vec![0.0; 6],
+            held: vec![0.0; CONTROLLER_TO_PLANT.len()],
             options,
             k: 0,
         })
@@ -317,11 +348,20 @@ impl Master {
     }
 
     /// One communication step. `row` receives the recorded columns: the plant's outputs at t
-    /// and the controller's command for [t, t+h]. Returns the controller's step status
-    /// (fmi2Warning when its supervisor stopped the robot).
+    /// and the controller's outputs after its step over [t, t+h] (under Jacobi the plant
+    /// applies those over the next step). Returns the controller's step status (fmi2Warning
+    /// when its supervisor stopped the robot).
     pub fn step(&mut self, row: &mut [f64]) -> Result<Status, Error> {
         let t = self.time();
         let h = self.options.step;
+        let jacobi = self.options.coupling == Coupling::Jacobi;
+        if jacobi {
+            let from = &self.controller_to_plant.from;
+            ok(
+                self.controller.get_real(from, &mut self.held),
+                "fmi2GetReal",
+            )?;
+        }
         self.transfer(false)?;
         let cs = self.controller.do_step(t, h, true);
         if !cs.is_success() {
@@ -332,7 +372,12 @@ impl Master {
         }
         self.record(Side::Controller, row)?;
         self.record(Side::Plant, row)?;
-        self.transfer(true)?;
+        if jacobi {
+            let to = &self.controller_to_plant.to;
+            ok(self.plant.set_real(to, &self.held), "fmi2SetReal")?;
+        } else {
+            self.transfer(true)?;
+        }
         let ps = self.plant.do_step(t, h, true);
         if !ps.is_success() {
             return Err(Error::Status {

@@ -1,18 +1,26 @@
 //! The command line.
 
 use crate::params;
-use crate::run::{self, Config, Failure};
+use crate::run::{self, Config, Failure, COUPLINGS};
 use std::io::Write;
 use std::path::PathBuf;
 
 pub const USAGE: &str = "\
 usage: rehab-cosim --controller C.fmu --leg L.fmu [--start T] [--stop S] [--step H]
-                   [--set NAME=VALUE ...] [--params FILE ...] [--out run.csv] [--every N]
+                   [--coupling gauss-seidel|jacobi] [--set NAME=VALUE ...] [--params FILE ...]
+                   [--out run.csv] [--every N]
        rehab-cosim --controller C.fmu --leg L.fmu --list
 
-Couples a controller FMU and a leg FMU that follow the rehab-fmu interface contract,
-Gauss-Seidel at step H (default: the controller's DefaultExperiment, 0 to 280 s at 1 ms),
-and prints a one-line JSON summary on stdout.
+Couples a controller FMU and a leg FMU that follow the rehab-fmu interface contract at
+communication step H (default: the controller's DefaultExperiment, 0 to 280 s at 1 ms), and
+prints a one-line JSON summary on stdout.
+
+  --coupling C      how the two pass values at each communication point t:
+                    gauss-seidel (default): the leg's outputs at t go to the controller, it
+                      steps, and the leg steps on the command it has just computed;
+                    jacobi: both step on the values at t, as OSP libcosim's fixed-step
+                      algorithm does: the leg applies each command one step late (over the
+                      first step, the controller's outputs after initialization).
 
   --set NAME=VALUE  set a parameter or input before initialization; NAME may be qualified
                     (controller.a=0.3, leg.scenario=weak); a bare name goes to the FMU that
@@ -20,7 +28,8 @@ and prints a one-line JSON summary on stdout.
   --params FILE     parameters from a TOML file (or JSON if FILE ends in .json):
                     [controller] and [leg] tables, or top-level NAME = VALUE. Applied in
                     order before every --set.
-  --out FILE        write the run as CSV: time, the controller's outputs, the leg's
+  --out FILE        write the run as CSV: time, the controller's outputs, the leg's (a row
+                    at t: the leg's outputs at t, the command the controller computed at t)
   --every N         write every N-th step to the CSV (default 10; 1 writes all)
   --list            list what either FMU lets you set, and exit
 
@@ -38,6 +47,20 @@ fn number(flag: &str, v: &str) -> Result<f64, Failure> {
     v.trim()
         .parse()
         .map_err(|e| Failure::input(format!("{flag} {v}: {e}")))
+}
+
+fn coupling(v: &str) -> Result<fmi_import::master::Coupling, Failure> {
+    let v = v.trim();
+    COUPLINGS
+        .iter()
+        .find(|(name, _)| *name == v)
+        .map(|(_, c)| *c)
+        .ok_or_else(|| {
+            Failure::input(format!(
+                "--coupling {v}: unknown coupling; the choices are gauss-seidel (the default) \
+                 and jacobi"
+            ))
+        })
 }
 
 /// Parse the arguments (without the program name). `--flag value` and `--flag=value` both work.
@@ -71,6 +94,7 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> Result<Command, Failure>
             "--start" => cfg.start = Some(number("--start", &value()?)?),
             "--stop" => cfg.stop = Some(number("--stop", &value()?)?),
             "--step" => cfg.step = Some(number("--step", &value()?)?),
+            "--coupling" => cfg.coupling = coupling(&value()?)?,
             "--set" => sets.push(value()?),
             "--params" => files.push(PathBuf::from(value()?)),
             "--out" => cfg.out = Some(PathBuf::from(value()?)),
@@ -129,6 +153,7 @@ pub fn main(args: impl IntoIterator<Item = String>) -> Result<(), Failure> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fmi_import::master::Coupling;
 
     fn args(s: &str) -> Vec<String> {
         s.split_whitespace().map(String::from).collect()
@@ -151,10 +176,30 @@ mod tests {
         assert_eq!(cfg.assignments.len(), 2);
         assert_eq!(cfg.assignments[1].name, "scenario");
         assert_eq!(cfg.out, Some(PathBuf::from("r.csv")));
+        assert_eq!(cfg.coupling, Coupling::GaussSeidel);
+        for (text, want) in [
+            ("--coupling jacobi", Coupling::Jacobi),
+            ("--coupling=gauss-seidel", Coupling::GaussSeidel),
+        ] {
+            let Command::Run(cfg) = parse(args(&format!("--controller c --leg l {text}"))).unwrap()
+            else {
+                panic!("expected a run")
+            };
+            assert_eq!(cfg.coupling, want, "{text}");
+        }
     }
 
     #[test]
     fn refuses_what_it_cannot_read() {
+        let e = parse(args("--controller c --leg l --coupling parallel")).unwrap_err();
+        assert_eq!(e.code, 2);
+        assert!(
+            e.message.contains("--coupling parallel")
+                && e.message.contains("gauss-seidel")
+                && e.message.contains("jacobi"),
+            "{}",
+            e.message
+        );
         let err = |s: &str| parse(args(s)).unwrap_err();
         assert!(err("--leg l.fmu")
             .message

@@ -1,5 +1,5 @@
 //! `rehab-cosim --controller C.fmu --leg L.fmu [--stop S] [--step H] [--set NAME=VALUE ...]
-//! [--params FILE] [--out run.csv]`: see `--help`.
+//! [--coupling gauss-seidel|jacobi] [--params FILE] [--out run.csv]`: see `--help`.
 
 use std::process::ExitCode;
 

@@ -1,10 +1,10 @@
 //! One co-simulation: unpack and check both FMUs, resolve the parameters, couple them with the
-//! importer's Gauss–Seidel [`Master`] and gather the CSV and the summary.
+//! importer's [`Master`] (Gauss–Seidel, or Jacobi) and gather the CSV and the summary.
 
 use crate::contract::{self, SUPERVISOR_STOP};
 use crate::params::{self, Assignment};
 use crate::summary::{Report, Sample, Summary};
-use fmi_import::master::{Master, Options, PLANT_TO_CONTROLLER};
+use fmi_import::master::{Coupling, Master, Options, PLANT_TO_CONTROLLER};
 use fmi_import::{Causality, Fmu, Instance, ModelDescription, Status, VarType};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -33,6 +33,20 @@ impl Failure {
     }
 }
 
+/// The couplings `--coupling` takes, by name (the first is the default).
+pub const COUPLINGS: [(&str, Coupling); 2] = [
+    ("gauss-seidel", Coupling::GaussSeidel),
+    ("jacobi", Coupling::Jacobi),
+];
+
+/// The name `--coupling` gives `c`.
+pub fn coupling_name(c: Coupling) -> &'static str {
+    COUPLINGS
+        .iter()
+        .find(|(_, x)| *x == c)
+        .map_or("gauss-seidel", |(name, _)| name)
+}
+
 /// Everything one run needs.
 #[derive(Debug, Clone, Default)]
 pub struct Config {
@@ -42,6 +56,7 @@ pub struct Config {
     pub start: Option<f64>,
     pub stop: Option<f64>,
     pub step: Option<f64>,
+    pub coupling: Coupling,
     /// in order: later assignments to the same variable win
     pub assignments: Vec<Assignment>,
     /// the CSV to write, if any
@@ -166,6 +181,7 @@ pub fn experiment(cfg: &Config, controller: &ModelDescription) -> Result<Options
         start,
         stop,
         step,
+        coupling: cfg.coupling,
         ..Options::default()
     })
 }
@@ -185,6 +201,7 @@ pub fn run(cfg: &Config) -> Result<Report, Failure> {
     let at = |name: &str| index(&cols, name).expect("checked by the contract");
     let (i_mode, i_cycle, i_e) = (at("mode"), at("cycle"), at("e_norm"));
     let (i_tau1, i_tau2) = (at("tau1"), at("tau2"));
+    let (i_dq1, i_dq2) = (at("dq1"), at("dq2"));
     let i_sup = index(&cols, SUPERVISOR_STOP);
     // Integer and Boolean columns are written without a fraction.
     let integral: Vec<bool> = cols
@@ -258,6 +275,8 @@ pub fn run(cfg: &Config) -> Result<Report, Failure> {
             e_norm: row[i_e],
             tau1: row[i_tau1],
             tau2: row[i_tau2],
+            dq1: row[i_dq1],
+            dq2: row[i_dq2],
             supervisor_stop: i_sup.map(|i| row[i] != 0.0),
         });
         if let Some((w, path)) = csv.as_mut() {
@@ -292,6 +311,7 @@ pub fn run(cfg: &Config) -> Result<Report, Failure> {
     report.start = start;
     report.stop = stop;
     report.step = step;
+    report.coupling = coupling_name(cfg.coupling).to_string();
     let to_map = |v: Vec<(String, String)>| v.into_iter().collect::<BTreeMap<_, _>>();
     report.set.insert("controller".into(), to_map(cp));
     report.set.insert("leg".into(), to_map(lp));

@@ -17,6 +17,9 @@ pub struct Sample {
     pub e_norm: f64,
     pub tau1: f64,
     pub tau2: f64,
+    /// the leg's speed readings at t
+    pub dq1: f64,
+    pub dq2: f64,
     /// `None` when the controller has no `supervisor_stop` output
     pub supervisor_stop: Option<bool>,
 }
@@ -40,6 +43,8 @@ pub struct Report {
     pub start: f64,
     pub stop: f64,
     pub step: f64,
+    /// how the master coupled the two: "gauss-seidel" or "jacobi" (`--coupling`)
+    pub coupling: String,
     pub steps: u64,
     /// entries into safety-stop during the run; a start in safety-stop (the approach to the
     /// path when ‖e(0)‖ ≥ a) is not one of them, see `initial_stop_s`
@@ -61,6 +66,9 @@ pub struct Report {
     /// peak ‖τ‖ = hypot(tau1, tau2) and when it happened (null if a torque was not finite)
     pub peak_tau: f64,
     pub peak_tau_t: f64,
+    /// the largest |dq1|, |dq2| the leg reported, rad/s (its speed readings: with a sensor
+    /// delay, the true speed that much earlier; null if a reading was not finite)
+    pub max_abs_dq: f64,
     /// rising edges of `supervisor_stop` and the time it was true (null without that output)
     pub supervisor_stop_count: Option<u64>,
     pub supervisor_stop_s: Option<f64>,
@@ -100,6 +108,7 @@ pub struct Summary {
     sum_e2: f64,
     peak_tau: f64,
     peak_tau_t: f64,
+    max_abs_dq: f64,
     sup_seen: bool,
     sup_last: bool,
     sup_edges: u64,
@@ -128,6 +137,7 @@ impl Summary {
             sum_e2: 0.0,
             peak_tau: 0.0,
             peak_tau_t: 0.0,
+            max_abs_dq: 0.0,
             sup_seen: false,
             sup_last: false,
             sup_edges: 0,
@@ -182,6 +192,13 @@ impl Summary {
             self.peak_tau = tau;
             self.peak_tau_t = s.t;
         }
+        // NaN sticks, as for the torque
+        let dq = s.dq1.abs().max(s.dq2.abs());
+        if self.max_abs_dq.is_nan() || s.dq1.is_nan() || s.dq2.is_nan() {
+            self.max_abs_dq = f64::NAN;
+        } else if dq > self.max_abs_dq {
+            self.max_abs_dq = dq;
+        }
         if let Some(sup) = s.supervisor_stop {
             self.sup_seen = true;
             if sup && !self.sup_last {
@@ -215,6 +232,7 @@ impl Summary {
             start: 0.0,
             stop: 0.0,
             step: h,
+            coupling: String::new(),
             steps: self.n,
             safety_stop_count: self.stop_entries,
             first_stop_t: self.first_stop_t,
@@ -236,6 +254,7 @@ impl Summary {
                 .collect(),
             peak_tau: self.peak_tau,
             peak_tau_t: self.peak_tau_t,
+            max_abs_dq: self.max_abs_dq,
             supervisor_stop_count: self.sup_seen.then_some(self.sup_edges),
             supervisor_stop_s: self.sup_seen.then_some(self.sup_n as f64 * h),
             supervisor_events: self.events,
@@ -259,6 +278,8 @@ mod tests {
             e_norm: e,
             tau1: tau.0,
             tau2: tau.1,
+            dq1: 0.0,
+            dq2: 0.0,
             supervisor_stop: Some(sup),
         }
     }
@@ -326,6 +347,24 @@ mod tests {
         assert_eq!(r.mode_share.other, 1.0);
         let json = serde_json::to_string(&r).unwrap();
         assert!(json.contains("\"supervisor_stop_count\":null"), "{json}");
+    }
+
+    #[test]
+    fn the_fastest_speed_reading_of_either_joint() {
+        let mut sum = Summary::new(1.0);
+        for (dq1, dq2) in [(0.5, -0.2), (-1.5, 0.3), (0.1, 1.2)] {
+            let mut x = s(0.0, 1.0, 1.0, 0.0, (0.0, 0.0), false);
+            (x.dq1, x.dq2) = (dq1, dq2);
+            sum.add(&x);
+        }
+        assert_eq!(sum.finish().max_abs_dq, 1.5);
+        let mut sum = Summary::new(1.0);
+        for dq2 in [1.0, f64::NAN, 2.0] {
+            let mut x = s(0.0, 1.0, 1.0, 0.0, (0.0, 0.0), false);
+            x.dq2 = dq2;
+            sum.add(&x);
+        }
+        assert!(sum.finish().max_abs_dq.is_nan());
     }
 
     #[test]

@@ -5,7 +5,7 @@ use rehab_fmu::controller::modes::Mode;
 use rehab_fmu::controller::params::Params;
 use rehab_fmu::plant::scenario::Scenario;
 use rehab_fmu::report::{self, Summary};
-use rehab_fmu::sim::simulate;
+use rehab_fmu::sim::{simulate, ClosedLoop, Coupling};
 use serde_json::Value;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -467,4 +467,199 @@ fn a_leg_that_is_not_the_model_runs_the_paper_course() {
             "{paper_law:?}: {off}"
         );
     }
+}
+
+/// `--coupling jacobi` through the FMUs is the in-process closed loop coupled Jacobi: every
+/// contract column of every row, the first step's (the leg on the controller's outputs after
+/// initialization) included. The summary says which coupling ran.
+#[test]
+fn jacobi_through_the_fmus_is_the_in_process_jacobi_loop() {
+    let dir = scratch("jacobi");
+    let csv = dir.join("run.csv");
+    let s = summary(&[
+        "--stop",
+        "12",
+        "--coupling",
+        "jacobi",
+        "--out",
+        csv.to_str().unwrap(),
+        "--every",
+        "1",
+    ]);
+    assert_eq!(s["coupling"], "jacobi");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let mut sim = ClosedLoop::new(
+        Params::default(),
+        Scenario::built_in("paper").unwrap(),
+        1e-3,
+    )
+    .unwrap()
+    .coupled(Coupling::Jacobi);
+    let mut records = Vec::new();
+    sim.run_until(12.0, |r| records.push(*r));
+    assert_eq!(rows.len(), records.len());
+    let mut gauss_seidel = simulate(
+        Params::default(),
+        Scenario::built_in("paper").unwrap(),
+        1e-3,
+        12.0,
+    )
+    .unwrap()
+    .into_iter();
+    let mut differs_from_gauss_seidel = false;
+    for (i, (row, rec)) in rows.iter().zip(&records).enumerate() {
+        let want = rec.row();
+        let gs = gauss_seidel.next().unwrap().row();
+        for (j, name) in report::COLUMNS.iter().enumerate() {
+            if *name == "resume" {
+                continue;
+            }
+            let got = row[header.iter().position(|h| h == name).unwrap()];
+            assert!(close(got, want[j]), "row {i} {name}: {got} vs {}", want[j]);
+            differs_from_gauss_seidel |= !close(got, gs[j]);
+        }
+    }
+    // (the coupling reached the master: the leg's answer is not the Gauss–Seidel loop's)
+    assert!(differs_from_gauss_seidel);
+}
+
+#[test]
+fn jacobi_at_1_ms_leaves_the_initial_stop_within_10_ms_of_gauss_seidel() {
+    let default = with_sets("30", &["leg.scenario=weak"], &[]);
+    let gauss_seidel = with_sets("30", &["leg.scenario=weak"], &["--coupling=gauss-seidel"]);
+    let jacobi = with_sets("30", &["leg.scenario=weak"], &["--coupling", "jacobi"]);
+    assert_eq!(default["coupling"], "gauss-seidel");
+    assert_eq!(gauss_seidel["coupling"], "gauss-seidel");
+    // Gauss–Seidel named is the default, figure for figure.
+    let mut a = default.as_object().unwrap().clone();
+    let mut b = gauss_seidel.as_object().unwrap().clone();
+    a.remove("wall_s");
+    b.remove("wall_s");
+    assert_eq!(a, b);
+    let (e_gs, e_j) = (f(&default["initial_stop_s"]), f(&jacobi["initial_stop_s"]));
+    assert!(
+        (e_gs - e_j).abs() <= 0.010,
+        "exit {e_gs} s vs {e_j} s under Jacobi"
+    );
+    assert!((e_j - 4.435).abs() <= 0.010, "{jacobi}");
+    assert_eq!(jacobi["safety_stop_count"], 0, "{jacobi}");
+    assert_eq!(jacobi["supervisor_stop_count"], 0, "{jacobi}");
+    assert_ne!(jacobi["rms_e_per_cycle"], default["rms_e_per_cycle"]);
+}
+
+/// The issue's loops through the FMUs, on the paper's leg and a leg 20 % heavier, the `weak`
+/// patient for 30 s: Jacobi at 1–20 ms, Gauss–Seidel at 10 and 20 ms, and Gauss–Seidel at
+/// 1 ms with 0–20 ms of sensor delay. In each the initial stop ends within 0.05 s of 4.435 s,
+/// the supervisor never stops the robot, the weak patient is never stopped again, and the
+/// leg's speed readings (the true speed one delay earlier; the run is longer by the delay so
+/// that they cover the 30 s) stay within dq_max = 3 rad/s.
+#[test]
+fn the_slow_loops_of_the_issue_hold_through_the_fmus() {
+    let dir = scratch("slow");
+    let mut failures = Vec::new();
+    let mut cases: Vec<(&str, f64, u32)> = Vec::new();
+    for h in [1e-3, 2e-3, 5e-3, 10e-3, 20e-3] {
+        cases.push(("jacobi", h, 0));
+    }
+    for h in [10e-3, 20e-3] {
+        cases.push(("gauss-seidel", h, 0));
+    }
+    for delay in [5, 10, 15, 20] {
+        cases.push(("gauss-seidel", 1e-3, delay));
+    }
+    for leg in [&[][..], &["leg.m1=9.6", "leg.m2=9.6"][..]] {
+        for (i, (coupling, h, delay)) in cases.iter().enumerate() {
+            let csv = dir.join(format!("{i}-{}.csv", leg.len()));
+            let stop = (30.0 + *delay as f64 * 1e-3).to_string();
+            let delay_set = format!("leg.delay_steps={delay}");
+            let mut sets = vec!["leg.scenario=weak", delay_set.as_str()];
+            sets.extend_from_slice(leg);
+            let step = h.to_string();
+            let s = with_sets(
+                &stop,
+                &sets,
+                &[
+                    "--step",
+                    &step,
+                    "--coupling",
+                    coupling,
+                    "--out",
+                    csv.to_str().unwrap(),
+                    "--every",
+                    "1",
+                ],
+            );
+            let who = format!("{leg:?} {coupling} {} ms, delay {delay} ms", h * 1e3);
+            let exit = f(&s["initial_stop_s"]);
+            if (exit - 4.435).abs() > 0.05 {
+                failures.push(format!("{who}: exit at {exit} s"));
+            }
+            if s["supervisor_stop_count"] != 0 || s["safety_stop_count"] != 0 {
+                failures.push(format!(
+                    "{who}: stopped: {} {}",
+                    s["supervisor_stop_count"], s["supervisor_events"]
+                ));
+            }
+            let text = std::fs::read_to_string(&csv).unwrap();
+            let mut lines = text.lines();
+            let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+            let at = |n: &str| header.iter().position(|h| *h == n).unwrap();
+            let (i1, i2) = (at("dq1"), at("dq2"));
+            // (a NaN reading counts as the fastest: f64::max would drop it)
+            let fastest = lines
+                .map(|l| {
+                    let v: Vec<&str> = l.split(',').collect();
+                    let dq1: f64 = v[i1].parse().unwrap();
+                    let dq2: f64 = v[i2].parse().unwrap();
+                    if dq1.is_nan() || dq2.is_nan() {
+                        f64::NAN
+                    } else {
+                        dq1.abs().max(dq2.abs())
+                    }
+                })
+                .fold(0.0, |a: f64, b| if b.is_nan() || b > a { b } else { a });
+            if fastest.is_nan() || fastest > 3.0 {
+                failures.push(format!("{who}: a joint at {fastest} rad/s"));
+            }
+            // the summary's own figure is the same reading's
+            let max_abs_dq = f(&s["max_abs_dq"]);
+            assert!(
+                close(max_abs_dq, fastest),
+                "{who}: {max_abs_dq} vs {fastest}"
+            );
+            println!(
+                "{who}: exit {exit:.3} s, fastest reading {fastest:.3} rad/s, last-cycle RMS |e| {:.4} rad",
+                f(s["rms_e_per_cycle"].as_array().unwrap().last().unwrap())
+            );
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn an_unknown_coupling_is_refused_with_the_choices() {
+    let (c, l) = (fmu("RehabController"), fmu("Leg2Dof"));
+    let (c, l) = (c.to_str().unwrap(), l.to_str().unwrap());
+    let (code, e) = failure(&["--controller", c, "--leg", l, "--coupling", "parallel"]);
+    assert_eq!(code, 2);
+    assert!(
+        e.contains("--coupling parallel: unknown coupling")
+            && e.contains("gauss-seidel")
+            && e.contains("jacobi"),
+        "{e}"
+    );
+    let (code, e) = failure(&["--controller", c, "--leg", l, "--coupling"]);
+    assert_eq!(code, 2);
+    assert!(e.contains("--coupling needs a value"), "{e}");
+    let out = cosim(&["--help"]);
+    let help = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        help.contains("--coupling C") && help.contains("libcosim"),
+        "{help}"
+    );
 }
