@@ -136,6 +136,7 @@ def main(argv: list[str] | None = None) -> int:
                             "stop": r.stop,
                             "controller": r.controller,
                             "leg": r.leg,
+                            **({"loop": r.loop} if r.loop else {}),
                         }
                     )
                 )
@@ -144,6 +145,8 @@ def main(argv: list[str] | None = None) -> int:
                 + (f" (a sample of {sweep.total})" if sweep.total != len(sweep.runs) else ""),
                 file=sys.stderr,
             )
+            if sweep.loop_merged:
+                print(runner.merged_note(sweep), file=sys.stderr)
         elif args.command == "bench":
             from . import bench
 

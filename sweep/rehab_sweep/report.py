@@ -439,6 +439,105 @@ def success_markdown(
             )
         if len(failed) > max_failed:
             out.append(f"| ... | {len(failed) - max_failed} more | | | |")
+    return "\n".join(out) + "\n" + envelope_markdown(judged)
+
+
+# --- the loop's envelope ---------------------------------------------------------------------
+
+ENVELOPE_VALUES = 8  # an axis with more distinct values than this is cut into bins
+
+
+def applied_delay(row: dict[str, Any]) -> float:
+    """The leg's sensor delay in a row, s: `leg.delay_steps` (0 without it) communication
+    steps of the row's `step` (the controller's default without it)."""
+    n = _num(row.get("leg.delay_steps"))
+    n = 0.0 if math.isnan(n) else n
+    return round(n * loop_step(row), 12)
+
+
+def loop_step(row: dict[str, Any]) -> float:
+    """The communication step of a row, s."""
+    h = _num(row.get("step"))
+    return success_mod.DEFAULT_STEP if math.isnan(h) else h
+
+
+def coupling(row: dict[str, Any]) -> str:
+    """How the row's run was coupled: its `loop.coupling`, else rehab-cosim's default."""
+    return str(row.get("loop.coupling") or row.get("coupling") or "gauss-seidel")
+
+
+def _ms_axis(values: list[float]) -> list[tuple[float, float, str]]:
+    """Bins of an axis in ms: one per value for at most ENVELOPE_VALUES, else about BINS."""
+    ms = [round(v * 1e3, 9) for v in values]
+    if len(set(ms)) <= ENVELOPE_VALUES:
+        return [(v, v, f"{v:g}") for v in sorted(set(ms))]
+    return bins_of(ms, BINS)
+
+
+def envelope(
+    rows: list[dict[str, Any]],
+) -> dict[str, tuple[list[str], list[str], dict[tuple[str, str], dict[str, tuple[int, int]]]]]:
+    """The success envelope of the rows a rule applies to, per coupling: (delay labels, step
+    labels, {(delay label, step label): {patient: (successes, runs)}}, "all" included). The
+    delay is the one the leg applied (`applied_delay`), the axes in ms."""
+    judged = [(r, success_mod.success(r)) for r in rows]
+    judged = [(r, ok) for r, ok in judged if ok is not None]
+    delays = _ms_axis([applied_delay(r) for r, _ in judged])
+    steps = _ms_axis([loop_step(r) for r, _ in judged])
+
+    def where(v: float, axis: list[tuple[float, float, str]]) -> str:
+        v = round(v * 1e3, 9)
+        for i, b in enumerate(axis):
+            if _in_bin(v, b, i == len(axis) - 1):
+                return b[2]
+        raise AssertionError(f"{v} ms lies in no bin of {axis}")
+
+    out: dict[str, Any] = {}
+    for name in sorted({coupling(r) for r, _ in judged}):
+        cells: dict[tuple[str, str], dict[str, list[int]]] = defaultdict(
+            lambda: defaultdict(lambda: [0, 0])
+        )
+        for r, ok in judged:
+            if coupling(r) != name:
+                continue
+            cell = cells[(where(applied_delay(r), delays), where(loop_step(r), steps))]
+            for who in (success_mod.patient(r), "all"):
+                cell[who][0] += int(bool(ok))
+                cell[who][1] += 1
+        out[name] = (
+            [b[2] for b in delays],
+            [b[2] for b in steps],
+            {k: {w: (v[0], v[1]) for w, v in c.items()} for k, c in cells.items()},
+        )
+    return out
+
+
+def envelope_markdown(rows: list[dict[str, Any]]) -> str:
+    """Markdown: per coupling, the success fraction in each cell of sensor delay x
+    communication step, overall and per patient ("" when the rows have one cell only)."""
+    env = envelope(rows)
+    if sum(len(cells) for _, _, cells in env.values()) <= 1:
+        return ""
+    patients = _patients([r for r in rows if success_mod.success(r) is not None])
+    out: list[str] = []
+    for name, (delays, steps, cells) in env.items():
+        for who in ["all", *patients]:
+            title = "all patients" if who == "all" else f"`{who}`"
+            out += [
+                "",
+                f"Envelope, {name} coupling, {title}: successes by the leg's sensor delay "
+                "(leg.delay_steps x step) and the communication step:",
+                "",
+                "| delay (ms) \\ step (ms) | " + " | ".join(steps) + " |",
+                "| --- |" + " --- |" * len(steps),
+            ]
+            for d in delays:
+                line = []
+                for h in steps:
+                    c = cells.get((d, h), {}).get(who)
+                    line.append(f"{c[0]}/{c[1]}" if c else "–")
+                if any(x != "–" for x in line):
+                    out.append(f"| {d} | " + " | ".join(line) + " |")
     return "\n".join(out) + "\n"
 
 

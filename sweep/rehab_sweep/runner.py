@@ -83,6 +83,16 @@ def find_fmu(name: str, explicit: str | None = None) -> str:
     )
 
 
+def merged_note(sweep: Sweep) -> str:
+    """What the loop settings that came out the same as another became."""
+    n = sweep.loop_merged
+    return (
+        f"{n} [loop] setting{'s' if n != 1 else ''} ran as another: the leg delays by whole "
+        "steps (delay_steps = round(delay / step)), and the same step, delay_steps and "
+        "coupling are one run"
+    )
+
+
 @dataclass
 class Outcome:
     """What a call of `run_sweep` did."""
@@ -180,7 +190,7 @@ def run_sweep(
         find_fmu("Leg2Dof", leg),
     )
     out = Path(out)
-    table = Table(out, task.columns(sweep.controller_names, sweep.leg_names))
+    table = Table(out, task.columns(sweep.controller_names, sweep.leg_names, sweep.loop_names))
     order = [r.key for r in sweep.runs]
     done = table.done()
     todo: list[Run] = [r for r in sweep.runs if r.key not in done]
@@ -190,6 +200,8 @@ def run_sweep(
         + (f" (a sample of {sweep.total})" if sweep.total != len(sweep.runs) else "")
         + f", {skipped} already in {out}, running {len(todo)}"
     )
+    if sweep.loop_merged:
+        log(f"rehab-sweep: {merged_note(sweep)}")
     outcome = Outcome(out, len(sweep.runs), skipped, 0, 0)
     if not todo:
         table.close(order)

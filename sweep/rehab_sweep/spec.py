@@ -33,6 +33,21 @@ The runs are the cartesian product patients x controller grid x legs (or a sampl
 legs being the leg draws x the leg grid. Each leg parameter has a generator of its own, seeded
 from `seed` and its name, so draw i of a parameter is the same whatever else the table holds.
 
+The loop the two FMUs run in: a [loop] table, each entry fixed, a grid or drawn (then `size`
+is needed), crossed with everything else:
+
+    [loop]
+    # size = 4                                     # draws of the loop distributions
+    step = [0.001, 0.005, 0.02]                    # the communication step, s
+    delay = { dist = "uniform", low = 0.0, high = 0.02 }   # the leg's sensor delay, s
+    coupling = ["gauss-seidel", "jacobi"]          # rehab-cosim --coupling
+
+The leg delays its readings by whole communication steps: a run's `leg.delay_steps` is
+round(delay / step), halves up, and its `loop.delay` the delay that makes (delay_steps x step).
+Loop settings that come out the same (at a 20 ms step, 0 and 5 ms are both no delay) are one
+run. `loop.step` and the top-level `step` are the same setting (give one), and a delay in
+[loop] replaces `leg.delay_steps` (give one).
+
 A built-in scenario per run instead of generated patients: `[leg] scenario = "weak"` or a grid
 of them (`scenario = ["weak", "strong", "paper"]`, names from BUILTIN_SCENARIOS); the sweep then
 has no [population] nor [scenario] table, and `stop` may be a table of stops per scenario:
@@ -40,8 +55,8 @@ has no [population] nor [scenario] table, and `stop` may be a table of stops per
     stop = { paper = 280.0, weak = 120.0, strong = 120.0 }   # `default = ...` for the others
 
 Each run has a key: a hash of everything that decides its result (patient, parameters, stop,
-step, shared scenario), so a re-run of the sweep recognises the runs it already has; the
-extensions above add nothing to the key of a description that does not use them.
+step, the loop, shared scenario), so a re-run of the sweep recognises the runs it already has;
+the extensions above add nothing to the key of a description that does not use them.
 """
 
 from __future__ import annotations
@@ -72,6 +87,11 @@ DISTRIBUTIONS = {
 # The Leg2Dof `scenario` parameter's built-in virtual patients (src/plant/scenario.rs).
 BUILTIN_SCENARIOS = ("paper", "passive", "weak", "strong")
 
+# [loop]: what it sets, rehab-cosim's couplings (--coupling), and Leg2Dof's largest delay_steps.
+LOOP_FIELDS = ("step", "delay", "coupling")
+COUPLINGS = ("gauss-seidel", "jacobi")
+MAX_DELAY_STEPS = 1000
+
 
 class SpecError(ValueError):
     """A sweep description that cannot be expanded; the message says where and why."""
@@ -91,6 +111,8 @@ class Run:
     scenario: dict[str, Any]  # the shared part of the scenario file
     timeout: float | None = None
     leg_id: int = 0  # which draw of [leg]'s distributions (0 when it has none)
+    # [loop]'s step, delay (as the leg applies it) and coupling, those the sweep gives
+    loop: dict[str, Any] = field(default_factory=dict)
     key: str = field(default="", compare=False)
 
     @property
@@ -99,9 +121,15 @@ class Run:
         v = self.leg.get("scenario")
         return str(v) if v is not None else None
 
+    @property
+    def coupling(self) -> str | None:
+        """rehab-cosim's --coupling for the run, None for its default."""
+        v = self.loop.get("coupling")
+        return str(v) if v is not None else None
+
     def identity(self) -> dict[str, Any]:
         """Everything that decides the run's result (its key is a hash of this)."""
-        return {
+        out = {
             "patient": self.patient,
             "controller": self.controller,
             "leg": self.leg,
@@ -109,6 +137,9 @@ class Run:
             "step": self.step,
             "scenario": self.scenario,
         }
+        if self.loop:
+            out["loop"] = self.loop
+        return out
 
 
 def run_key(identity: dict[str, Any]) -> str:
@@ -127,6 +158,10 @@ class Sweep:
     leg_axes: dict[str, list[Any]]
     source: str = ""
     leg_drawn: list[str] = field(default_factory=list)  # leg parameters with a distribution
+    loop_axes: dict[str, list[Any]] = field(default_factory=dict)
+    loop_drawn: list[str] = field(default_factory=list)
+    # [loop] settings that came out the same as an earlier one (a delay in whole steps)
+    loop_merged: int = 0
 
     @property
     def controller_names(self) -> list[str]:
@@ -135,6 +170,10 @@ class Sweep:
     @property
     def leg_names(self) -> list[str]:
         return sorted({k for r in self.runs for k in r.leg})
+
+    @property
+    def loop_names(self) -> list[str]:
+        return [k for k in LOOP_FIELDS if any(k in r.loop for r in self.runs)]
 
 
 def _number(where: str, v: Any) -> float:
@@ -277,6 +316,110 @@ def _legs(
     return legs, {k: v for k, v in axes.items() if len(v) > 1}, list(dists)
 
 
+def delay_steps(delay: float, step: float) -> int:
+    """A sensor delay in whole communication steps, as Leg2Dof's `delay_steps` takes it:
+    delay / step to the nearest whole number, halves up (half a step or more is a step; the
+    1e-9 keeps a half that floating point puts a hair below it, 0.005 / 0.01, a half)."""
+    return int(math.floor(delay / step + 0.5 + 1e-9))
+
+
+def _loop_value(where: str, name: str, v: Any) -> Any:
+    """One [loop] value, checked: a step > 0 s, a delay >= 0 s, a coupling rehab-cosim knows."""
+    if name == "coupling":
+        if v not in COUPLINGS:
+            raise SpecError(
+                f"{where}: {v!r} is not a coupling (rehab-cosim --coupling takes "
+                f"{' or '.join(COUPLINGS)})"
+            )
+        return v
+    x = _number(where, v)
+    if name == "step" and not (math.isfinite(x) and x > 0):
+        raise SpecError(f"{where}: the communication step must be a finite number of s > 0")
+    if name == "delay" and not (math.isfinite(x) and x >= 0):
+        raise SpecError(f"{where}: the sensor delay must be a finite number of s >= 0")
+    return x
+
+
+def _loops(
+    table: dict[str, Any], seed: int, top_step: float | None
+) -> tuple[list[dict[str, Any]], dict[str, list], list[str], int]:
+    """The loops of a [loop] table: for each draw x grid combination its step, delay and
+    coupling (those the table gives; the delay as the leg applies it, with `delay_steps`
+    beside it), settings that come out the same merged into the first; the grid axes with
+    more than one value; the drawn names; how many settings were merged.
+
+    Without a [loop] table this is one loop that sets nothing."""
+    table = dict(table)
+    size = table.pop("size", None)
+    unknown = set(table) - set(LOOP_FIELDS)
+    if unknown:
+        raise SpecError(
+            f"[loop]: unknown key(s) {', '.join(sorted(unknown))} "
+            f"(it takes {', '.join(LOOP_FIELDS)} and size)"
+        )
+    if "step" in table and top_step is not None:
+        raise SpecError("step is given twice, at the top level and as loop.step: keep one")
+    fixed: dict[str, Any] = {}
+    axes: dict[str, list[Any]] = {}
+    dists: dict[str, dict[str, Any]] = {}
+    for name in LOOP_FIELDS:
+        if name not in table:
+            continue
+        v, where = table[name], f"loop.{name}"
+        if isinstance(v, dict) and "dist" in v:
+            dists[name] = v
+            continue
+        axis = _axis(where, v)
+        if axis is None:
+            fixed[name] = _loop_value(where, name, _scalar(where, v))
+        else:
+            axes[name] = [_loop_value(where, name, x) for x in axis]
+    if size is None:
+        if dists:
+            raise SpecError("[loop]: size is needed when a loop setting has a distribution")
+        size = 1
+    if isinstance(size, bool) or not isinstance(size, int) or size < 1:
+        raise SpecError(f"loop.size: expected an integer >= 1, got {size!r}")
+    if size > 1 and not dists:
+        raise SpecError("loop.size: more than one draw, but no loop setting has a distribution")
+    draws: list[dict[str, Any]] = [{} for _ in range(size)]
+    for name, d in dists.items():
+        # its own generator, as a leg parameter has
+        rng = random.Random(f"loop-{seed}-{name}")
+        for draw in draws:
+            where = f"loop.{name}"
+            draw[name] = _loop_value(where, name, _draw(where, d, rng, numeric=name != "coupling"))
+    loops: list[dict[str, Any]] = []
+    seen: set[tuple] = set()
+    merged = 0
+    for draw in draws:
+        for values in itertools.product(*axes.values()):
+            lp = {**fixed, **draw, **dict(zip(axes, values, strict=True))}
+            lp = {k: lp[k] for k in LOOP_FIELDS if k in lp}
+            if "delay" in lp:
+                step = lp.get("step", top_step)
+                if step is None:
+                    raise SpecError(
+                        "loop.delay needs the communication step to count it in steps: "
+                        "give loop.step (or the top-level step)"
+                    )
+                n = delay_steps(lp["delay"], step)
+                if n > MAX_DELAY_STEPS:
+                    raise SpecError(
+                        f"loop.delay = {lp['delay']!r} s is {n} steps of {step!r} s; Leg2Dof's "
+                        f"delay_steps takes 0 to {MAX_DELAY_STEPS}"
+                    )
+                lp["delay"] = round(n * step, 12)
+                lp["delay_steps"] = n
+            same = tuple(sorted(lp.items()))
+            if same in seen:
+                merged += 1
+                continue
+            seen.add(same)
+            loops.append(lp)
+    return loops, {k: v for k, v in axes.items() if len(v) > 1}, list(dists), merged
+
+
 def _builtin_scenarios(table: dict[str, Any]) -> list[str] | None:
     """The built-in scenario names [leg] `scenario` can take, or None if it is not set."""
     if "scenario" not in table:
@@ -404,6 +547,7 @@ KNOWN_TOP = {
     "population",
     "controller",
     "leg",
+    "loop",
 }
 
 
@@ -422,7 +566,7 @@ def parse(text: str, source: str = "<sweep>") -> Sweep:
         raise SpecError(f"{source}: seed must be an integer")
     if "stop" not in spec:
         raise SpecError(f"{source}: stop (simulated seconds per run) is required")
-    for table in ("controller", "leg", "population", "scenario"):
+    for table in ("controller", "leg", "loop", "population", "scenario"):
         if not isinstance(spec.get(table, {}), dict):
             raise SpecError(f"{source}: {table} must be a table")
     builtin = _builtin_scenarios(spec.get("leg", {}))
@@ -443,6 +587,12 @@ def parse(text: str, source: str = "<sweep>") -> Sweep:
 
     controllers, c_axes = _grid("controller", spec.get("controller", {}))
     legs, l_axes, drawn = _legs(spec.get("leg", {}), seed)
+    loops, loop_axes, loop_drawn, merged = _loops(spec.get("loop", {}), seed, step)
+    if "delay" in spec.get("loop", {}) and "delay_steps" in spec.get("leg", {}):
+        raise SpecError(
+            "the sensor delay is given twice, as loop.delay (s) and leg.delay_steps "
+            "(communication steps): keep one"
+        )
     if builtin is None:
         assert isinstance(stops, float)
         patients = _population(spec, seed)
@@ -457,9 +607,15 @@ def parse(text: str, source: str = "<sweep>") -> Sweep:
         return stops.get(str(leg["scenario"]), stops.get("default", math.nan))
 
     runs = []
-    product = itertools.product(patients, controllers, legs)
-    for index, ((pid, patient), ctrl, (leg_id, leg)) in enumerate(product):
-        r = Run(index, pid, patient, ctrl, leg, stop_of(leg), step, scenario, timeout, leg_id)
+    product = itertools.product(patients, controllers, legs, loops)
+    for index, ((pid, patient), ctrl, (leg_id, leg), lp) in enumerate(product):
+        lp = dict(lp)
+        if "delay_steps" in lp:
+            leg = {**leg, "delay_steps": lp.pop("delay_steps")}
+        run_step = lp.get("step", step)
+        r = Run(
+            index, pid, patient, ctrl, leg, stop_of(leg), run_step, scenario, timeout, leg_id, lp
+        )
         runs.append(replace(r, key=run_key(r.identity())))
     total = len(runs)
 
@@ -477,7 +633,9 @@ def parse(text: str, source: str = "<sweep>") -> Sweep:
             f"{source}: some runs are identical (a grid lists a value twice, or a "
             "distribution drew the same patient or leg twice): each run must be distinct"
         )
-    return Sweep(name, seed, runs, total, c_axes, l_axes, source, drawn)
+    return Sweep(
+        name, seed, runs, total, c_axes, l_axes, source, drawn, loop_axes, loop_drawn, merged
+    )
 
 
 def load(path: str | Path) -> Sweep:

@@ -5,7 +5,9 @@ new runs.
 Every run, whatever its patient:
     the initial safety-stop (the approach to the path) ends, i.e. beta first drops below 1, at
     INITIAL_EXIT_S +- INITIAL_EXIT_TOL (4.435 +- 0.05 s); the runs start at t = 0, so the exit
-    time is the summary's `initial_stop_s`.
+    time is the summary's `initial_stop_s`; and the leg is never faster than dq_max (the row's
+    `controller.dq_max`, else the controller's default 3 rad/s): the summary's `max_abs_dq`, the
+    fastest speed reading of either joint, when the table has it.
 
 weak (the patient lags; the robot leads):
     no safety-stop after the initial one (`safety_stop_count` = 0), and the RMS |e| of the last
@@ -46,6 +48,7 @@ PAPER_PUSH_STOP_S = 271.0
 PAPER_PUSH_FADE_S = 279.7  # the paper scenario's push (271 s + 9 s) starts to fade out here
 DEFAULT_A = math.radians(15.0)  # the controller's default safety-stop threshold
 DEFAULT_STEP = 1e-3  # the controller's DefaultExperiment step
+DEFAULT_DQ_MAX = 3.0  # the controller's default speed limit [rad/s]
 RULES = ("weak", "strong", "paper")  # the patients with a rule, in report order
 
 
@@ -99,6 +102,14 @@ def judge(row: dict[str, Any]) -> Verdict:
             f"initial stop exit not {INITIAL_EXIT_S} +- {INITIAL_EXIT_TOL} s",
             f"left at {exit_s:.3f} s",
         )
+    fastest = row.get("max_abs_dq")
+    if fastest not in (None, ""):
+        dq_max = _num(row.get("controller.dq_max"))
+        dq_max = DEFAULT_DQ_MAX if math.isnan(dq_max) else dq_max
+        if not _num(fastest) <= dq_max:
+            return Verdict(
+                False, "faster than dq_max", f"{_num(fastest):.3f} rad/s, dq_max {dq_max:g} rad/s"
+            )
     stops = _num(row.get("safety_stop_count"))
     first = _num(row.get("first_stop_t"))
     if name in ("weak", "strong") and stops != 0:

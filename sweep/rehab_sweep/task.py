@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import socket
 import subprocess
@@ -41,11 +42,15 @@ SCALAR_FIELDS = (
 )
 # Summary fields the success rules use when rehab-cosim gives them (see rehab_sweep.success);
 # copied as they are, empty cells while the summary lacks them.
-OPTIONAL_FIELDS = ("max_e_after_initial_stop",)  # max |e| [rad] after the initial stop
+OPTIONAL_FIELDS = (
+    "max_e_after_initial_stop",  # max |e| [rad] after the initial stop
+    "max_abs_dq",  # the fastest speed reading of either joint [rad/s]
+    "coupling",  # how rehab-cosim coupled the two FMUs
+)
 SHARE_FIELDS = ("safety_stop", "robot_dominant", "patient_dominant", "other")
 
 # The columns of every row, in table order; parameter columns (`controller.NAME`,
-# `leg.NAME`) go between the patient's and the results.
+# `leg.NAME`, then `loop.NAME`) go between the patient's and the results.
 HEAD_COLUMNS = ("key", "index", "patient_id", "leg_id", *PATIENT_FIELDS)
 RESULT_COLUMNS = (
     "stop",
@@ -64,11 +69,14 @@ RESULT_COLUMNS = (
 )
 
 
-def columns(controller_names: list[str], leg_names: list[str]) -> list[str]:
+def columns(
+    controller_names: list[str], leg_names: list[str], loop_names: list[str] = ()
+) -> list[str]:
     return [
         *HEAD_COLUMNS,
         *(f"controller.{n}" for n in controller_names),
         *(f"leg.{n}" for n in leg_names),
+        *(f"loop.{n}" for n in loop_names),
         *RESULT_COLUMNS,
     ]
 
@@ -135,6 +143,8 @@ def command(
     cmd = [cosim, "--controller", controller, "--leg", leg, "--stop", repr(float(run.stop))]
     if run.step is not None:
         cmd += ["--step", repr(float(run.step))]
+    if run.coupling is not None:
+        cmd += ["--coupling", run.coupling]
     for name, v in run.controller.items():
         cmd += ["--set", f"controller.{name}={_text(v)}"]
     for name, v in run.leg.items():
@@ -158,6 +168,7 @@ def base_row(run: Run) -> dict[str, Any]:
     }
     row.update({f"controller.{k}": v for k, v in run.controller.items()})
     row.update({f"leg.{k}": v for k, v in run.leg.items()})
+    row.update({f"loop.{k}": v for k, v in run.loop.items()})
     return row
 
 
@@ -173,6 +184,9 @@ def summary_row(run: Run, summary: dict[str, Any]) -> dict[str, Any]:
     row.update(status="ok", error="")
     for f in (*SCALAR_FIELDS, *OPTIONAL_FIELDS):
         row[f] = summary.get(f)
+    if "max_abs_dq" in summary and summary["max_abs_dq"] is None:
+        # JSON has no NaN: rehab-cosim writes a reading that was not finite as null
+        row["max_abs_dq"] = math.nan
     row["stopped"] = int((summary.get("safety_stop_count") or 0) > 0)
     for m in SHARE_FIELDS:
         row[f"share_{m}"] = summary["mode_share"][m]

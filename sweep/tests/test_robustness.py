@@ -175,19 +175,34 @@ def test_bad_leg_descriptions_say_what_is_wrong(text, message):
 
 def test_the_robustness_example_expands():
     s = spec.load(EXAMPLES / "robustness.toml")
-    assert s.name == "robustness" and len(s.runs) == 90
+    # 30 legs x 3 patients x 40 loops (5 steps x 5 delays x 2 couplings, 10 of them the same
+    # as another in whole steps)
+    assert s.name == "robustness" and len(s.runs) == 3600 and s.loop_merged == 10
     by = {p: [r for r in s.runs if r.leg["scenario"] == p] for p in ("weak", "strong", "paper")}
-    assert {p: len(v) for p, v in by.items()} == {"weak": 30, "strong": 30, "paper": 30}
+    assert {p: len(v) for p, v in by.items()} == {"weak": 1200, "strong": 1200, "paper": 1200}
     assert {r.stop for r in by["paper"]} == {280.0}
     assert {r.stop for r in by["weak"] + by["strong"]} == {120.0}
-    legs = [r.leg for r in by["paper"]]
+    assert {r.step for r in s.runs} == {0.001, 0.002, 0.005, 0.01, 0.02}
+    assert {r.coupling for r in s.runs} == {"gauss-seidel", "jacobi"}
+    assert {(r.step, r.leg["delay_steps"]) for r in s.runs if r.step == 0.02} == {
+        (0.02, 0),
+        (0.02, 1),
+    }
+    assert {r.leg["delay_steps"] for r in s.runs if r.step == 0.001} == {0, 5, 10, 15, 20}
+    # each leg in every loop, with the same parameters
+    for leg_id in (0, 29):
+        mine = [r for r in by["paper"] if r.leg_id == leg_id]
+        assert len(mine) == 40
+        assert len({r.leg["m1"] for r in mine}) == 1
+    one_loop = {"step": 0.001, "delay": 0.0, "coupling": "gauss-seidel"}
+    legs = [r.leg for r in by["paper"] if r.loop == one_loop]
+    assert len(legs) == 30
     assert all(6.0 <= leg["m1"] <= 10.0 and 6.0 <= leg["m2"] <= 10.0 for leg in legs)
     assert all(0.45 <= leg["l1"] <= 0.55 and 0.54 <= leg["l2"] <= 0.66 for leg in legs)
     assert all(0.255 <= leg["lc1"] <= 0.345 and 0.34 <= leg["lc2"] <= 0.46 for leg in legs)
     for name, hi in (("I1c", 0.1), ("b1", 0.5), ("fc2", 0.5), ("k1", 5.0), ("noise_q", 1e-4)):
         assert all(0.0 <= leg[name] <= hi for leg in legs), name
     assert all(0.0 <= leg["noise_dq"] <= 2e-3 for leg in legs)
-    assert {leg["delay_steps"] for leg in legs} <= {0, 1, 2, 3}
     assert len({leg["noise_seed"] for leg in legs}) == 30
 
 
