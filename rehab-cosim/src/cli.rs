@@ -21,7 +21,6 @@ prints a one-line JSON summary on stdout.
                     jacobi: both step on the values at t, as OSP libcosim's fixed-step
                       algorithm does: the leg applies each command one step late (over the
                       first step, the controller's outputs after initialization).
-
   --set NAME=VALUE  set a parameter or input before initialization; NAME may be qualified
                     (controller.a=0.3, leg.scenario=weak); a bare name goes to the FMU that
                     has it, and is an error if both do. Repeatable; later ones win.
