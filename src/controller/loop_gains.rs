@@ -287,7 +287,7 @@ impl Monitor {
     }
 
     /// Take the measured speeds of the sample `age` seconds into the run, at communication
-    /// step h (see [`Onset`]); returns the delay it shows once the leg has answered clearly.
+    /// step h (see `Onset`); returns the delay it shows once the leg has answered clearly.
     ///
     /// The speeds above [`ONSET_SPEED`] are fitted by a line (least squares, at least
     /// [`ONSET_SAMPLES`].0 of them and at most .1); where it crosses zero is the motion's start
