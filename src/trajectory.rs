@@ -1,6 +1,10 @@
 //! The desired trajectory of Eq 56:
 //! q_d1 = o1 − A1·cos(ωt), q_d2 = o2 + A2·sin(ωt), with o = (π/6, −π/3), A = (π/12, π/9),
-//! ω = 0.2π rad/s (one task cycle every T = 10 s).
+//! ω = 0.2π rad/s (one task cycle every T = 10 s); or, in its place, one period of a table
+//! interpolated by a periodic C² cubic spline ([`table`], [`spline`]).
+
+pub mod spline;
+pub mod table;
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
