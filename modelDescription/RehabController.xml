@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RehabController" guid="{f1d70c2d-a00d-800a-ba77-ef84a2b80f4e}" description="Multi-mode adaptive controller for a lower-limb rehabilitation robot (Liang et al. 2024): robot-dominant, patient-dominant and safety-stop modes. Samples its inputs at the start of each step and holds tau over the step." generationTool="rehab-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RehabController" guid="{02c181e5-1474-8d48-be5e-996da94b4724}" description="Multi-mode adaptive controller for a lower-limb rehabilitation robot (Liang et al. 2024): robot-dominant, patient-dominant and safety-stop modes. Samples its inputs at the start of each step and holds tau over the step." generationTool="rehab-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RehabController" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -96,16 +96,16 @@
     <ScalarVariable name="tau2" valueReference="8" description="actuation torque tau_r, knee (Eq 3), held over the step" causality="output" variability="discrete" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="q_des1" valueReference="9" description="desired hip angle (Eq 56)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="q_des1" valueReference="9" description="desired hip angle (Eq 56, or the trajectory table&apos;s spline)" causality="output" variability="discrete" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_des2" valueReference="10" description="desired knee angle (Eq 56)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="q_des2" valueReference="10" description="desired knee angle (Eq 56, or the trajectory table&apos;s spline)" causality="output" variability="discrete" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="dq_des1" valueReference="11" description="desired hip speed (Eq 56)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="dq_des1" valueReference="11" description="desired hip speed (Eq 56, or the trajectory table&apos;s spline)" causality="output" variability="discrete" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="dq_des2" valueReference="12" description="desired knee speed (Eq 56)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="dq_des2" valueReference="12" description="desired knee speed (Eq 56, or the trajectory table&apos;s spline)" causality="output" variability="discrete" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <ScalarVariable name="alpha" valueReference="13" description="robot-patient mode shift factor (Eq 9-10)" causality="output" variability="discrete" initial="calculated">
@@ -204,7 +204,7 @@
     <ScalarVariable name="zeta_down" valueReference="44" description="zeta when |r_ort| &gt; r_ort_max (Eq 58)" causality="parameter" variability="fixed">
       <Real unit="1" min="-1" max="0" start="-0.3"/>
     </ScalarVariable>
-    <ScalarVariable name="T" valueReference="45" description="task period" causality="parameter" variability="fixed">
+    <ScalarVariable name="T" valueReference="45" description="task period of Eq 56 (with a trajectory table the task period is the table&apos;s, or trajectory_period: output task_period)" causality="parameter" variability="fixed">
       <Real unit="s" min="0" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="s_min" valueReference="46" description="s_min of Eq 22" causality="parameter" variability="fixed">
@@ -480,6 +480,15 @@
     <ScalarVariable name="loop_delay_used" valueReference="136" description="the loop delay the hold, the estimation and L_max respect now: loop_delay + 1.5 h, or the delay an oscillation of the loop showed if that is longer" causality="output" variability="discrete" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
+    <ScalarVariable name="trajectory" valueReference="137" description="desired trajectory: &quot;&quot; for Eq 56, or a CSV file of one period (header t,q1,q2 in s and rad; t rising from 0; the last row closes the period), a file in resources/ (gait.csv, knee_flexion.csv) or an absolute path; interpolated by a periodic C2 cubic spline" causality="parameter" variability="fixed">
+      <String start=""/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory_period" valueReference="138" description="the task period a trajectory table is run at, time-scaled (slower or faster training); 0: the table&apos;s own period, its last t. Must be 0 with trajectory = &quot;&quot; (Eq 56)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="task_period" valueReference="139" description="the task period in force: T on Eq 56, the trajectory table&apos;s period (its last t, or trajectory_period) otherwise" causality="output" variability="discrete" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -522,6 +531,7 @@
       <Unknown index="132" dependencies=""/>
       <Unknown index="133" dependencies=""/>
       <Unknown index="137" dependencies=""/>
+      <Unknown index="140" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="8"/>
@@ -563,6 +573,7 @@
       <Unknown index="132"/>
       <Unknown index="133"/>
       <Unknown index="137"/>
+      <Unknown index="140"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -60,7 +60,11 @@ impl ClosedLoop {
     /// The controller with `params` on a leg of its own (another robot, joints, sensors).
     pub fn with_leg(params: Params, leg: Leg, h: f64) -> Result<ClosedLoop, ParamError> {
         let controller = MultiModeController::new(params, 0.0)?;
-        Ok(ClosedLoop {
+        Ok(Self::coupling(controller, leg, h))
+    }
+
+    fn coupling(controller: MultiModeController, leg: Leg, h: f64) -> ClosedLoop {
+        ClosedLoop {
             controller,
             leg,
             h,
@@ -69,7 +73,31 @@ impl ClosedLoop {
             resume: false,
             coupling: Coupling::GaussSeidel,
             held: None,
-        })
+        }
+    }
+
+    /// `controller` (ready to run from t = 0, on any trajectory) on `leg`. The leg is first
+    /// shown the controller's initial target, as a master passes the controller's outputs of
+    /// initialization mode on to the leg: its patient's first force is towards the
+    /// controller's q_d(0), whatever the trajectory (`with_leg`'s leg starts on Eq 56's).
+    pub fn on(mut controller: MultiModeController, mut leg: Leg, h: f64) -> ClosedLoop {
+        let read = leg.reading();
+        let first = controller.preview(
+            0.0,
+            &Sample {
+                q: read.q,
+                dq: read.dq,
+                fh: read.fh,
+                resume: false,
+            },
+        );
+        leg.target = Target {
+            q: first.q_des,
+            dq: first.dq_des,
+        };
+        leg.sample_force();
+        leg.restart_sensor();
+        Self::coupling(controller, leg, h)
     }
 
     /// The same loop, coupled `coupling`.

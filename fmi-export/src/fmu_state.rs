@@ -33,7 +33,9 @@ fn checksum(bytes: &[u8]) -> u64 {
 /// 3: the controller's stop, brake, hold, fault and homing as one state (controller/stop.rs).
 /// 4: the controller's watch of the loop's delay, the last sample's inputs (whether a fault's
 /// readings agree) and the damping stop.
-pub(crate) const FORMAT_VERSION: u32 = 4;
+/// 5: the controller's desired trajectory when it comes from a table (its spline, the file's
+/// name and rows' lines), the `trajectory` parameter and `trajectory_period`.
+pub(crate) const FORMAT_VERSION: u32 = 5;
 
 /// What the layer itself must restore, besides the model.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="RehabController" instantiationToken="{f1d70c2d-a00d-800a-ba77-ef84a2b80f4e}" description="Multi-mode adaptive controller for a lower-limb rehabilitation robot (Liang et al. 2024): robot-dominant, patient-dominant and safety-stop modes. Samples its inputs at the start of each step and holds tau over the step." generationTool="rehab-fmu" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="RehabController" instantiationToken="{02c181e5-1474-8d48-be5e-996da94b4724}" description="Multi-mode adaptive controller for a lower-limb rehabilitation robot (Liang et al. 2024): robot-dominant, patient-dominant and safety-stop modes. Samples its inputs at the start of each step and holds tau over the step." generationTool="rehab-fmu" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="RehabController" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -69,7 +69,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="280" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="137" description="simulation time, the independent variable" causality="independent" variability="continuous"/>
+    <Float64 name="time" valueReference="140" description="simulation time, the independent variable" causality="independent" variability="continuous"/>
     <Float64 name="q1" valueReference="0" description="measured hip angle (from the horizontal)" causality="input" variability="continuous" unit="rad" start="0.6108652381980153"/>
     <Float64 name="q2" valueReference="1" description="measured knee angle (relative to the thigh)" causality="input" variability="continuous" unit="rad" start="-1.1344640137963142"/>
     <Float64 name="dq1" valueReference="2" description="measured hip speed" causality="input" variability="continuous" unit="rad/s" start="0"/>
@@ -79,10 +79,10 @@
     <Boolean name="resume" valueReference="6" description="request to leave a safety-stop by returning to the path at limited speed" causality="input" variability="discrete" start="false"/>
     <Float64 name="tau1" valueReference="7" description="actuation torque tau_r, hip (Eq 3), held over the step" causality="output" variability="discrete" initial="calculated" unit="N.m"/>
     <Float64 name="tau2" valueReference="8" description="actuation torque tau_r, knee (Eq 3), held over the step" causality="output" variability="discrete" initial="calculated" unit="N.m"/>
-    <Float64 name="q_des1" valueReference="9" description="desired hip angle (Eq 56)" causality="output" variability="discrete" initial="calculated" unit="rad"/>
-    <Float64 name="q_des2" valueReference="10" description="desired knee angle (Eq 56)" causality="output" variability="discrete" initial="calculated" unit="rad"/>
-    <Float64 name="dq_des1" valueReference="11" description="desired hip speed (Eq 56)" causality="output" variability="discrete" initial="calculated" unit="rad/s"/>
-    <Float64 name="dq_des2" valueReference="12" description="desired knee speed (Eq 56)" causality="output" variability="discrete" initial="calculated" unit="rad/s"/>
+    <Float64 name="q_des1" valueReference="9" description="desired hip angle (Eq 56, or the trajectory table&apos;s spline)" causality="output" variability="discrete" initial="calculated" unit="rad"/>
+    <Float64 name="q_des2" valueReference="10" description="desired knee angle (Eq 56, or the trajectory table&apos;s spline)" causality="output" variability="discrete" initial="calculated" unit="rad"/>
+    <Float64 name="dq_des1" valueReference="11" description="desired hip speed (Eq 56, or the trajectory table&apos;s spline)" causality="output" variability="discrete" initial="calculated" unit="rad/s"/>
+    <Float64 name="dq_des2" valueReference="12" description="desired knee speed (Eq 56, or the trajectory table&apos;s spline)" causality="output" variability="discrete" initial="calculated" unit="rad/s"/>
     <Float64 name="alpha" valueReference="13" description="robot-patient mode shift factor (Eq 9-10)" causality="output" variability="discrete" initial="calculated" unit="1"/>
     <Float64 name="beta" valueReference="14" description="stop mode shift factor (Eq 8, gentle exit)" causality="output" variability="discrete" initial="calculated" unit="1"/>
     <Int32 name="mode" valueReference="15" description="0 safety-stop, 1 robot-dominant, 2 patient-dominant" causality="output" variability="discrete" initial="calculated"/>
@@ -115,7 +115,7 @@
     <Float64 name="r_ort_max" valueReference="42" description="upper |r_ort| bound of Eq 17" causality="parameter" variability="tunable" unit="N" min="0" max="2000" start="0.5"/>
     <Float64 name="zeta_up" valueReference="43" description="zeta when |r_ort| &lt; r_ort_min (Eq 58)" causality="parameter" variability="fixed" unit="1" min="0" max="1" start="0.3"/>
     <Float64 name="zeta_down" valueReference="44" description="zeta when |r_ort| &gt; r_ort_max (Eq 58)" causality="parameter" variability="fixed" unit="1" min="-1" max="0" start="-0.3"/>
-    <Float64 name="T" valueReference="45" description="task period" causality="parameter" variability="fixed" unit="s" min="0" start="10"/>
+    <Float64 name="T" valueReference="45" description="task period of Eq 56 (with a trajectory table the task period is the table&apos;s, or trajectory_period: output task_period)" causality="parameter" variability="fixed" unit="s" min="0" start="10"/>
     <Float64 name="s_min" valueReference="46" description="s_min of Eq 22" causality="parameter" variability="fixed" unit="rad/s" min="0" start="0.008"/>
     <Float64 name="theta_c" valueReference="47" description="theta_c of Eq 23, in (0, pi/2)" causality="parameter" variability="fixed" unit="rad" min="0" max="1.5707963267948966" start="1.3962634015954636"/>
     <Float64 name="r1_par" valueReference="48" description="r_1^par, the evaluation of cycle 1 (Table 1)" causality="parameter" variability="fixed" unit="N" min="-2000" max="2000" start="-1"/>
@@ -207,6 +207,11 @@
     <Boolean name="D_learning_consistent" valueReference="134" description="learn D from s*edot^T (consistent with D multiplying edot in Eq 3) instead of Eq 16&apos;s s*e^T (default false: the paper)" causality="parameter" variability="fixed" start="false"/>
     <Float64 name="loop_delay" valueReference="135" description="delay of the measured inputs beyond the communication step (a sensor&apos;s, a network&apos;s): the hold, the estimation, the observer, L_max and the learning rates keep their phase margin for loop_delay + 1.5 h (h the communication step); a delay left undeclared is found from the oscillation it causes" causality="parameter" variability="fixed" unit="s" min="0" max="0.5" start="0"/>
     <Float64 name="loop_delay_used" valueReference="136" description="the loop delay the hold, the estimation and L_max respect now: loop_delay + 1.5 h, or the delay an oscillation of the loop showed if that is longer" causality="output" variability="discrete" initial="calculated" unit="s"/>
+    <String name="trajectory" valueReference="137" description="desired trajectory: &quot;&quot; for Eq 56, or a CSV file of one period (header t,q1,q2 in s and rad; t rising from 0; the last row closes the period), a file in resources/ (gait.csv, knee_flexion.csv) or an absolute path; interpolated by a periodic C2 cubic spline" causality="parameter" variability="fixed">
+      <Start value=""/>
+    </String>
+    <Float64 name="trajectory_period" valueReference="138" description="the task period a trajectory table is run at, time-scaled (slower or faster training); 0: the table&apos;s own period, its last t. Must be 0 with trajectory = &quot;&quot; (Eq 56)" causality="parameter" variability="fixed" unit="s" min="0" start="0"/>
+    <Float64 name="task_period" valueReference="139" description="the task period in force: T on Eq 56, the trajectory table&apos;s period (its last t, or trajectory_period) otherwise" causality="output" variability="discrete" initial="calculated" unit="s"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="7" dependencies=""/>
@@ -248,6 +253,7 @@
     <Output valueReference="131" dependencies=""/>
     <Output valueReference="132" dependencies=""/>
     <Output valueReference="136" dependencies=""/>
+    <Output valueReference="139" dependencies=""/>
     <InitialUnknown valueReference="7"/>
     <InitialUnknown valueReference="8"/>
     <InitialUnknown valueReference="9"/>
@@ -287,5 +293,6 @@
     <InitialUnknown valueReference="131"/>
     <InitialUnknown valueReference="132"/>
     <InitialUnknown valueReference="136"/>
+    <InitialUnknown valueReference="139"/>
   </ModelStructure>
 </fmiModelDescription>

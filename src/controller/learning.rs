@@ -112,22 +112,38 @@ pub struct LearningBuffer {
     sample_time: f64,
 }
 
+/// The slots of one task period of `period` at `sample_time`: one per sample.
+pub fn samples(period: f64, sample_time: f64) -> usize {
+    (period / sample_time).round() as usize
+}
+
 impl LearningBuffer {
-    pub fn new(p: &Params) -> LearningBuffer {
+    /// The buffer of one task period (the period in force: T, or a table trajectory's).
+    pub fn new(period: f64, sample_time: f64) -> LearningBuffer {
         LearningBuffer {
-            slots: vec![Learned::default(); p.samples_per_period()],
-            sample_time: p.sample_time,
+            slots: vec![Learned::default(); samples(period, sample_time)],
+            sample_time,
         }
     }
 
-    /// `LearningBuffer::new(p)` in this buffer's allocation, grown or shrunk to fit.
-    pub fn reset(mut self, p: &Params) -> LearningBuffer {
-        let n = p.samples_per_period();
+    /// `LearningBuffer::new(period, sample_time)` in this buffer's allocation, grown or
+    /// shrunk to fit.
+    pub fn reset(mut self, period: f64, sample_time: f64) -> LearningBuffer {
+        let n = samples(period, sample_time);
         self.slots.clear();
         self.slots.resize(n, Learned::default());
         self.slots.shrink_to(n);
-        self.sample_time = p.sample_time;
+        self.sample_time = sample_time;
         self
+    }
+
+    /// How many slots (samples of the period) it has.
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.slots.is_empty()
     }
 
     /// Slot of a phase in [0, T).
@@ -204,8 +220,9 @@ mod tests {
 
     #[test]
     fn a_reset_buffer_is_a_new_one_in_the_old_allocation() {
-        let mut p = Params::default();
-        let mut b = LearningBuffer::new(&p);
+        let p = Params::default();
+        let new = |period: f64| LearningBuffer::new(period, p.sample_time);
+        let mut b = new(p.period);
         b.set(
             Some(7),
             Learned {
@@ -214,22 +231,25 @@ mod tests {
             },
         );
         let at = b.slots.as_ptr();
-        let b = b.reset(&p);
-        assert_eq!(b, LearningBuffer::new(&p));
+        let b = b.reset(p.period, p.sample_time);
+        assert_eq!(b, new(p.period));
         assert_eq!(b.slots.as_ptr(), at, "same allocation");
         for period in [20.0, 5.0, 13.0] {
-            p.period = period;
-            let b = b.clone().reset(&p);
-            assert_eq!(b, LearningBuffer::new(&p));
-            assert_eq!(b.bytes(), LearningBuffer::new(&p).bytes(), "T = {period}");
+            let b = b.clone().reset(period, p.sample_time);
+            assert_eq!(b, new(period));
+            assert_eq!(b.bytes(), new(period).bytes(), "T = {period}");
+            assert_eq!(b.len(), (period * 1000.0) as usize);
         }
-        assert_eq!(LearningBuffer::default().reset(&p), LearningBuffer::new(&p));
+        assert_eq!(
+            LearningBuffer::default().reset(13.0, p.sample_time),
+            new(13.0)
+        );
     }
 
     #[test]
     fn buffer_is_sized_from_period_and_sample_time() {
         let p = Params::default();
-        let b = LearningBuffer::new(&p);
+        let b = LearningBuffer::new(p.period, p.sample_time);
         assert_eq!(b.index(0.0), Some(0));
         assert_eq!(b.index(9.9995), Some(9999));
         assert_eq!(b.index(0.0030000000001), Some(3));

@@ -29,6 +29,7 @@ pub mod stop;
 pub mod supervisor;
 
 use crate::dynamics::{max_eigenvalue, min_eigenvalue, Posture};
+use crate::trajectory::table::{Limits, TableTrajectory};
 use crate::trajectory::Desired;
 use adaptation::{Regressor, Theta};
 use evaluation::CycleIntegral;
@@ -45,6 +46,7 @@ use recovery::Homing;
 use sample::Supervised;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use std::sync::Arc;
 use stop::{Braking, Latch, StopState, Why};
 use supervisor::{Fault, Sample};
 
@@ -89,6 +91,9 @@ pub struct Command {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MultiModeController {
     params: Params,
+    /// the desired trajectory when a table gives it (its spline, run at the task period in
+    /// force); `None`: Eq 56 of `params.trajectory`. Shared, not copied, by a preview.
+    table: Option<Arc<TableTrajectory>>,
     t0: f64,
     /// task cycle j, from 1
     cycle: u32,
@@ -130,21 +135,42 @@ pub struct MultiModeController {
 const TIME_EPS: f64 = 1e-7;
 
 impl MultiModeController {
-    /// A controller with the given parameters, ready to run from `t0`. The parameters are
-    /// checked first.
+    /// A controller with the given parameters, on Eq 56, ready to run from `t0`. The
+    /// parameters are checked first.
     pub fn new(params: Params, t0: f64) -> Result<Self, params::ParamError> {
-        params.validate()?;
-        Ok(Self::new_unchecked(params, t0))
+        Self::on_table(params, None, t0)
+    }
+
+    /// A controller that follows `table` in place of Eq 56 (`None`: Eq 56), ready to run from
+    /// `t0`. The parameters and the table against them are checked first.
+    pub fn on_table(
+        params: Params,
+        table: Option<TableTrajectory>,
+        t0: f64,
+    ) -> Result<Self, params::ParamError> {
+        let table = table.map(Arc::new);
+        check(&params, table.as_deref())?;
+        Ok(Self::with_buffer(
+            params,
+            table,
+            t0,
+            LearningBuffer::default(),
+        ))
     }
 
     /// A controller whose parameters are not checked yet (an FMU in its instantiated state);
     /// `initialize` checks them and sizes the buffers.
     pub fn new_unchecked(params: Params, t0: f64) -> Self {
-        Self::with_buffer(params, t0, LearningBuffer::default())
+        Self::with_buffer(params, None, t0, LearningBuffer::default())
     }
 
     /// `new_unchecked`, with the learning buffers made from the allocation of `buffer`.
-    fn with_buffer(params: Params, t0: f64, buffer: LearningBuffer) -> Self {
+    fn with_buffer(
+        params: Params,
+        table: Option<Arc<TableTrajectory>>,
+        t0: f64,
+        buffer: LearningBuffer,
+    ) -> Self {
         let q0 = Vector2::new(7.0 * PI / 36.0, -13.0 * PI / 36.0);
         let mut c = MultiModeController {
             theta: adaptation::parameters(&params.robot),
@@ -155,6 +181,7 @@ impl MultiModeController {
             l_last: params.l0,
             buffer: LearningBuffer::default(),
             params,
+            table,
             t0,
             cycle: 1,
             integral: CycleIntegral::default(),
@@ -177,8 +204,8 @@ impl MultiModeController {
             },
         };
         c.start_first_cycle();
-        if c.params.validate().is_ok() {
-            c.buffer = buffer.reset(&c.params);
+        if c.validate().is_ok() {
+            c.buffer = buffer.reset(c.period(), c.params.sample_time);
         }
         c
     }
@@ -187,10 +214,52 @@ impl MultiModeController {
     /// of the instantiated state are cleared and reused rather than replaced, so an instance
     /// never holds two sets of them (800 kB each at T = 10 s, 1 ms).
     pub fn initialize(&mut self, t0: f64) -> Result<(), params::ParamError> {
-        self.params.validate()?;
+        self.validate()?;
         let buffer = std::mem::take(&mut self.buffer);
-        *self = Self::with_buffer(self.params, t0, buffer);
+        let table = self.table.take();
+        *self = Self::with_buffer(self.params, table, t0, buffer);
         Ok(())
+    }
+
+    /// Every parameter's rule, and the table trajectory's against them (check).
+    pub fn validate(&self) -> Result<(), params::ParamError> {
+        check(&self.params, self.table.as_deref())
+    }
+
+    /// The desired trajectory from now on: a table's spline, or Eq 56 (`None`). For an FMU
+    /// before its initialization; `initialize` checks it.
+    pub fn set_table(&mut self, table: Option<Arc<TableTrajectory>>) {
+        self.table = table;
+    }
+
+    /// The learning memory's size: one slot of K(t−T), D(t−T), τ_c(t−T) per controller sample
+    /// of the task period in force (sized at initialization).
+    pub fn learning_slots(&self) -> usize {
+        self.buffer.len()
+    }
+
+    /// The table trajectory, if one replaces Eq 56.
+    pub fn table(&self) -> Option<&TableTrajectory> {
+        self.table.as_deref()
+    }
+
+    /// The task period in force, s: T on Eq 56, a table trajectory's period (its last t, or
+    /// `trajectory_period`) otherwise. The cycles, their evaluation (Eq 4–5) and the learning
+    /// memory (Eq 16) run on it.
+    pub fn period(&self) -> f64 {
+        match &self.table {
+            Some(tr) => tr.period(),
+            None => self.params.period,
+        }
+    }
+
+    /// q_d, q̇_d and q̈_d of the desired trajectory at trajectory time t: Eq 56, or the
+    /// table's spline, whose derivatives are its own (analytic).
+    pub fn desired(&self, t: f64) -> Desired {
+        match &self.table {
+            Some(tr) => tr.at(t),
+            None => self.params.trajectory.at(t),
+        }
     }
 
     /// η_1, γ_1 from r_1 of Table 1 (Eq 14, 17 with η_0 = γ_0 = 0).
@@ -249,7 +318,7 @@ impl MultiModeController {
     /// anything else is a state that was not saved at t (a crafted FMU state, say), where
     /// closing the cycles in between would take as many iterations as there are periods.
     pub fn periods_into_cycle(&self, t: f64) -> f64 {
-        (t - self.t0) / self.params.period - (f64::from(self.cycle) - 1.0)
+        (t - self.t0) / self.period() - (f64::from(self.cycle) - 1.0)
     }
 
     /// What the next step would command, without changing the state (initialization mode).
@@ -317,7 +386,7 @@ impl MultiModeController {
         let tau_h = p.robot.jacobian_at(&pose).transpose() * x.fh;
         let slot = self
             .buffer
-            .index(t - self.t0 - (self.cycle - 1) as f64 * p.period);
+            .index(t - self.t0 - (self.cycle - 1) as f64 * self.period());
         let situation = Situation {
             stopped: self.stop.is_stopped(),
             fault: latch.fault.is_some(),
@@ -459,23 +528,22 @@ impl MultiModeController {
         }
     }
 
-    /// The reference of the sample: the path (Eq 56) at the trajectory's phase, or the homing
-    /// target after `resume` (recovery.rs). A rising edge of `resume` in a stop, with sane
-    /// inputs, re-anchors the phase at the point of the path nearest the leg and starts the
-    /// homing there (docs/paper-flaws.md #8).
+    /// The reference of the sample: the path (Eq 56, or a table's spline) at the trajectory's
+    /// phase, or the homing target after `resume` (recovery.rs). A rising edge of `resume` in
+    /// a stop, with sane inputs, re-anchors the phase at the point of the path nearest the leg
+    /// and starts the homing there (docs/paper-flaws.md #8).
     fn reference(&mut self, t: f64, resume: bool, sup: &Supervised, latch: &mut Latch) -> Desired {
-        let p = &self.params;
         let edge = resume && !self.resume_before;
         self.resume_before = resume;
         if edge && self.stop.is_stopped() && sup.fault.is_none() {
             let q = &sup.x.q;
-            let tau = recovery::nearest_phase(&p.trajectory, p.period, q);
+            let tau = recovery::nearest_phase(|tau| self.desired(tau).q, self.period(), q);
             self.phase_offset = tau - (t - self.t0);
-            let path = p.trajectory.at(tau);
-            latch.resume(Homing::start(t, q, &path.q, p.resume_speed));
+            let path = self.desired(tau);
+            latch.resume(Homing::start(t, q, &path.q, self.params.resume_speed));
             self.dq_h = Vector2::zeros();
         }
-        let path = p.trajectory.at(t - self.t0 + self.phase_offset);
+        let path = self.desired(t - self.t0 + self.phase_offset);
         latch.target(t, path)
     }
 
@@ -550,7 +618,7 @@ impl MultiModeController {
     /// Close every cycle that ended before t: r_j from the cycle just ended (Eq 4–5,
     /// docs/paper-flaws.md #5), then η_j and γ_j.
     fn advance_cycles(&mut self, t: f64, l_max: f64, events: &mut Events) {
-        let period = self.params.period;
+        let period = self.period();
         while t - self.t0 >= self.cycle as f64 * period - TIME_EPS {
             let (r_par, r_ort) = self.integral.finish(period);
             self.r_par = r_par;
@@ -569,6 +637,60 @@ impl MultiModeController {
             });
         }
     }
+}
+
+/// The parameters' rules, then the trajectory's: without a table `trajectory_period` must be 0;
+/// with one, the spline runs at the period in force (`trajectory_period`, or the table's own),
+/// that period is a whole number of samples (the learning memory's slots, at most
+/// [`params::MAX_SAMPLES_PER_PERIOD`]), and the path keeps within the supervisor's joint range
+/// and speed limit. A table's refusal names `trajectory` (or `trajectory_period` when that set
+/// the period) and says the file and where in it.
+pub fn check(p: &Params, table: Option<&TableTrajectory>) -> Result<(), params::ParamError> {
+    p.validate()?;
+    let refuse = |name: &'static str, rule: String| Err(params::ParamError { name, rule });
+    let Some(tr) = table else {
+        if p.trajectory_period != 0.0 {
+            return refuse(
+                "trajectory_period",
+                format!(
+                    "time-scales a trajectory table, and trajectory = \"\" (Eq 56, whose period \
+                     T and qd_omega set): must be 0, is {}",
+                    p.trajectory_period
+                ),
+            );
+        }
+        return Ok(());
+    };
+    tr.well_formed()
+        .or_else(|rule| refuse("trajectory", rule))?;
+    let (name, period) = if p.trajectory_period > 0.0 {
+        ("trajectory_period", p.trajectory_period)
+    } else {
+        ("trajectory", tr.table_period())
+    };
+    if tr.period() != period {
+        return refuse(
+            name,
+            format!(
+                "{}: the trajectory runs at a period of {} s, not the period in force {period} s",
+                tr.file(),
+                tr.period()
+            ),
+        );
+    }
+    if let Some(rule) = params::period_rule(period, p.sample_time) {
+        return refuse(
+            name,
+            TableTrajectory::period_error(tr.file(), period, rule).to_string(),
+        );
+    }
+    let limits = Limits {
+        q_min: p.q_min,
+        q_max: p.q_max,
+        dq_max: p.dq_max,
+    };
+    tr.check(&limits)
+        .or_else(|e| refuse("trajectory", e.to_string()))
 }
 
 #[cfg(test)]

@@ -191,7 +191,7 @@ pub const REAL_PARAMS: &[ParamSpec<f64>] = &[
         "s",
         false,
         Range::above(0.0),
-        "task period",
+        "task period of Eq 56 (with a trajectory table the task period is the table's, or trajectory_period: output task_period)",
         |p| p.period,
         |p, v| p.period = v,
     ),
@@ -869,6 +869,15 @@ pub const REAL_PARAMS: &[ParamSpec<f64>] = &[
         "delay of the measured inputs beyond the communication step (a sensor's, a network's): the hold, the estimation, the observer, L_max and the learning rates keep their phase margin for loop_delay + 1.5 h (h the communication step); a delay left undeclared is found from the oscillation it causes",
         |p| p.loop_delay,
         |p, v| p.loop_delay = v,
+    ),
+    real(
+        "trajectory_period",
+        "s",
+        false,
+        Range::at_least(0.0),
+        "the task period a trajectory table is run at, time-scaled (slower or faster training); 0: the table's own period, its last t. Must be 0 with trajectory = \"\" (Eq 56)",
+        |p| p.trajectory_period,
+        |p, v| p.trajectory_period = v,
     ),
 ];
 

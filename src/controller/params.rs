@@ -66,8 +66,11 @@ pub struct Params {
     pub a_gain: Matrix2<f64>,
     /// robot model of the reference term (Eq 55)
     pub robot: Robot,
-    /// desired trajectory (Eq 56)
+    /// desired trajectory (Eq 56), when no table replaces it
     pub trajectory: Trajectory,
+    /// the task period a table trajectory is run at (time-scaled), s; 0: the table's own
+    /// period (its last t). Only with a table: Eq 56's period is T (with qd_omega).
+    pub trajectory_period: f64,
 
     // --- beyond the paper ---
     /// controller sample time t_s, s: the resolution of the learning buffers over one period
@@ -161,6 +164,7 @@ impl Default for Params {
             a_gain: diag(10.0, 10.0),
             robot,
             trajectory: Trajectory::default(),
+            trajectory_period: 0.0,
             sample_time,
             gamma_margin: 0.05,
             l_max: default_l_max(&robot, sample_time),
@@ -238,12 +242,26 @@ fn spd(name: &'static str, m: &Matrix2<f64>) -> Result<(), ParamError> {
     }
 }
 
-impl Params {
-    /// Number of samples in one task period.
-    pub fn samples_per_period(&self) -> usize {
-        (self.period / self.sample_time).round() as usize
+/// Why a task period cannot be one: it must be a whole number of samples `sample_time` (the
+/// learning buffers hold one slot per sample) and at most [`MAX_SAMPLES_PER_PERIOD`] of them.
+/// Said of T, or of a table trajectory's period.
+pub fn period_rule(period: f64, sample_time: f64) -> Option<String> {
+    let n = period / sample_time;
+    if (n - n.round()).abs() > 1e-6 * n.max(1.0) || n.round() < 1.0 {
+        return Some(format!(
+            "must be a whole number of samples ts = {sample_time}, is {period} ({n} samples)"
+        ));
     }
+    if n.round() > MAX_SAMPLES_PER_PERIOD as f64 {
+        return Some(format!(
+            "must be at most {MAX_SAMPLES_PER_PERIOD} samples ts = {sample_time} (the learning \
+             buffers hold one entry per sample), is {period} ({n} samples)"
+        ));
+    }
+    None
+}
 
+impl Params {
     /// Check every rule; the first broken one is reported. First each parameter against its
     /// own range (the table of [`super::param_table`]), then the rules that tie several
     /// together.
@@ -278,25 +296,8 @@ impl Params {
                 ),
             )?;
         }
-        let n = self.period / self.sample_time;
-        if (n - n.round()).abs() > 1e-6 * n.max(1.0) || n.round() < 1.0 {
-            fail(
-                "T",
-                format!(
-                    "must be a whole number of samples ts = {}, is {} ({} samples)",
-                    self.sample_time, self.period, n
-                ),
-            )?;
-        }
-        if n.round() > MAX_SAMPLES_PER_PERIOD as f64 {
-            fail(
-                "T",
-                format!(
-                    "must be at most {MAX_SAMPLES_PER_PERIOD} samples ts = {} (the learning \
-                     buffers hold one entry per sample), is {} ({} samples)",
-                    self.sample_time, self.period, n
-                ),
-            )?;
+        if let Some(rule) = period_rule(self.period, self.sample_time) {
+            fail("T", rule)?;
         }
         spd("L0", &self.l0)?;
         spd("Q_K", &self.q_k)?;

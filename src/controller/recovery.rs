@@ -8,7 +8,7 @@
 //!    (d the distance to the path), robot-dominant (α = 1) all the way. Learning is paused while
 //!    homing, so the return does not enter the learned profile.
 
-use crate::trajectory::{Desired, Trajectory};
+use crate::trajectory::Desired;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -23,11 +23,11 @@ pub struct Homing {
     q_start: Vector2<f64>,
 }
 
-/// The trajectory time (in [0, period)) whose q_d is nearest `q`, by a scan of one period at
-/// 1 ms and a local refinement.
-pub fn nearest_phase(traj: &Trajectory, period: f64, q: &Vector2<f64>) -> f64 {
+/// The trajectory time (in [0, period)) whose q_d (`path`, Eq 56 or a table's spline) is
+/// nearest `q`, by a scan of one period at 1 ms and a local refinement.
+pub fn nearest_phase(path: impl Fn(f64) -> Vector2<f64>, period: f64, q: &Vector2<f64>) -> f64 {
     let n = ((period / 1e-3).round() as usize).clamp(16, 100_000);
-    let dist = |tau: f64| (traj.at(tau).q - q).norm_squared();
+    let dist = |tau: f64| (path(tau) - q).norm_squared();
     let mut best = (0.0, f64::INFINITY);
     for i in 0..n {
         let tau = period * i as f64 / n as f64;
@@ -82,12 +82,13 @@ impl Homing {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trajectory::Trajectory;
 
     #[test]
     fn finds_the_nearest_point_of_the_path() {
         let tr = Trajectory::default();
         let q = tr.at(3.21).q + Vector2::new(0.01, 0.0);
-        let tau = nearest_phase(&tr, 10.0, &q);
+        let tau = nearest_phase(|t| tr.at(t).q, 10.0, &q);
         assert!((tr.at(tau).q - q).norm() <= 0.01 + 1e-9);
         assert!((tau - 3.21).abs() < 0.05, "{tau}");
     }

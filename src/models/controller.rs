@@ -10,23 +10,78 @@ use crate::controller::params::{ParamError, Params};
 use crate::controller::supervisor::Sample;
 use crate::controller::{Command, MultiModeController};
 use crate::plant::leg::Q0;
+use crate::trajectory::table::{Table, TableTrajectory};
 use fmi_export::model::{EventSink, FmuModel, ModelError, ModelInfo, StepOutcome};
 use fmi_export::variables::{Access, Causality, Initial, LogCategory, Variability, Variable};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct RehabController {
     ctrl: MultiModeController,
     input: Sample,
     out: Command,
+    /// the `trajectory` parameter: "" for Eq 56, else the table's file (in resources/, or an
+    /// absolute path)
+    trajectory: String,
+    #[serde(skip)]
+    resources: Option<PathBuf>,
+    /// The table `trajectory` was last read as (`None`: it could not be), so that the outputs
+    /// of initialization mode follow it without a file read on every set. Not part of a
+    /// state: fmi2ExitInitializationMode reads the file afresh.
+    #[serde(skip)]
+    read: Option<(String, Option<Arc<Table>>)>,
 }
 
 impl RehabController {
-    fn decode(bytes: &[u8]) -> Result<RehabController, ModelError> {
-        postcard::from_bytes(bytes)
-            .map_err(|e| ModelError::new(format!("RehabController state does not decode: {e}")))
+    /// A snapshot's controller, with this instance's resources folder (which is not part of a
+    /// state).
+    fn decode(&self, bytes: &[u8]) -> Result<RehabController, ModelError> {
+        let mut m: RehabController = postcard::from_bytes(bytes)
+            .map_err(|e| ModelError::new(format!("RehabController state does not decode: {e}")))?;
+        m.resources = self.resources.clone();
+        Ok(m)
+    }
+
+    /// The spline of `table` at the period in force on the controller (`None`: Eq 56), unless
+    /// it is the one the controller has already.
+    fn install(&mut self, table: Option<&Table>) -> Result<(), ModelError> {
+        let Some(table) = table else {
+            self.ctrl.set_table(None);
+            return Ok(());
+        };
+        let p = self.p();
+        let period = if p.trajectory_period > 0.0 {
+            p.trajectory_period
+        } else {
+            table.period()
+        };
+        let current = self.ctrl.table().is_some_and(|tr| {
+            tr.file() == self.trajectory
+                && tr.period() == period
+                && tr.table_period() == table.period()
+        });
+        if !current {
+            let tr = TableTrajectory::new(&self.trajectory, table, period)
+                .map_err(|e| ModelError::parameter("trajectory", e))?;
+            self.ctrl.set_table(Some(Arc::new(tr)));
+        }
+        Ok(())
+    }
+
+    /// The table the parameter names, as last read (read now if the name changed).
+    fn read_once(&mut self) -> Option<Option<Arc<Table>>> {
+        if self.trajectory.is_empty() {
+            return Some(None);
+        }
+        if self.read.as_ref().map(|(n, _)| n) != Some(&self.trajectory) {
+            let table = Table::find(&self.trajectory, self.resources.as_deref()).ok();
+            self.read = Some((self.trajectory.clone(), table.map(Arc::new)));
+        }
+        let (_, table) = self.read.as_ref()?;
+        table.clone().map(Some)
     }
 
     fn p(&self) -> &Params {
@@ -183,28 +238,28 @@ const SIGNALS: &[Variable<RehabController>] = &[
     out_real(
         "q_des1",
         "rad",
-        "desired hip angle (Eq 56)",
+        "desired hip angle (Eq 56, or the trajectory table's spline)",
         |m| m.out.q_des[0],
         NONE,
     ),
     out_real(
         "q_des2",
         "rad",
-        "desired knee angle (Eq 56)",
+        "desired knee angle (Eq 56, or the trajectory table's spline)",
         |m| m.out.q_des[1],
         NONE,
     ),
     out_real(
         "dq_des1",
         "rad/s",
-        "desired hip speed (Eq 56)",
+        "desired hip speed (Eq 56, or the trajectory table's spline)",
         |m| m.out.dq_des[0],
         NONE,
     ),
     out_real(
         "dq_des2",
         "rad/s",
-        "desired knee speed (Eq 56)",
+        "desired knee speed (Eq 56, or the trajectory table's spline)",
         |m| m.out.dq_des[1],
         NONE,
     ),
@@ -450,8 +505,9 @@ const PARAMETERS_BOOLEAN: [Variable<RehabController>; BOOLEAN_PARAMS.len()] =
     [boolean_param::<0>(), boolean_param::<1>()];
 
 /// Rows added since, after every older one so that no value reference moves: the declared
-/// loop delay and the one the gains respect (slow loops, loop_gains.rs).
-const LATER: [Variable<RehabController>; 2] = [
+/// loop delay and the one the gains respect (slow loops, loop_gains.rs); the desired
+/// trajectory from a table, its time scale and the task period in force.
+const LATER: [Variable<RehabController>; 5] = [
     real_param::<88>(),
     out_real(
         "loop_delay_used",
@@ -460,8 +516,31 @@ const LATER: [Variable<RehabController>; 2] = [
         |m| m.out.loop_delay,
         NONE,
     ),
+    Variable {
+        name: "trajectory",
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: None,
+        unit: None,
+        description: "desired trajectory: \"\" for Eq 56, or a CSV file of one period (header t,q1,q2 in s and rad; t rising from 0; the last row closes the period), a file in resources/ (gait.csv, knee_flexion.csv) or an absolute path; interpolated by a periodic C2 cubic spline",
+        min: None,
+        max: None,
+        depends_on: None,
+        access: Access::String(
+            |m| m.trajectory.as_str(),
+            Some(|m, s| m.trajectory = s.to_string()),
+        ),
+    },
+    real_param::<89>(),
+    out_real(
+        "task_period",
+        "s",
+        "the task period in force: T on Eq 56, the trajectory table's period (its last t, or trajectory_period) otherwise",
+        |m| m.ctrl.period(),
+        NONE,
+    ),
 ];
-const _: () = assert!(PARAMETERS_REAL.len() + 1 == REAL_PARAMS.len());
+const _: () = assert!(PARAMETERS_REAL.len() + 2 == REAL_PARAMS.len());
 
 /// The whole table, in value-reference order: signals, Real parameters, estimates, Boolean
 /// parameters, the later rows (the order of the releases before the table was data, so value references and
@@ -484,7 +563,7 @@ impl FmuModel for RehabController {
     const INFO: &'static ModelInfo = &INFO;
     const VARIABLES: &'static [Variable<Self>] = &TABLE;
 
-    fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
+    fn instantiate(resources: Option<&Path>) -> Result<Self, ModelError> {
         let mut ctrl = MultiModeController::new_unchecked(Params::default(), 0.0);
         let input = Sample {
             q: Vector2::new(Q0[0], Q0[1]),
@@ -493,28 +572,57 @@ impl FmuModel for RehabController {
             resume: false,
         };
         let out = ctrl.preview(0.0, &input);
-        Ok(RehabController { ctrl, input, out })
+        Ok(RehabController {
+            ctrl,
+            input,
+            out,
+            trajectory: String::new(),
+            resources: resources.map(Path::to_path_buf),
+            read: None,
+        })
     }
 
     fn refresh_outputs(&mut self) {
-        // Parameters may be half-set in initialization mode; outputs follow once they are valid.
-        if self.p().validate().is_ok() {
+        // Parameters may be half-set in initialization mode; outputs follow once they are
+        // valid. A table that cannot be had is refused at exit_initialization; until then the
+        // outputs follow the last trajectory that could.
+        if let Some(table) = self.read_once() {
+            if self.install(table.as_deref()).is_err() {
+                return;
+            }
+        }
+        if self.ctrl.validate().is_ok() {
             self.out = self.ctrl.preview(0.0, &self.input);
         }
     }
 
+    /// The table is read here, afresh, and checked with every other parameter: the
+    /// parameters may be set in any order before this call (its period, the joint limits and
+    /// dq_max it must keep to among them), so this is the first moment all of them are known.
     fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
+        let table = if self.trajectory.is_empty() {
+            None
+        } else {
+            let table = Table::find(&self.trajectory, self.resources.as_deref())
+                .map_err(|e| ModelError::parameter("trajectory", e))?;
+            let table = Arc::new(table);
+            self.read = Some((self.trajectory.clone(), Some(table.clone())));
+            Some(table)
+        };
+        // a spline made in initialization mode is made again from the file as it is now
+        self.ctrl.set_table(None);
+        self.install(table.as_deref())?;
         self.ctrl.initialize(start_time)?;
         self.out = self.ctrl.preview(start_time, &self.input);
         Ok(())
     }
 
     fn validate_tunable(&self) -> Result<(), ModelError> {
-        Ok(self.p().validate()?)
+        Ok(self.ctrl.validate()?)
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn EventSink) -> StepOutcome {
-        let period = self.p().period;
+        let period = self.ctrl.period();
         if h > period {
             return StepOutcome::Error(format!(
                 "communicationStepSize = {h} s exceeds the task period T = {period} s: the \
@@ -562,16 +670,27 @@ impl FmuModel for RehabController {
     }
 
     fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let m = Self::decode(bytes)?;
-        m.p().validate().map_err(|e| {
+        let m = self.decode(bytes)?;
+        m.ctrl.validate().map_err(|e| {
             ModelError::from(e).context("RehabController state holds invalid parameters")
         })?;
+        let follows = m.ctrl.table().map_or("", |tr| tr.file());
+        if follows != m.trajectory {
+            return Err(ModelError::parameter(
+                "trajectory",
+                format_args!(
+                    "the RehabController state follows the trajectory `{follows}` but names \
+                     `{}`",
+                    m.trajectory
+                ),
+            ));
+        }
         *self = m;
         Ok(())
     }
 
     fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        *self = Self::decode(bytes)?;
+        *self = self.decode(bytes)?;
         Ok(())
     }
 }
