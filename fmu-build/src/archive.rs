@@ -93,25 +93,32 @@ pub(crate) fn contents(
             false,
         ));
     }
+    // The scenarios are the leg's; the trajectory tables ship in both FMUs' resources.
     if id == "Leg2Dof" {
-        let dir = root.join("scenarios");
-        let mut names: Vec<PathBuf> = std::fs::read_dir(&dir)
-            .map_err(BuildError::io(&dir))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-            .collect();
-        names.sort();
-        for p in names {
-            let bytes = std::fs::read(&p).map_err(BuildError::io(&p))?;
-            let name = p
-                .file_name()
-                .expect("a file")
-                .to_string_lossy()
-                .into_owned();
-            files.push((format!("resources/{name}"), bytes, false));
-        }
+        resources(&root.join("scenarios"), "toml", &mut files)?;
     }
+    resources(&root.join("trajectories"), "csv", &mut files)?;
     Ok(files)
+}
+
+/// Every `*.<ext>` file of `dir` as `resources/<name>`, in name order.
+fn resources(dir: &Path, ext: &str, files: &mut Vec<Entry>) -> Result<(), BuildError> {
+    let mut names: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(BuildError::io(dir))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == ext))
+        .collect();
+    names.sort();
+    for p in names {
+        let bytes = std::fs::read(&p).map_err(BuildError::io(&p))?;
+        let name = p
+            .file_name()
+            .expect("a file")
+            .to_string_lossy()
+            .into_owned();
+        files.push((format!("resources/{name}"), bytes, false));
+    }
+    Ok(())
 }
 
 /// A deterministic zip of `files`: sorted by name, zip-epoch timestamps, fixed permissions.

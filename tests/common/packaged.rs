@@ -18,6 +18,7 @@ const SOURCES: &[&str] = &[
     "fmi-sys",
     "fmu-build",
     "scenarios",
+    "trajectories",
 ];
 
 fn newest(path: &Path) -> Option<(SystemTime, PathBuf)> {
