@@ -1,7 +1,8 @@
 //! No heap allocation after initialization: every call of a communication step —
 //! fmi2SetReal, fmi2SetInteger, fmi2SetBoolean, fmi2DoStep, fmi2GetReal, fmi2GetInteger,
 //! fmi2GetBoolean on both FMUs — is counted by a global allocator over the paper's whole run
-//! (every mode and every switch between them), a resume and a supervisor stop.
+//! (every mode and every switch between them), a resume and a supervisor stop; on Eq 56 and on
+//! a trajectory table (the spline is evaluated in place, from the state).
 //!
 //! Run with `--nocapture` to see the per-mode table.
 
@@ -39,7 +40,19 @@ struct Step {
 
 impl Loop {
     fn new(logging_on: bool) -> Loop {
+        Self::on(logging_on, "")
+    }
+
+    /// The loop with the controller's `trajectory` parameter set ("": Eq 56).
+    fn on(logging_on: bool, trajectory: &str) -> Loop {
         let ctrl = Fmu::instantiate("RehabController", logging_on);
+        if !trajectory.is_empty() {
+            let s = ctrl
+                .inst
+                .set_string(&[ctrl.vr("trajectory")], &[trajectory])
+                .unwrap();
+            assert_eq!(s, Status::Ok, "{}", ctrl.log.last_message());
+        }
         let leg = Fmu::instantiate("Leg2Dof", logging_on);
         ctrl.initialize(0.0, None);
         leg.initialize(0.0, None);
@@ -245,4 +258,17 @@ fn with_every_category_on_call_traces_allocate_nothing_either() {
     // Each step traces at least the eight calls the controller receives.
     assert!(l.ctrl.log.lines.get() >= 8 * tally.steps.iter().sum::<u64>());
     assert_eq!(tally.allocations, [0; 3]);
+}
+
+#[test]
+fn on_a_trajectory_table_a_step_allocates_nothing_either() {
+    let gait = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("trajectories/gait.csv");
+    let mut l = Loop::on(false, gait.to_str().unwrap());
+    let tally = run(&mut l);
+    tally.print("on gait.csv (trajectory = <the repository's trajectories/gait.csv>):");
+    for (m, name) in MODES.iter().enumerate() {
+        assert!(tally.steps[m] >= 1000, "{name}: {} steps", tally.steps[m]);
+    }
+    assert!(tally.switches >= 6, "{} mode switches", tally.switches);
+    assert_eq!(tally.allocations, [0; 3], "allocations per mode");
 }

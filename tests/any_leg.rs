@@ -1,7 +1,7 @@
 //! The controller on legs that are not its own model: it keeps its nominal parameters, the
 //! leg gets others (masses, centres of mass, lengths, inertia, joint damping, Coulomb friction,
 //! passive stiffness, sensor noise and delay). A fixed, seeded population of legs, each run on
-//! the weak, strong and paper patients.
+//! the weak, strong and paper patients, on Eq 56 and on the shipped gait.csv.
 
 mod common;
 
@@ -9,10 +9,12 @@ use common::legs::{leg, nominal, population, LegSpec};
 use rehab_fmu::controller::adaptation;
 use rehab_fmu::controller::modes::Mode;
 use rehab_fmu::controller::params::Params;
+use rehab_fmu::controller::MultiModeController;
 use rehab_fmu::dynamics::Robot;
 use rehab_fmu::plant::scenario::Scenario;
 use rehab_fmu::report::CsvWriter;
 use rehab_fmu::sim::{ClosedLoop, Record};
+use rehab_fmu::trajectory::table::{Table, TableTrajectory};
 
 const H: f64 = 1e-3;
 /// Eq 8's exit for the nominal leg at q0 (the paper: "approximately 4.44 s").
@@ -27,7 +29,24 @@ struct Run {
 }
 
 fn run(spec: &LegSpec, scenario: &str, stop: f64, params: Params) -> Run {
-    let mut sim = ClosedLoop::with_leg(params, leg(spec, scenario), H).unwrap();
+    run_on(spec, scenario, stop, params, None)
+}
+
+/// `run`, on the trajectory `table` (`None`: Eq 56).
+fn run_on(
+    spec: &LegSpec,
+    scenario: &str,
+    stop: f64,
+    params: Params,
+    table: Option<&TableTrajectory>,
+) -> Run {
+    let mut sim = match table {
+        None => ClosedLoop::with_leg(params, leg(spec, scenario), H).unwrap(),
+        Some(tr) => {
+            let c = MultiModeController::on_table(params, Some(tr.clone()), 0.0).unwrap();
+            ClosedLoop::on(c, leg(spec, scenario), H)
+        }
+    };
     let q0 = sim.leg.q;
     let mut out = Run {
         records: Vec::new(),
@@ -90,9 +109,70 @@ fn rms_last_cycle(r: &Run, period: f64) -> f64 {
 /// Every leg of the population, on each patient, with one line of figures per run.
 #[test]
 fn every_leg_of_the_population_is_held_tracked_and_followed() {
+    let p = Params::default();
+    population_is_held_tracked_and_followed(None, EXIT, |_| (p.s_min, p.a));
+}
+
+/// The shipped gait.csv, the file the FMUs carry in their resources.
+fn gait() -> TableTrajectory {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("trajectories");
+    let table = Table::find("gait.csv", Some(&dir)).unwrap();
+    TableTrajectory::new("gait.csv", &table, table.period()).unwrap()
+}
+
+/// Eq 8's exit on gait.csv for the nominal leg at q0: where the path first comes within a.
+const GAIT_EXIT: f64 = 1.004;
+
+/// The legs that miss a check of the population on gait.csv (the README's "Any leg" says
+/// so), and by how much at most: (name, strong's RMS speed error bound in rad/s, strong's
+/// largest ‖e‖ after the exit in rad). On gait.csv q̈_d reaches 1.05 rad/s² (Eq 56: 0.044),
+/// and in the strong patient's run the model is estimated over one robot-dominant cycle only;
+/// in patient-dominant mode, where no position feedback acts, the torque the model misses is
+/// cancelled by the observer (30 1/s), which lags it on these legs (Coulomb friction, joint
+/// stiffness, sensor noise and delay): their true speed follows q̇_d + q̇_h to within
+/// 0.0083–0.0108 rad/s RMS, beyond s_min = 0.008 rad/s. "seeded 7" reads ‖e‖ = 0.26182 rad,
+/// 2·10⁻⁵ rad above a, one sample after Eq 8 let go at 1.004 s: its angle sensor's noise
+/// (10⁻⁴ rad) on a path that approaches q0 slowly there; below a + stop_hysteresis, so no stop.
+const GAIT_MISSES: [(&str, f64, f64); 6] = [
+    ("heavy, friction, noise, delay", 0.0095, A),
+    ("seeded 1", 0.0095, A),
+    ("seeded 6", 0.0095, A),
+    ("seeded 7", 0.0115, A + 1e-3),
+    ("seeded 8", 0.0095, A),
+    ("stiffness 5", 0.0095, A),
+];
+/// a of Table 1 (π/12 rad).
+const A: f64 = std::f64::consts::PI / 12.0;
+
+/// The same population and the same checks on gait.csv (its own exit from the initial stop),
+/// every leg within the bounds of Eq 56's checks but those of [`GAIT_MISSES`].
+#[test]
+fn every_leg_of_the_population_is_held_tracked_and_followed_on_gait_csv() {
+    let p = Params::default();
+    assert_eq!(A, p.a);
+    population_is_held_tracked_and_followed(Some(&gait()), GAIT_EXIT, |name| {
+        GAIT_MISSES
+            .iter()
+            .find(|(n, ..)| *n == name)
+            .map_or((p.s_min, p.a), |&(_, speed, e)| (speed, e))
+    });
+}
+
+/// Every check of the population, with the bounds of the strong patient's speed error and
+/// largest ‖e‖ per leg (`strong_bounds`).
+fn population_is_held_tracked_and_followed(
+    table: Option<&TableTrajectory>,
+    exit_at: f64,
+    strong_bounds: impl Fn(&str) -> (f64, f64) + Sync,
+) {
     let legs = population();
     assert!(legs.len() >= 20, "{} legs", legs.len());
     let p = Params::default();
+    let period = table.map_or(p.period, |tr| tr.period());
+    let on = if table.is_some() { " (gait.csv)" } else { "" };
+    let run = |spec: &LegSpec, scenario: &str, stop: f64, params: Params| {
+        run_on(spec, scenario, stop, params, table)
+    };
     let failures = std::sync::Mutex::new(Vec::<String>::new());
     let check = |ok: bool, what: String| {
         if !ok {
@@ -103,15 +183,18 @@ fn every_leg_of_the_population_is_held_tracked_and_followed() {
     std::thread::scope(|s| {
         for chunk in chunks {
             let check = &check;
+            let strong_bounds = &strong_bounds;
             s.spawn(move || {
                 for spec in chunk {
-                    let n = spec.name;
+                    let n = format!("{}{on}", spec.name);
+                    let n = n.as_str();
+                    let (speed_bound, e_bound) = strong_bounds(spec.name);
                     // weak, 120 s: the initial stop holds, then robot-dominant throughout
                     let w = run(spec, "weak", 120.0, p);
                     let (drift, exit) = initial_stop(&w);
                     check(drift <= 0.01, format!("{n}: initial stop moved {drift:.5} rad"));
                     check(
-                        (exit - EXIT).abs() <= 0.05,
+                        (exit - exit_at).abs() <= 0.05,
                         format!("{n}: beta first < 1 at {exit} s"),
                     );
                     let k = first_exit(&w).unwrap();
@@ -120,7 +203,7 @@ fn every_leg_of_the_population_is_held_tracked_and_followed() {
                         seq == [Mode::RobotDominant],
                         format!("{n}: weak after the exit: {seq:?}"),
                     );
-                    let rms = rms_last_cycle(&w, p.period);
+                    let rms = rms_last_cycle(&w, period);
                     check(rms <= 0.02, format!("{n}: weak last cycle RMS |e| {rms:.5}"));
                     // how far the gravity estimates ended from the leg's own (a figure only:
                     // the lagging patient's effort is in them too)
@@ -148,7 +231,7 @@ fn every_leg_of_the_population_is_held_tracked_and_followed() {
                         .iter()
                         .map(|x| x.cmd.e_norm)
                         .fold(0.0, f64::max);
-                    check(e_max < p.a, format!("{n}: strong max |e| {e_max:.4}"));
+                    check(e_max < e_bound, format!("{n}: strong max |e| {e_max:.4}"));
                     let e_pd = st.records[after_eval..]
                         .iter()
                         .map(|x| x.cmd.e_norm)
@@ -170,7 +253,7 @@ fn every_leg_of_the_population_is_held_tracked_and_followed() {
                         .sqrt();
                     let follow_peak = errors.iter().copied().fold(0.0, f64::max);
                     check(
-                        errors.len() > 100_000 && follow < p.s_min,
+                        errors.len() > 100_000 && follow < speed_bound,
                         format!("{n}: strong RMS speed error {follow:.4} rad/s"),
                     );
 
