@@ -1,15 +1,22 @@
-//! The closed loop in one process: `rehab-sim [--scenario NAME|FILE] [--stop S] [--step H]
-//! [--csv FILE] [--every N]`. Prints the mode timeline and the per-cycle table.
+//! The closed loop in one process: `rehab-sim [--scenario NAME|FILE] [--trajectory FILE]
+//! [--trajectory-period S] [--stop S] [--step H] [--csv FILE] [--every N]`. Prints the mode
+//! timeline and the per-cycle table.
 
 use rehab_fmu::controller::params::Params;
+use rehab_fmu::controller::MultiModeController;
+use rehab_fmu::plant::leg::Leg;
 use rehab_fmu::plant::scenario::Scenario;
 use rehab_fmu::report::{CsvWriter, Summary};
 use rehab_fmu::sim::ClosedLoop;
+use rehab_fmu::trajectory::table::{Table, TableTrajectory};
 use std::io::Write;
 use std::process::ExitCode;
 
 struct Args {
     scenario: String,
+    /// a trajectory table (a path) in place of Eq 56, and the period to run it at (0: its own)
+    trajectory: Option<String>,
+    trajectory_period: f64,
     stop: Option<f64>,
     step: f64,
     csv: Option<String>,
@@ -19,6 +26,8 @@ struct Args {
 fn parse() -> Result<Args, String> {
     let mut a = Args {
         scenario: "paper".into(),
+        trajectory: None,
+        trajectory_period: 0.0,
         stop: None,
         step: 1e-3,
         csv: None,
@@ -29,12 +38,18 @@ fn parse() -> Result<Args, String> {
         let mut value = || it.next().ok_or(format!("{flag} needs a value"));
         match flag.as_str() {
             "--scenario" => a.scenario = value()?,
+            "--trajectory" => a.trajectory = Some(value()?),
+            "--trajectory-period" => {
+                a.trajectory_period = value()?
+                    .parse()
+                    .map_err(|e| format!("--trajectory-period: {e}"))?
+            }
             "--stop" => a.stop = Some(value()?.parse().map_err(|e| format!("--stop: {e}"))?),
             "--step" => a.step = value()?.parse().map_err(|e| format!("--step: {e}"))?,
             "--csv" => a.csv = Some(value()?),
             "--every" => a.every = value()?.parse().map_err(|e| format!("--every: {e}"))?,
             "-h" | "--help" => {
-                return Err("usage: rehab-sim [--scenario NAME|FILE] [--stop S] [--step H] [--csv FILE] [--every N]".into())
+                return Err("usage: rehab-sim [--scenario NAME|FILE] [--trajectory FILE] [--trajectory-period S] [--stop S] [--step H] [--csv FILE] [--every N]".into())
             }
             other => return Err(format!("unknown argument {other} (try --help)")),
         }
@@ -58,7 +73,21 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let mut params = Params::default();
     params.sample_time = args.step;
     params.l_max = rehab_fmu::controller::params::default_l_max(&params.robot, args.step);
-    let mut sim = ClosedLoop::new(params, scenario, args.step)?;
+    let mut sim = match &args.trajectory {
+        None => ClosedLoop::new(params, scenario, args.step)?,
+        Some(file) => {
+            let table = Table::read(std::path::Path::new(file), file)?;
+            params.trajectory_period = args.trajectory_period;
+            let period = if args.trajectory_period > 0.0 {
+                args.trajectory_period
+            } else {
+                table.period()
+            };
+            let tr = TableTrajectory::new(file, &table, period)?;
+            let c = MultiModeController::on_table(params, Some(tr), 0.0)?;
+            ClosedLoop::on(c, Leg::new(params.robot, scenario, 0.0), args.step)
+        }
+    };
     let mut csv = match &args.csv {
         Some(path) => {
             let f = std::fs::File::create(path).map_err(|e| format!("{path}: {e}"))?;

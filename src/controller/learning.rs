@@ -5,7 +5,8 @@
 //! K(t) = (I + (1+γ_j)·Q_K)⁻¹·(K(t−T) + Q_K·s·eᵀ), and likewise for D and τ_c.
 //!
 //! Storage of K(t−T) (the paper is silent): one slot per controller sample of the period,
-//! indexed by the phase of t within its cycle, sized once from T and t_s. Slots keep their
+//! indexed by the phase of t within its cycle, sized once from the task period in force (T, or
+//! a trajectory table's) and t_s; a new period (a new run) starts a new memory. Slots keep their
 //! value outside robot-dominant mode, so the learned profile survives a patient-dominant
 //! stretch. In the first cycle K = D = 0 and τ_c = 0 (under Eq 17).
 

@@ -610,6 +610,8 @@ impl MultiModeController {
         }
         if h > 0.0 && h.is_finite() {
             self.dq_h = admittance::advance(&self.dq_h, &drive, &p.m_im, &p.b_im, h);
+            // Eq 4–5: ẋ_d = J(q_d)·q̇_d, with Eq 56's q̇_d or a table spline's own derivative
+            // (docs/silent-choices.md)
             let xd_dot = p.robot.jacobian(&d.q) * d.dq;
             self.integral.add(fh, &xd_dot, h);
         }
