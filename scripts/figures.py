@@ -1,6 +1,6 @@
-"""The paper's figures, drawn from a run's CSV.
+"""The paper's figures, drawn from a run's CSV, and the figure of a trajectory table.
 
-    python scripts/figures.py target/fmu/paper.csv target/fmu/figures
+    python scripts/figures.py target/fmu/paper.csv target/fmu/figures [target/fmu/gait_weak.csv]
 
 The CSV has the columns of `rehab_fmu::report::COLUMNS` (as `cargo run --release -p fmu-build`
 and `rehab-sim --csv` write it). The bounds drawn (a, b, c, d, the r-bounds, T) come from
@@ -9,6 +9,9 @@ ran), else from Table 1. One PNG per figure of the paper, and `figures.txt` (fil
 
 The PNGs are deterministic: matplotlib's built-in defaults and fonts (no user style), fixed size
 and dpi, and no software or time metadata, so the same run gives the same bytes.
+
+With a third CSV (fmu-build --figures writes it: the weak patient on `trajectory = gait.csv`,
+120 s), `trajectory_gait.png` shows that run's q_d against q, and is listed last.
 """
 
 import csv
@@ -360,6 +363,60 @@ FIGURES = [
 ]
 
 
+def fig_trajectory(run):
+    """q_d against q on a trajectory table: hip and knee over the first 20 s (the initial
+    stop, its end, the first cycles) and over the last cycle, and |e| over the whole run."""
+    fig = plt.figure(figsize=SIZE)
+    fig.suptitle(
+        "gait.csv: $q_d$ against $q$, weak patient (trajectory = gait.csv, 120 s)"
+    )
+    grid = fig.add_gridspec(3, 2)
+    t = run["time"]
+    in_last = run["cycle"] == run["cycle"][-1]
+    last = (t[in_last][0], t[-1])
+    deg = 180.0 / np.pi
+    axes = []
+    for row, (joint, name) in enumerate([("1", "hip $q_1$"), ("2", "knee $q_2$")]):
+        for col, (lo, hi, title) in enumerate(
+            [(t[0], 20.0, "the first 20 s"), (*last, "the last cycle")]
+        ):
+            a = fig.add_subplot(grid[row, col])
+            shade_time(a, run)
+            a.plot(
+                t, run[f"q_des{joint}"] * deg, color="k", ls="--", lw=1.0, label="$q_d$"
+            )
+            a.plot(t, run[f"q{joint}"] * deg, color=f"C{row}", lw=1.0, label="$q$")
+            a.set_ylabel(f"{name} [deg]")
+            a.set_title(f"{name}, {title}", fontsize="small")
+            if col == 0:  # where the path leaves room in the first 20 s
+                where = "lower center" if row == 0 else "lower left"
+                a.legend(loc=where, ncol=2, fontsize="small")
+            zoom(a, run, lo, hi)
+            axes.append(a)
+    a = fig.add_subplot(grid[2, :])
+    shade_time(a, run)
+    a.semilogy(t, np.maximum(run["e_norm"], 1e-6), color="k", lw=0.8, label="$\\|e\\|$")
+    a.set_xlim(t[0], t[-1])
+    a.set_ylabel("$\\|q_d - q\\|$ [rad]")
+    a.set_xlabel("t [s]")
+    a.legend(loc="upper right", fontsize="small")
+    for a in axes[2:]:
+        a.set_xlabel("t [s]")
+    return fig
+
+
+TRAJECTORY = (
+    "trajectory_gait.png",
+    "gait.csv: q_d against q from a weak-patient run (trajectory = gait.csv, 120 s)",
+)
+
+
+def render_trajectory(run):
+    """The trajectory table's figure as (file, caption, Figure)."""
+    matplotlib.rcdefaults()
+    return (*TRAJECTORY, finish(fig_trajectory(run)))
+
+
 def render(run, params):
     """Every figure as (file, caption, matplotlib Figure), in the paper's order."""
     matplotlib.rcdefaults()  # no user style: the same data always gives the same picture
@@ -384,10 +441,13 @@ def save(figures, out_dir):
 
 
 def main(argv):
-    if len(argv) != 2:
-        sys.exit("usage: figures.py RUN.csv OUT_DIR")
-    csv_path, out_dir = argv
-    paths = save(render(load(csv_path), load_params(csv_path)), out_dir)
+    if len(argv) not in (2, 3):
+        sys.exit("usage: figures.py RUN.csv OUT_DIR [TRAJECTORY_RUN.csv]")
+    csv_path, out_dir = argv[:2]
+    figures = render(load(csv_path), load_params(csv_path))
+    if len(argv) == 3:
+        figures.append(render_trajectory(load(argv[2])))
+    paths = save(figures, out_dir)
     print(f"figures.py: wrote {len(paths)} figures into {out_dir}")
 
 

@@ -42,8 +42,9 @@ fn figures_html(figures: &[Figure]) -> String {
     let mut html = String::from(
         "\n<h2>The paper's run</h2>\n<p>Rendered from the co-simulation of this FMU with \
          Leg2Dof (scenario <code>paper</code>, Gauss-Seidel, h = 1 ms, 280 s) by the build that \
-         packaged it. Shaded: the mode (red safety-stop, blue robot-dominant, green \
-         patient-dominant).</p>\n",
+         packaged it; the last figure from a 120 s run of the <code>weak</code> patient on \
+         <code>trajectory = gait.csv</code>. Shaded: the mode (red safety-stop, blue \
+         robot-dominant, green patient-dominant).</p>\n",
     );
     for f in figures {
         html.push_str(&format!(

@@ -170,3 +170,36 @@ pub fn paper(
     eprintln!("fmu-build: wrote {}", csv_path.display());
     Ok(())
 }
+
+/// The run `--figures` draws the trajectory figure from: the weak patient on
+/// `trajectory = gait.csv` (the table of the FMU's resources) for 120 s through the two
+/// packaged FMUs, `settings` applied too, written to `<out>/gait_weak.csv` (every `every`-th
+/// row). Returns the CSV's path.
+pub fn gait_weak(
+    controller: &Path,
+    leg: &Path,
+    out: &Path,
+    every: u64,
+    settings: &[String],
+) -> Result<std::path::PathBuf, BuildError> {
+    let csv_path = out.join("gait_weak.csv");
+    let file = std::fs::File::create(&csv_path).map_err(BuildError::io(&csv_path))?;
+    let mut csv =
+        CsvWriter::new(std::io::BufWriter::new(file), every).map_err(|e| e.to_string())?;
+    let mut settings = settings.to_vec();
+    settings.push("RehabController.trajectory=gait.csv".into());
+    settings.push("Leg2Dof.scenario=weak".into());
+    let mut io_err = None;
+    eprintln!("fmu-build: the weak patient on trajectory = gait.csv, for its figure");
+    run(controller, leg, Some(120.0), &settings, |row| {
+        if let Err(e) = csv.write(row) {
+            io_err.get_or_insert(e);
+        }
+    })?;
+    if let Some(e) = io_err {
+        return Err(BuildError::io(&csv_path)(e));
+    }
+    csv.finish().map_err(|e| e.to_string())?;
+    eprintln!("fmu-build: wrote {}", csv_path.display());
+    Ok(csv_path)
+}

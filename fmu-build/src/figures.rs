@@ -39,14 +39,21 @@ pub fn python(root: &Path) -> Result<PathBuf, BuildError> {
     Ok(py)
 }
 
-/// Render the figures of `csv` into `dir` and return them in the manifest's order.
-pub fn render(py: &Path, root: &Path, csv: &Path, dir: &Path) -> Result<Vec<Figure>, BuildError> {
+/// Render the figures into `dir` and return them in the manifest's order: the paper's from
+/// `csvs[0]`, and the trajectory figure from `csvs[1]` (the script's optional third argument).
+pub fn render(
+    py: &Path,
+    root: &Path,
+    csvs: &[PathBuf; 2],
+    dir: &Path,
+) -> Result<Vec<Figure>, BuildError> {
     let script = root.join("scripts").join("figures.py");
     eprintln!("fmu-build: rendering the figures into {}", dir.display());
     let status = Command::new(py)
         .arg(&script)
-        .arg(csv)
+        .arg(&csvs[0])
         .arg(dir)
+        .arg(&csvs[1])
         .status()
         .map_err(BuildError::run(&script))?;
     if !status.success() {

@@ -9,9 +9,11 @@
 //! 4. co-simulates the `paper` scenario through the two packaged FMUs, prints the mode timeline
 //!    and the per-cycle table, and writes `target/fmu/paper.csv` (and `paper_params.csv`, the
 //!    bounds the figures draw); `--set` changes a parameter of either FMU for this run,
-//! 5. with `--figures`, renders the paper's figures from that CSV into `target/fmu/figures/`
-//!    and packs them into `documentation/figures/` of RehabController.fmu (without the flag
-//!    the archive has no figures; both ways a rebuild gives the same bytes),
+//! 5. with `--figures`, renders the paper's figures from that CSV into `target/fmu/figures/`,
+//!    and the trajectory figure from a weak-patient run on `trajectory = gait.csv`
+//!    (`target/fmu/gait_weak.csv`), and packs them into `documentation/figures/` of
+//!    RehabController.fmu (without the flag the archive has no figures; both ways a rebuild
+//!    gives the same bytes),
 //! 6. writes `target/fmu/RehabSystem.ssp`, the closed loop as an SSP 1.0 package.
 
 mod archive;
@@ -132,7 +134,9 @@ fn run() -> Result<(), BuildError> {
         )?;
     }
     if let Some(py) = python {
-        let figs = figures::render(&py, &root, &out.join("paper.csv"), &out.join("figures"))?;
+        let gait = cosim::gait_weak(&controller_fmu, &leg_fmu, &out, args.every, &args.settings)?;
+        let csvs = [out.join("paper.csv"), gait];
+        let figs = figures::render(&py, &root, &csvs, &out.join("figures"))?;
         archive::write_fmu(controller, &so, &root, &out, &figs)?;
         eprintln!(
             "fmu-build: wrote {} figures into {}",

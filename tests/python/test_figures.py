@@ -1,6 +1,7 @@
 """The paper's figures: `cargo run --release -p fmu-build -- --figures` renders them from its
 run (scripts/figures.py, matplotlib) into target/fmu/figures/ and into documentation/figures/
-of RehabController.fmu; the README shows them from docs/figures/."""
+of RehabController.fmu; the README shows them from docs/figures/. The last is the trajectory
+table's: gait.csv's q_d against q from a weak-patient run (target/fmu/gait_weak.csv)."""
 
 import csv
 import re
@@ -15,6 +16,8 @@ import figures
 from conftest import FMU_DIR, ROOT, built
 
 FILES = [f for f, _, _ in figures.FIGURES]
+TRAJECTORY = figures.TRAJECTORY[0]
+ALL = FILES + [TRAJECTORY]
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
@@ -60,8 +63,8 @@ def lines(fig):
 
 def test_the_main_command_rendered_every_figure():
     manifest = built("figures/figures.txt").read_text().splitlines()
-    assert [m.split("\t")[0] for m in manifest] == FILES
-    for f in FILES:
+    assert [m.split("\t")[0] for m in manifest] == ALL
+    for f in ALL:
         size = png_size(built(f"figures/{f}").read_bytes())
         assert size == (figures.SIZE[0] * figures.DPI, figures.SIZE[1] * figures.DPI), f
 
@@ -73,10 +76,37 @@ def test_the_figures_are_drawn_from_the_runs_csv(paper_figures):
         assert (again / f).read_bytes() == built(f"figures/{f}").read_bytes(), f
 
 
+def test_the_trajectory_figure_draws_gait_csv_against_the_leg(tmp_path):
+    run = figures.load(built("gait_weak.csv"))
+    figs = [figures.render_trajectory(run)]
+    figures.save(figs, tmp_path)
+    assert (tmp_path / TRAJECTORY).read_bytes() == built(f"figures/{TRAJECTORY}").read_bytes()
+    fig = figs[0][2]
+    # the run followed gait.csv: its q_d at t = 0 is the table's first row
+    rows = [
+        line.split(",")
+        for line in (ROOT / "trajectories" / "gait.csv").read_text().splitlines()
+        if line and not line.startswith("#")
+    ][1:]
+    assert run["time"][0] == 0.0
+    assert run["q_des1"][0] == float(rows[0][1]) and run["q_des2"][0] == float(rows[0][2])
+    assert run["time"][-1] > 119.9
+    # each joint's panels draw the run's q_d and q in degrees
+    for axis, joint in ((0, "1"), (1, "1"), (2, "2"), (3, "2")):
+        t, qd = line(fig, "$q_d$", axis)
+        _, q = line(fig, "$q$", axis)
+        assert np.array_equal(t, run["time"])
+        assert np.allclose(qd, np.degrees(run[f"q_des{joint}"]), rtol=0, atol=1e-12)
+        assert np.allclose(q, np.degrees(run[f"q{joint}"]), rtol=0, atol=1e-12)
+    # the weak patient tracks it: the last cycle's RMS |e| within 0.02 rad
+    last = run["cycle"] == run["cycle"][-1]
+    assert np.sqrt(np.mean(run["e_norm"][last] ** 2)) < 0.02
+
+
 def test_the_controller_fmu_documents_them():
     with zipfile.ZipFile(built("RehabController.fmu")) as z:
         html = z.read("documentation/index.html").decode()
-        for f in FILES:
+        for f in ALL:
             assert (
                 z.read(f"documentation/figures/{f}")
                 == built(f"figures/{f}").read_bytes()
@@ -87,7 +117,7 @@ def test_the_controller_fmu_documents_them():
 def test_the_readme_embeds_them():
     readme = (ROOT / "README.md").read_text()
     shown = re.findall(r"!\[[^\]]*\]\((docs/figures/[^)]+\.png)\)", readme)
-    assert [s.split("/")[-1] for s in shown] == FILES
+    assert [s.split("/")[-1] for s in shown] == ALL
     for s in shown:
         data = (ROOT / s).read_bytes()
         assert png_size(data) == png_size(
