@@ -254,6 +254,53 @@ fn a_scenario_file_drives_the_virtual_patient() {
     assert_eq!(from_file["peak_tau"], built_in["peak_tau"]);
 }
 
+/// The controller's String parameter `trajectory` through the generic `--set`: a table of
+/// the FMU's resources by name, the same file by absolute path, "" for Eq 56; a table the FMU
+/// refuses fails the run with its reason.
+#[test]
+fn a_trajectory_table_drives_the_controller() {
+    let weak = ["leg.scenario=weak", "controller.trajectory=gait.csv"];
+    let gait = with_sets("30", &weak, &[]);
+    assert_eq!(gait["set"]["controller"]["trajectory"], "gait.csv");
+    // gait.csv comes within a of q0 at 1.004 s (Eq 56: 4.436 s), and no stop follows
+    assert!((f(&gait["initial_stop_s"]) - 1.004).abs() < 1e-9, "{gait}");
+    assert_eq!(gait["safety_stop_count"], 0);
+    let per_cycle = gait["rms_e_per_cycle"].as_array().unwrap();
+    assert_eq!(per_cycle.len(), 3);
+    assert!(f(&per_cycle[2]) < 0.02, "{gait}");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    let file = root.join("trajectories").join("gait.csv");
+    let by_path = format!("controller.trajectory={}", file.display());
+    let absolute = with_sets("30", &["leg.scenario=weak", &by_path], &[]);
+    assert_eq!(absolute["rms_e_per_cycle"], gait["rms_e_per_cycle"]);
+    // trajectory_period is the controller's alone: a bare name reaches it
+    let slow = with_sets("30", &[weak[0], weak[1], "trajectory_period=15"], &[]);
+    assert_eq!(slow["cycles"], 2, "{slow}");
+    let eq56 = with_sets("10", &["controller.trajectory="], &[]);
+    let default = with_sets("10", &[], &[]);
+    assert_eq!(eq56["rms_e_per_cycle"], default["rms_e_per_cycle"]);
+    assert!((f(&eq56["initial_stop_s"]) - 4.436).abs() < 1e-9, "{eq56}");
+    let (c, l) = (fmu("RehabController"), fmu("Leg2Dof"));
+    let (code, err) = failure(&[
+        "--controller",
+        c.to_str().unwrap(),
+        "--leg",
+        l.to_str().unwrap(),
+        "--stop",
+        "1",
+        "--set",
+        "controller.trajectory=gait.csv",
+        "--set",
+        "trajectory_period=1.5",
+    ]);
+    // refused while the co-simulation is set up, before any step: exit status 2
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("parameter trajectory: gait.csv") && err.contains("exceeds dq_max"),
+        "{err}"
+    );
+}
+
 #[test]
 fn params_files_in_toml_and_json_equal_the_same_sets() {
     let dir = scratch("params");
