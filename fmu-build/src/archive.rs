@@ -43,8 +43,9 @@ fn figures_html(figures: &[Figure]) -> String {
     let mut html = String::from(
         "\n<h2>The paper's run</h2>\n<p>Rendered from the co-simulation of this FMU with \
          Leg2Dof (scenario <code>paper</code>, Gauss-Seidel, h = 1 ms, 280 s) by the build that \
-         packaged it. Shaded: the mode (red safety-stop, blue robot-dominant, green \
-         patient-dominant).</p>\n",
+         packaged it; the last figure from a 120 s run of the <code>weak</code> patient on \
+         <code>trajectory = gait.csv</code>. Shaded: the mode (red safety-stop, blue \
+         robot-dominant, green patient-dominant).</p>\n",
     );
     for f in figures {
         html.push_str(&format!(
@@ -97,25 +98,32 @@ pub(crate) fn contents(
             false,
         ));
     }
+    // The scenarios are the leg's; the trajectory tables ship in both FMUs' resources.
     if id == "Leg2Dof" {
-        let dir = root.join("scenarios");
-        let mut names: Vec<PathBuf> = std::fs::read_dir(&dir)
-            .map_err(BuildError::io(&dir))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-            .collect();
-        names.sort();
-        for p in names {
-            let bytes = std::fs::read(&p).map_err(BuildError::io(&p))?;
-            let name = p
-                .file_name()
-                .expect("a file")
-                .to_string_lossy()
-                .into_owned();
-            files.push((format!("resources/{name}"), bytes, false));
-        }
+        resources(&root.join("scenarios"), "toml", &mut files)?;
     }
+    resources(&root.join("trajectories"), "csv", &mut files)?;
     Ok(files)
+}
+
+/// Every `*.<ext>` file of `dir` as `resources/<name>`, in name order.
+fn resources(dir: &Path, ext: &str, files: &mut Vec<Entry>) -> Result<(), BuildError> {
+    let mut names: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(BuildError::io(dir))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == ext))
+        .collect();
+    names.sort();
+    for p in names {
+        let bytes = std::fs::read(&p).map_err(BuildError::io(&p))?;
+        let name = p
+            .file_name()
+            .expect("a file")
+            .to_string_lossy()
+            .into_owned();
+        files.push((format!("resources/{name}"), bytes, false));
+    }
+    Ok(())
 }
 
 /// A deterministic zip of `files`: sorted by name, zip-epoch timestamps, fixed permissions.
