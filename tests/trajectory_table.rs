@@ -71,12 +71,16 @@ fn eq56_table(step_ms: u32) -> Table {
 }
 
 /// Eq 56 written as a table sampled at 1 ms gives the default run: the paper's 280 s with the
-/// same mode timeline, every switch on the same sample. Up to the push (271 s) every figure is
-/// within rounding of it: q_d within 1e-12 rad, q̇_d 1e-10 rad/s, ‖e‖ and q 1e-12 rad, τ 1e-7
-/// N·m, r_par and r_ort 1e-10 N (measured: 7e-15, 4e-13, 2e-14, 2e-14, 3e-9, 7e-14). Under the
-/// push the compensation of Eq 21–23 switches between its cases on the angle between τ_h and
-/// s, so a difference of 1e-14 can flip one sample's case; the leg then stays within 1e-3 rad
-/// of the default run (measured: 3e-4) and the stop comes on the same sample.
+/// same mode timeline, every switch on the same sample. The path is the same within rounding:
+/// q_d within 1e-12 rad, q̇_d 1e-10 rad/s (measured 7e-15, 4e-13). The law is not quite: on a
+/// table Eq 3's q̈_ref takes the spline's q̈_d, where Eq 56's takes the backward difference of
+/// q̇_d (the released law, kept bit for bit), which lags by half a sample (M·q⃛_d·h/2, about
+/// 1e-4 N·m). Up to the first patient-dominant sample (81.26 s) position feedback keeps the two
+/// runs within 1e-7 rad (measured 5.4e-8); without it, patient-dominant, the difference adds up, to
+/// within 2e-4 rad of q and ‖e‖, 1e-2 N·m of τ and 2e-3 N of r_par + r_ort up to the push at
+/// 271 s (measured 9.4e-5, 4.6e-3, 8.4e-4). Under the push the compensation of Eq 21–23
+/// switches between its cases on the angle between τ_h and s; the leg stays within 1e-3 rad
+/// of the default run (measured 1.1e-4) and the stop comes on the same sample.
 #[test]
 fn eq56_as_a_table_at_1_ms_is_the_default_run() {
     let p = Params::default();
@@ -89,6 +93,8 @@ fn eq56_as_a_table_at_1_ms_is_the_default_run() {
     assert_eq!(timeline(&default), timeline(&tabled));
     assert_eq!(timeline(&default).len(), 6, "{:?}", timeline(&default));
     let mut worst = [0.0f64; 6];
+    let mut led: f64 = 0.0;
+    let mut patient = false;
     let mut pushed: f64 = 0.0;
     for (a, b) in default.iter().zip(&tabled) {
         assert_eq!(a.cmd.cycle, b.cmd.cycle, "t = {}", a.t);
@@ -106,13 +112,18 @@ fn eq56_as_a_table_at_1_ms_is_the_default_run() {
             (a.cmd.tau - b.cmd.tau).amax(),
             (a.cmd.r_par - b.cmd.r_par).abs() + (a.cmd.r_ort - b.cmd.r_ort).abs(),
         ];
+        patient |= a.cmd.mode == Mode::PatientDominant;
+        if !patient {
+            led = led.max(d[2]).max(d[3]);
+        }
         for (w, d) in worst.iter_mut().zip(d) {
             *w = w.max(d);
         }
     }
-    println!("to 271 s, q_des, dq_des, |e|, q, tau, r differ by at most {worst:?}; under the push q and |e| by {pushed:e}");
+    println!("to 271 s, q_des, dq_des, |e|, q, tau, r differ by at most {worst:?}, q and |e| by {led:e} before the first patient-dominant sample; under the push q and |e| by {pushed:e}");
+    assert!(led <= 1e-7, "robot-dominant: {led:e}");
     // rad, rad/s, rad, rad, N·m, N
-    let bounds = [1e-12, 1e-10, 1e-12, 1e-12, 1e-7, 1e-10];
+    let bounds = [1e-12, 1e-10, 2e-4, 2e-4, 1e-2, 2e-3];
     for (i, (w, b)) in worst.iter().zip(bounds).enumerate() {
         assert!(w <= &b, "difference {i}: {w:e} > {b:e}");
     }

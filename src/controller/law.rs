@@ -8,7 +8,7 @@ use super::learning::{self, Learned};
 use super::loop_gains::Gains;
 use super::modes::Mode;
 use super::params::Params;
-use super::stop::Braking;
+use super::stop::{Braking, Previous};
 use super::supervisor::Sample;
 use super::{assistance, compensation, MultiModeController};
 use crate::dynamics::Posture;
@@ -21,6 +21,9 @@ pub(super) struct Frame {
     pub e: Vector2<f64>,
     pub de: Vector2<f64>,
     pub dq_d: Vector2<f64>,
+    /// q̈_d where Eq 3's q̈_ref takes it analytically: a table's spline (and the homing on
+    /// it); `None` on Eq 56, whose q̈_ref stays the released backward difference
+    pub ddq_d: Option<Vector2<f64>>,
     pub tau_h: Vector2<f64>,
     pub alpha: f64,
     pub beta: f64,
@@ -113,12 +116,12 @@ fn stop_reference(
     }
 }
 
-/// q̇_ref and q̈_ref while the robot moves (Eq 3). `prev` is (t, q̇_ref) of the sample before,
-/// when the robot moved then.
+/// q̇_ref and q̈_ref while the robot moves (Eq 3). `prev` is the sample before, when the
+/// robot moved then.
 fn path_reference(
     f: &Frame,
     dq_h: &Vector2<f64>,
-    prev: Option<(f64, Vector2<f64>)>,
+    prev: Option<Previous>,
     p: &Params,
 ) -> (Vector2<f64>, Vector2<f64>) {
     let dq_ref = (f.dq_d + p.a_gain * f.e * f.alpha + dq_h * (1.0 - f.alpha)) * (1.0 - f.beta);
@@ -127,7 +130,17 @@ fn path_reference(
     // after a one-sample glitch) would turn that jump of reference into hundreds of
     // N·m of M·q̈_ref, and so into a torque fault, sample after sample.
     let ddq_ref = match prev {
-        Some((tp, vp)) if f.t > tp => (dq_ref - vp) / (f.t - tp),
+        Some(b) if f.t > b.t => {
+            let h = f.t - b.t;
+            let difference = (dq_ref - b.dq_ref) / h;
+            match f.ddq_d {
+                // Eq 3 on a table: q̇_ref = (1 − β)(q̇_d + …), and the difference of its
+                // (1 − β)·q̇_d is replaced by (1 − β)·q̈_d, the spline's own (the discrete
+                // product rule, so α, β, e and q̇_h are still differenced as they were).
+                Some(ddq_d) => difference + (ddq_d - (f.dq_d - b.dq_d) / h) * (1.0 - f.beta),
+                None => difference,
+            }
+        }
         _ => Vector2::zeros(),
     };
     // Leaving a stop, the hold lets go at once: the path may lead away from the held
@@ -317,6 +330,7 @@ mod tests {
             e: Vector2::new(0.02, -0.01),
             de: Vector2::new(-0.03, 0.04),
             dq_d: Vector2::new(0.3, -0.4),
+            ddq_d: None,
             tau_h: Vector2::new(1.5, -0.5),
             alpha,
             beta,
@@ -349,7 +363,11 @@ mod tests {
         let vp = Vector2::new(0.28, -0.41);
         c.stop = StopState::Running {
             lead: Lead::Robot,
-            prev: (T - H, vp),
+            prev: Previous {
+                t: T - H,
+                dq_ref: vp,
+                dq_d: Vector2::zeros(),
+            },
             homing: None,
         };
         let f = frame(1.0, 0.0);
@@ -371,6 +389,37 @@ mod tests {
         assert!(law.regressor.is_none(), "the paper's law has no estimate");
     }
 
+    /// On a table (Eq 3 with the spline's q̈_d) q̈_ref differs from Eq 56's backward difference
+    /// by (1 − β)·(q̈_d − Δq̇_d/h) alone, so the torque by M times that.
+    #[test]
+    fn eq3_on_a_table_takes_the_splines_acceleration() {
+        let p = paper_law();
+        let mut c = controller(&p);
+        let dq_d_before = Vector2::new(0.29, -0.38);
+        c.stop = StopState::Running {
+            lead: Lead::Robot,
+            prev: Previous {
+                t: T - H,
+                dq_ref: Vector2::new(0.28, -0.41),
+                dq_d: dq_d_before,
+            },
+            homing: None,
+        };
+        let beta = 0.25;
+        let eq56 = frame(1.0, beta);
+        let ddq_d = Vector2::new(-1.5, 2.5);
+        let table = Frame {
+            ddq_d: Some(ddq_d),
+            ..frame(1.0, beta)
+        };
+        let a = c.law(&eq56, Mode::RobotDominant, &p);
+        let b = c.law(&table, Mode::RobotDominant, &p);
+        close(&a.dq_ref, &b.dq_ref);
+        let shift = (ddq_d - (eq56.dq_d - dq_d_before) / H) * (1.0 - beta);
+        close(&(b.tau - a.tau), &(p.robot.mass(&eq56.x.q) * shift));
+        assert!(shift.norm() > 1.0, "the test tells the two apart");
+    }
+
     /// Patient-dominant (α = 0, β = 0.3): q̇_ref = 0.7·(q̇_d + q̇_h), no impedance, L0 (cycle 1),
     /// τ_c of Eq 21–23 less τ_h, nothing learned.
     #[test]
@@ -380,7 +429,11 @@ mod tests {
         let vp = Vector2::new(0.2, -0.3);
         c.stop = StopState::Running {
             lead: Lead::Patient,
-            prev: (T - H, vp),
+            prev: Previous {
+                t: T - H,
+                dq_ref: vp,
+                dq_d: Vector2::zeros(),
+            },
             homing: None,
         };
         let f = frame(0.0, 0.3);

@@ -402,6 +402,7 @@ impl MultiModeController {
             e,
             de,
             dq_d: d.dq,
+            ddq_d: self.table.as_ref().map(|_| d.ddq),
             tau_h,
             alpha: f.alpha,
             beta: f.beta,
@@ -437,7 +438,12 @@ impl MultiModeController {
             alpha_target: f.alpha_state.target(),
             r_par: self.r_par,
         };
-        let next = stop::transition(&self.stop, mode, &latch, law.braking, t, law.dq_ref, &why);
+        let now = stop::Previous {
+            t,
+            dq_ref: law.dq_ref,
+            dq_d: frame.dq_d,
+        };
+        let next = stop::transition(&self.stop, mode, &latch, law.braking, now, &why);
         if let Some(reason) = next.switch {
             let kind = EventKind::ModeSwitch {
                 from: self.stop.mode(),

@@ -70,11 +70,13 @@ impl Homing {
         let u = x * FRAC_PI_2;
         let sigma = libm::sin(u).powi(2);
         let sigma_dot = libm::sin(2.0 * u) * FRAC_PI_2 / self.duration;
+        let sigma_ddot = libm::cos(2.0 * u) * PI * PI / (2.0 * self.duration * self.duration);
         let offset = path.q - self.q_start;
+        // q = q_start + (q_path − q_start)·σ, differentiated twice (a table's q̈_ref takes ddq)
         Some(Desired {
             q: self.q_start + offset * sigma,
             dq: path.dq * sigma + offset * sigma_dot,
-            ddq: path.ddq * sigma,
+            ddq: path.ddq * sigma + path.dq * (2.0 * sigma_dot) + offset * sigma_ddot,
         })
     }
 }
@@ -114,5 +116,25 @@ mod tests {
         assert!(peak <= 0.3 * (1.0 + 1e-3), "{peak}");
         assert!((t - 10.0 - PI * d / 0.6).abs() < 2e-3);
         assert!(h.target(t + 1.0, &tr.at(t)).is_none());
+    }
+
+    /// The homing target's q̇ and q̈ are the derivatives of its q and q̇ (a table's q̈_ref
+    /// takes q̈ from it): central differences agree to the differences' own error.
+    #[test]
+    fn the_homing_targets_derivatives_are_its_own() {
+        let tr = Trajectory::default();
+        let q = Vector2::new(1.0, -0.3);
+        let h = Homing::start(10.0, &q, &tr.at(0.0).q, 0.3);
+        let at = |t: f64| h.target(t, &tr.at(t - 10.0)).unwrap();
+        let dt = 1e-5;
+        for k in 1..20 {
+            let t = 10.0 + 0.1 * k as f64;
+            let (a, b, c) = (at(t - dt), at(t), at(t + dt));
+            assert!(((c.q - a.q) / (2.0 * dt) - b.dq).norm() < 1e-7, "q̇ at {t}");
+            assert!(
+                ((c.dq - a.dq) / (2.0 * dt) - b.ddq).norm() < 1e-6,
+                "q̈ at {t}"
+            );
+        }
     }
 }

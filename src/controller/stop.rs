@@ -120,6 +120,16 @@ pub enum Lead {
     Patient,
 }
 
+/// The sample before, while the robot moved: q̈_ref is a difference of this law's samples
+/// only (law.rs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Previous {
+    pub t: f64,
+    pub dq_ref: Vector2<f64>,
+    /// q̇_d of that sample, whose difference a table's analytic q̈_d replaces (Eq 3)
+    pub dq_d: Vector2<f64>,
+}
+
 /// The robot moves or is stopped; a `resume`'s homing runs in either (a stop that comes while
 /// homing does not cancel it: its time runs on, and leaving the stop before it ends is the
 /// resume's doing).
@@ -127,8 +137,8 @@ pub enum Lead {
 pub enum StopState {
     Running {
         lead: Lead,
-        /// (t, q̇_ref) of the previous sample, for q̈_ref
-        prev: (f64, Vector2<f64>),
+        /// the previous sample, for q̈_ref
+        prev: Previous,
         homing: Option<Homing>,
     },
     Stopped {
@@ -193,9 +203,8 @@ impl StopState {
         })
     }
 
-    /// (t, q̇_ref) of the previous sample while the robot moved: q̈_ref is a difference of this
-    /// law's samples only (law.rs).
-    pub fn prev(&self) -> Option<(f64, Vector2<f64>)> {
+    /// The previous sample while the robot moved.
+    pub fn prev(&self) -> Option<Previous> {
         match *self {
             StopState::Running { prev, .. } => Some(prev),
             StopState::Stopped { .. } => None,
@@ -288,15 +297,14 @@ pub struct Transition {
     pub new_fault: Option<Fault>,
 }
 
-/// The transition into `mode` after a sample whose q̇_ref was `dq_ref` at t, the stop's
+/// The transition into `mode` after the sample `now` (the next sample's [`Previous`]), the stop's
 /// braking `braking` (when `mode` is a stop) and the stop's `latch`.
 pub fn transition(
     before: &StopState,
     mode: Mode,
     latch: &Latch,
     braking: Braking,
-    t: f64,
-    dq_ref: Vector2<f64>,
+    now: Previous,
     why: &Why,
 ) -> Transition {
     let was = before.mode();
@@ -342,7 +350,7 @@ pub fn transition(
             } else {
                 Lead::Patient
             },
-            prev: (t, dq_ref),
+            prev: now,
             homing: latch.homing,
         },
     };
@@ -427,7 +435,11 @@ mod tests {
     fn running() -> StopState {
         StopState::Running {
             lead: Lead::Robot,
-            prev: (1.0, Vector2::zeros()),
+            prev: Previous {
+                t: 1.0,
+                dq_ref: Vector2::zeros(),
+                dq_d: Vector2::zeros(),
+            },
             homing: None,
         }
     }
@@ -467,7 +479,12 @@ mod tests {
         } else {
             Braking::NotStarted
         };
-        transition(before, mode, l, braking, 3.0, Vector2::new(0.1, 0.2), &WHY)
+        let now = Previous {
+            t: 3.0,
+            dq_ref: Vector2::new(0.1, 0.2),
+            dq_d: Vector2::new(0.3, 0.4),
+        };
+        transition(before, mode, l, braking, now, &WHY)
     }
 
     #[test]
@@ -514,7 +531,11 @@ mod tests {
             t.state,
             StopState::Running {
                 lead: Lead::Patient,
-                prev: (3.0, Vector2::new(0.1, 0.2)),
+                prev: Previous {
+                    t: 3.0,
+                    dq_ref: Vector2::new(0.1, 0.2),
+                    dq_d: Vector2::new(0.3, 0.4),
+                },
                 homing: None,
             }
         );
@@ -604,7 +625,10 @@ mod tests {
         assert_eq!(stopped(None).brake_at(4.0, Vector2::zeros()), brake());
         assert_eq!(running().brake_at(4.0, Vector2::zeros()).t_stop, 4.0);
         assert_eq!(running().mode(), Mode::RobotDominant);
-        assert_eq!(running().prev(), Some((1.0, Vector2::zeros())));
+        assert_eq!(
+            running().prev().map(|b| (b.t, b.dq_ref)),
+            Some((1.0, Vector2::zeros()))
+        );
         assert_eq!(stopped(None).prev(), None);
     }
 }
