@@ -38,9 +38,10 @@ def test_a_trajectory_axis_is_one_run_per_table():
 
 def test_each_run_follows_its_table(tools):
     s = spec.parse(SWEEP, "trajectories.toml")
-    shipped = task.Tools(
-        *(task.Artifact(Path(tools[k]).name, tools[k]) for k in ("cosim", "controller", "leg"))
+    cosim, controller, leg = (
+        task.Artifact(Path(tools[k]).name, tools[k]) for k in ("cosim", "controller", "leg")
     )
+    shipped = task.Tools({task.platform_tuple(): cosim}, controller, leg)
     rows = [task.run_one(r, shipped) for r in s.runs]
     for row in rows:
         assert row["status"] == "ok", row["error"]
