@@ -213,7 +213,7 @@ def test_two_instances_in_one_process_agree(runs):
 
 HOLD_XFAIL = pytest.mark.xfail(
     strict=True,
-    reason="measured 1.53 mrad at 82 ms under both masters: the controller starts from its nominal "
+    reason="measured 1.54 mrad at 80 ms under both masters: the controller starts from its nominal "
     "robot, whose holding torque at q0 is 78.6/27.2 N.m where this leg needs 37.5/9.0; the hold "
     "(L = 100 M_hat, Lambda = 40) gives way by about that 41 N.m over its stiffness before "
     "the estimated gravity catches up; from 0.5 s on the leg is back within 1 mrad",
