@@ -1,6 +1,6 @@
 //! The paper run through the FMI 3.0 pair is the FMI 2.0 run, bit for bit: RehabController
-//! and Leg2Dof as FMI 3.0 FMUs, coupled with the Gauss–Seidel loop of fmi-import's master
-//! (the same calls in the same order: the plant's outputs onto the controller, the
+//! and Leg2Dof as FMI 3.0 FMUs, coupled by fmi-import's FMI 3.0 master (the same calls in the
+//! same order as its FMI 2.0 master: the plant's outputs onto the controller, the
 //! controller's step, the recorded columns, the command onto the plant, the plant's step),
 //! step for step next to the FMI 2.0 pair driven by that master, over the whole 280 s; every
 //! column of every row compared with `f64::to_bits`, and the controller's event lines too.
@@ -12,8 +12,9 @@
 
 mod common;
 
-use fmi_import::fmi3::{Fmu3, Instance3, Library3, ModelDescription3, VarType3};
-use fmi_import::master::{Master, Options, CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER};
+use fmi_import::fmi3::master::Master3;
+use fmi_import::fmi3::Fmu3;
+use fmi_import::master::{Master, Options};
 use fmi_import::{Fmu, Status};
 use rehab_fmu::report::{Row, COLUMNS};
 use std::io::BufRead;
@@ -22,198 +23,6 @@ use std::path::Path;
 /// The columns fmu-build's co-simulation records (every one but `time`, which it writes).
 fn recorded() -> &'static [&'static str] {
     &COLUMNS[1..]
-}
-
-/// The variables of one FMU that the row records, by type, and the columns they go to.
-#[derive(Default)]
-struct Group {
-    float_vr: Vec<u32>,
-    float_at: Vec<usize>,
-    float: Vec<f64>,
-    int_vr: Vec<u32>,
-    int_at: Vec<usize>,
-    int: Vec<i32>,
-    bool_vr: Vec<u32>,
-    bool_at: Vec<usize>,
-    boolean: Vec<bool>,
-}
-
-impl Group {
-    fn add(&mut self, column: usize, vr: u32, var_type: VarType3) {
-        match var_type {
-            VarType3::Float64 => {
-                self.float_vr.push(vr);
-                self.float_at.push(column);
-                self.float.push(0.0);
-            }
-            VarType3::Int32 => {
-                self.int_vr.push(vr);
-                self.int_at.push(column);
-                self.int.push(0);
-            }
-            VarType3::Boolean => {
-                self.bool_vr.push(vr);
-                self.bool_at.push(column);
-                self.boolean.push(false);
-            }
-            other => panic!("a recorded column of type {other:?}"),
-        }
-    }
-
-    fn record(&mut self, inst: &Instance3, row: &mut [f64]) {
-        ok(inst.get_float64(&self.float_vr, &mut self.float), inst);
-        ok(inst.get_int32(&self.int_vr, &mut self.int), inst);
-        ok(inst.get_boolean(&self.bool_vr, &mut self.boolean), inst);
-        for (&i, &v) in self.float_at.iter().zip(&self.float) {
-            row[i] = v;
-        }
-        for (&i, &v) in self.int_at.iter().zip(&self.int) {
-            row[i] = v as f64;
-        }
-        for (&i, &v) in self.bool_at.iter().zip(&self.boolean) {
-            row[i] = v as i32 as f64;
-        }
-    }
-}
-
-#[track_caller]
-fn ok(status: Status, inst: &Instance3) {
-    assert!(
-        status.is_success(),
-        "{}: {status:?}: {:?}",
-        inst.name(),
-        inst.log_lines()
-    );
-}
-
-fn float_vr(md: &ModelDescription3, name: &str) -> u32 {
-    match md.vr(name) {
-        Some((vr, VarType3::Float64)) => vr,
-        other => panic!(
-            "{}: {name} is {other:?}, the contract needs Float64",
-            md.model_name
-        ),
-    }
-}
-
-/// fmi-import's master, through the FMI 3.0 functions: the same sequence of calls.
-struct Master3 {
-    controller: Instance3,
-    plant: Instance3,
-    _libraries: (Library3, Library3),
-    p2c: (Vec<u32>, Vec<u32>),
-    c2p: (Vec<u32>, Vec<u32>),
-    groups: [Group; 2],
-    buf: Vec<f64>,
-    options: Options,
-    k: u64,
-}
-
-impl Master3 {
-    fn new(controller: &Fmu3, plant: &Fmu3, options: Options, columns: &[&str]) -> Master3 {
-        let (cmd, pmd) = (controller.model_description(), plant.model_description());
-        let (clib, plib) = (controller.load().unwrap(), plant.load().unwrap());
-        let c = clib
-            .instantiate_co_simulation(
-                "controller",
-                &cmd.instantiation_token,
-                Some(&controller.resource_path()),
-                true,
-            )
-            .unwrap();
-        let p = plib
-            .instantiate_co_simulation(
-                "plant",
-                &pmd.instantiation_token,
-                Some(&plant.resource_path()),
-                true,
-            )
-            .unwrap();
-        let cats = [
-            "logEvents",
-            "logStatusWarning",
-            "logStatusError",
-            "logStatusFatal",
-        ];
-        ok(c.set_debug_logging(false, &[]).unwrap(), &c);
-        ok(p.set_debug_logging(false, &[]).unwrap(), &p);
-        for inst in [&c, &p] {
-            if let Ok(mut lines) = inst.log_handle().lock() {
-                lines.retain(|l| l.status != Status::Ok || l.category != "logAll");
-            }
-        }
-        ok(c.set_debug_logging(true, &cats).unwrap(), &c);
-        ok(p.set_debug_logging(true, &cats).unwrap(), &p);
-        let p2c = (
-            PLANT_TO_CONTROLLER.map(|n| float_vr(pmd, n)).to_vec(),
-            PLANT_TO_CONTROLLER.map(|n| float_vr(cmd, n)).to_vec(),
-        );
-        let c2p = (
-            CONTROLLER_TO_PLANT.map(|n| float_vr(cmd, n)).to_vec(),
-            CONTROLLER_TO_PLANT.map(|n| float_vr(pmd, n)).to_vec(),
-        );
-        let mut groups = [Group::default(), Group::default()];
-        for (column, name) in columns.iter().enumerate() {
-            let (side, md) = if cmd.variable(name).is_some() {
-                (0, cmd)
-            } else {
-                (1, pmd)
-            };
-            let (vr, var_type) = md
-                .vr(name)
-                .unwrap_or_else(|| panic!("neither FMU has {name}"));
-            groups[side].add(column, vr, var_type);
-        }
-        for inst in [&c, &p] {
-            ok(
-                inst.enter_initialization_mode(None, options.start, Some(options.stop)),
-                inst,
-            );
-        }
-        for inst in [&c, &p] {
-            ok(inst.exit_initialization_mode(), inst);
-        }
-        Master3 {
-            controller: c,
-            plant: p,
-            _libraries: (clib, plib),
-            p2c,
-            c2p,
-            groups,
-            buf: vec![0.0; 6],
-            options,
-            k: 0,
-        }
-    }
-
-    fn time(&self) -> f64 {
-        self.options.start + self.k as f64 * self.options.step
-    }
-
-    fn transfer(&mut self, from_controller: bool) {
-        let (src, dst, (from, to)) = if from_controller {
-            (&self.controller, &self.plant, &self.c2p)
-        } else {
-            (&self.plant, &self.controller, &self.p2c)
-        };
-        ok(src.get_float64(from, &mut self.buf), src);
-        ok(dst.set_float64(to, &self.buf), dst);
-    }
-
-    fn step(&mut self, row: &mut [f64]) -> Status {
-        let (t, h) = (self.time(), self.options.step);
-        self.transfer(false);
-        let cs = self.controller.do_step(t, h, true);
-        ok(cs.status, &self.controller);
-        assert!(!cs.terminate_simulation && !cs.early_return && !cs.event_handling_needed);
-        self.groups[0].record(&self.controller, row);
-        self.groups[1].record(&self.plant, row);
-        self.transfer(true);
-        let ps = self.plant.do_step(t, h, true);
-        ok(ps.status, &self.plant);
-        self.k += 1;
-        cs.status
-    }
 }
 
 /// The run's settings, from the FMI 2.0 controller's default experiment, as fmu-build reads
@@ -259,7 +68,7 @@ fn the_fmi3_pair_runs_the_paper_bit_for_bit_as_the_fmi2_pair() {
     let options = options(&c2);
     assert_eq!(options.stop, 280.0, "the paper's whole run");
     let mut m2 = Master::new(&c2, &p2, options.clone(), recorded()).unwrap();
-    let mut m3 = Master3::new(&c3, &p3, options.clone(), recorded());
+    let mut m3 = Master3::new(&c3, &p3, options.clone(), recorded()).unwrap();
     let mut csv = paper_csv();
     let (mut row2, mut row3): (Row, Row) = ([0.0; 32], [0.0; 32]);
     let (mut steps, mut warnings, mut events, mut csv_rows) = (0u64, 0u64, 0u64, 0u64);
@@ -269,7 +78,7 @@ fn the_fmi3_pair_runs_the_paper_bit_for_bit_as_the_fmi2_pair() {
         let t = m2.time();
         assert_eq!(t.to_bits(), m3.time().to_bits());
         let s2 = m2.step(&mut row2[1..]).unwrap();
-        let s3 = m3.step(&mut row3[1..]);
+        let s3 = m3.step(&mut row3[1..]).unwrap();
         (row2[0], row3[0]) = (t, t);
         assert_eq!(s2, s3, "t = {t}: the controller's step status");
         warnings += u64::from(s3 == Status::Warning);
@@ -324,6 +133,5 @@ fn the_fmi3_pair_runs_the_paper_bit_for_bit_as_the_fmi2_pair() {
     }
     eprintln!("{steps} steps, {events} controller events, {warnings} warnings: identical");
     m2.terminate().unwrap();
-    ok(m3.controller.terminate(), &m3.controller);
-    ok(m3.plant.terminate(), &m3.plant);
+    m3.terminate().unwrap();
 }
