@@ -141,21 +141,10 @@ pub fn paper(
     settings: &[String],
 ) -> Result<(), BuildError> {
     let csv_path = out.join("paper.csv");
-    let file = std::fs::File::create(&csv_path).map_err(BuildError::io(&csv_path))?;
-    let mut csv =
-        CsvWriter::new(std::io::BufWriter::new(file), every).map_err(|e| e.to_string())?;
     let mut summary = Summary::default();
-    let mut io_err = None;
-    let (lines, params) = run(controller, leg, stop, settings, |row| {
-        summary.add(row);
-        if let Err(e) = csv.write(row) {
-            io_err.get_or_insert(e);
-        }
+    let (lines, params) = run_to_csv(&csv_path, every, controller, leg, stop, settings, |row| {
+        summary.add(row)
     })?;
-    if let Some(e) = io_err {
-        return Err(BuildError::io(&csv_path)(e));
-    }
-    csv.finish().map_err(|e| e.to_string())?;
     let params_path = out.join("paper_params.csv");
     let mut text = String::from("name,value\n");
     for (name, value) in &params {
@@ -183,23 +172,39 @@ pub fn gait_weak(
     settings: &[String],
 ) -> Result<std::path::PathBuf, BuildError> {
     let csv_path = out.join("gait_weak.csv");
-    let file = std::fs::File::create(&csv_path).map_err(BuildError::io(&csv_path))?;
-    let mut csv =
-        CsvWriter::new(std::io::BufWriter::new(file), every).map_err(|e| e.to_string())?;
     let mut settings = settings.to_vec();
     settings.push("RehabController.trajectory=gait.csv".into());
     settings.push("Leg2Dof.scenario=weak".into());
-    let mut io_err = None;
     eprintln!("fmu-build: the weak patient on trajectory = gait.csv, for its figure");
-    run(controller, leg, Some(120.0), &settings, |row| {
+    let stop = Some(120.0);
+    run_to_csv(&csv_path, every, controller, leg, stop, &settings, |_| ())?;
+    eprintln!("fmu-build: wrote {}", csv_path.display());
+    Ok(csv_path)
+}
+
+/// [`run`], every `every`-th row written to `csv_path` and every row shown to `each` too.
+fn run_to_csv(
+    csv_path: &Path,
+    every: u64,
+    controller: &Path,
+    leg: &Path,
+    stop: Option<f64>,
+    settings: &[String],
+    mut each: impl FnMut(&Row),
+) -> Result<(Vec<String>, Pairs), BuildError> {
+    let file = std::fs::File::create(csv_path).map_err(BuildError::io(csv_path))?;
+    let mut csv =
+        CsvWriter::new(std::io::BufWriter::new(file), every).map_err(|e| e.to_string())?;
+    let mut io_err = None;
+    let out = run(controller, leg, stop, settings, |row| {
+        each(row);
         if let Err(e) = csv.write(row) {
             io_err.get_or_insert(e);
         }
     })?;
     if let Some(e) = io_err {
-        return Err(BuildError::io(&csv_path)(e));
+        return Err(BuildError::io(csv_path)(e));
     }
     csv.finish().map_err(|e| e.to_string())?;
-    eprintln!("fmu-build: wrote {}", csv_path.display());
-    Ok(csv_path)
+    Ok(out)
 }
