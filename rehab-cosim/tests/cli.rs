@@ -688,6 +688,52 @@ fn the_slow_loops_of_the_issue_hold_through_the_fmus() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// A therapist's table at slow loops: gait.csv (q̈_d up to 1.05 rad/s², 24 times Eq 56's)
+/// through the FMUs, weak and strong for 30 s, Jacobi at 10 and 20 ms, Gauss–Seidel at 20 ms
+/// and at 1 ms with 20 ms of sensor delay. The initial stop ends within 0.05 s of 1.004 s
+/// (where gait.csv first comes within a of q0), nothing stops the robot after it, no speed
+/// reading passes dq_max = 3 rad/s, and the weak patient's last cycle tracks within 0.02 rad.
+#[test]
+fn a_trajectory_table_holds_at_slow_loops() {
+    let mut failures = Vec::new();
+    let cases: [(&str, &str, &str); 4] = [
+        ("jacobi", "0.01", "0"),
+        ("jacobi", "0.02", "0"),
+        ("gauss-seidel", "0.02", "0"),
+        ("gauss-seidel", "0.001", "20"),
+    ];
+    for (coupling, step, delay) in cases {
+        for patient in ["weak", "strong"] {
+            let delay_set = format!("leg.delay_steps={delay}");
+            let scenario = format!("leg.scenario={patient}");
+            let sets = [
+                "controller.trajectory=gait.csv",
+                scenario.as_str(),
+                delay_set.as_str(),
+            ];
+            let s = with_sets("30", &sets, &["--step", step, "--coupling", coupling]);
+            let who = format!("{patient}, {coupling} {step} s, delay {delay} steps");
+            let exit = f(&s["initial_stop_s"]);
+            if (exit - 1.004).abs() > 0.05 {
+                failures.push(format!("{who}: exit at {exit} s"));
+            }
+            if s["supervisor_stop_count"] != 0 || s["safety_stop_count"] != 0 {
+                failures.push(format!("{who}: stopped: {}", s["supervisor_events"]));
+            }
+            let fastest = f(&s["max_abs_dq"]);
+            if fastest > 3.0 {
+                failures.push(format!("{who}: a joint at {fastest} rad/s"));
+            }
+            let rms = f(s["rms_e_per_cycle"].as_array().unwrap().last().unwrap());
+            if patient == "weak" && rms > 0.02 {
+                failures.push(format!("{who}: last-cycle RMS |e| {rms} rad"));
+            }
+            println!("{who}: exit {exit:.3} s, fastest {fastest:.3} rad/s, last-cycle RMS |e| {rms:.4} rad");
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
 #[test]
 fn an_unknown_coupling_is_refused_with_the_choices() {
     let (c, l) = (fmu("RehabController"), fmu("Leg2Dof"));
