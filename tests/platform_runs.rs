@@ -1,4 +1,5 @@
-//! The paper's 280 s on every platform this Linux machine can run, through the project's own
+//! The paper's 280 s on every platform this Linux machine can run (and 30 s of a trajectory
+//! table from the archive's resources on the FMI 2.0 ones), through the project's own
 //! importer: fmi-import's test master (`fmi-import/examples/couple.rs`) cross-built with the
 //! pinned cargo-zigbuild for each platform, run there, loading that platform's binary from
 //! the packaged archives, and compared with the same run on x86_64 Linux:
@@ -152,13 +153,14 @@ fn wine_path(path: &Path) -> String {
     format!("Z:{}", path.display()).replace('/', "\\")
 }
 
-/// Runs the test master on `runner` for one pair of archives and returns what it wrote.
+/// Runs the test master on `runner` for one pair of archives, with the test master's options
+/// `extra`, and returns what it wrote.
 fn run(
     root: &Path,
     work: &Path,
     runner: &Runner,
-    controller: &Path,
-    leg: &Path,
+    (controller, leg): (&Path, &Path),
+    extra: &[&str],
     label: &str,
 ) -> String {
     let exe_name = match runner.how {
@@ -175,7 +177,7 @@ fn run(
     let mut command = match runner.how {
         How::Native => {
             let mut c = Command::new(&built);
-            c.arg(controller).arg(leg).arg(&out);
+            c.arg(controller).arg(leg).arg(&out).args(extra);
             c
         }
         How::Qemu => {
@@ -184,7 +186,8 @@ fn run(
                 .arg(&built)
                 .arg(controller)
                 .arg(leg)
-                .arg(&out);
+                .arg(&out)
+                .args(extra);
             c
         }
         How::Wine { win32 } => {
@@ -200,7 +203,8 @@ fn run(
                 .arg(wine_path(&exe))
                 .arg(wine_path(controller))
                 .arg(wine_path(leg))
-                .arg(wine_path(&out));
+                .arg(wine_path(&out))
+                .args(extra);
             if win32 {
                 c.env("WINEDLLOVERRIDES", "bcryptprimitives=n");
             }
@@ -382,7 +386,7 @@ fn the_paper_runs_on_every_platform_this_machine_runs_as_on_x86_64_linux() {
             }
             let label = format!("{}-{version}", runner.platform);
             let started = std::time::Instant::now();
-            let digest = parse(&run(&root, &work, runner, controller, leg, &label));
+            let digest = parse(&run(&root, &work, runner, (controller, leg), &[], &label));
             let took = started.elapsed().as_secs_f64();
             assert!(
                 digest.platform.starts_with(runner.platform),
@@ -425,6 +429,49 @@ fn the_paper_runs_on_every_platform_this_machine_runs_as_on_x86_64_linux() {
                     failures.push(format!("{label}: not bit for bit: {far:?}"));
                 }
             }
+        }
+    }
+
+    // A trajectory table from the archive's resources/ (the controller finds it through the
+    // resource location the importer passes, a file: URI of a Windows path under wine), 30 s
+    // of gait.csv, through FMI 2.0, where the test master can set a parameter.
+    let table = ["--stop", "30", "--set", "trajectory=gait.csv"];
+    let mut reference: Option<Digest> = None;
+    for runner in RUNNERS.iter().filter(|r| r.fmi2) {
+        let label = format!("{}-fmi2-gait", runner.platform);
+        let (controller, leg) = &archives[0];
+        let digest = parse(&run(
+            &root,
+            &work,
+            runner,
+            (controller, leg),
+            &table,
+            &label,
+        ));
+        let Some(reference) = &reference else {
+            // gait.csv's initial stop ends at 1.004 s, Eq 56's at 4.436 s: the table is in force
+            let exit = digest.modes.get(1).map_or(0, |m| m.0);
+            assert!(
+                (990..=1020).contains(&exit),
+                "{label}: the switches {:?}",
+                digest.modes
+            );
+            reference = Some(digest);
+            continue;
+        };
+        if digest.modes != reference.modes || digest.end != reference.end {
+            failures.push(format!(
+                "{label}: {:?} {} against {:?} {}",
+                digest.modes, digest.end, reference.modes, reference.end
+            ));
+        }
+        let far = distance(reference, &digest);
+        println!(
+            "{label}: {} columns differ from x86_64-linux: {far:?}",
+            far.len()
+        );
+        if bit_for_bit && !far.is_empty() {
+            failures.push(format!("{label}: not bit for bit: {far:?}"));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

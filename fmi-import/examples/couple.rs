@@ -1,7 +1,9 @@
-//! `couple CONTROLLER.fmu LEG.fmu OUT [--every N] [--stop S]`: a controller FMU and a leg FMU
-//! that follow the rehab-fmu contract, of either FMI version (read from their descriptions),
-//! coupled Gauss–Seidel over their default experiment with this crate's masters, each loading
-//! its binary for the platform this program was built for.
+//! `couple CONTROLLER.fmu LEG.fmu OUT [--every N] [--stop S] [--set NAME=VALUE ...]`: a
+//! controller FMU and a leg FMU that follow the rehab-fmu contract, of either FMI version (read
+//! from their descriptions), coupled Gauss–Seidel over their default experiment with this
+//! crate's masters, each loading its binary for the platform this program was built for.
+//! `--set` sets a parameter of the controller before initialization (FMI 2.0 only: the FMI 3.0
+//! master runs the defaults).
 //!
 //! A test master: it is cross-built for another platform and run there (under wine or qemu,
 //! see the workspace's `tests/platform_runs.rs`), and what it writes to OUT is compared with
@@ -29,12 +31,15 @@ struct Args {
     out: PathBuf,
     every: u64,
     stop: Option<f64>,
+    /// (name, value) of the controller's parameters
+    sets: Vec<(String, String)>,
 }
 
 fn args() -> Result<Args, String> {
-    let usage = "usage: couple CONTROLLER.fmu LEG.fmu OUT [--every N] [--stop S]";
+    let usage =
+        "usage: couple CONTROLLER.fmu LEG.fmu OUT [--every N] [--stop S] [--set NAME=VALUE ...]";
     let mut positional = Vec::new();
-    let (mut every, mut stop) = (10, None);
+    let (mut every, mut stop, mut sets) = (10, None, Vec::new());
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -45,6 +50,13 @@ fn args() -> Result<Args, String> {
             "--stop" => {
                 let v = it.next().ok_or(usage)?;
                 stop = Some(v.parse().map_err(|e| format!("--stop {v}: {e}"))?);
+            }
+            "--set" => {
+                let v = it.next().ok_or(usage)?;
+                let (name, value) = v
+                    .split_once('=')
+                    .ok_or_else(|| format!("--set {v}: expected NAME=VALUE"))?;
+                sets.push((name.to_string(), value.to_string()));
             }
             _ => positional.push(PathBuf::from(a)),
         }
@@ -59,6 +71,7 @@ fn args() -> Result<Args, String> {
         out,
         every,
         stop,
+        sets,
     })
 }
 
@@ -168,7 +181,10 @@ fn run_fmi2(a: &Args) -> Result<String, String> {
     let mut columns = outputs(&c);
     columns.extend(outputs(&p));
     let exp = c.model_description().default_experiment.unwrap_or_default();
-    let opts = options(exp.start_time, exp.stop_time, exp.step_size, a.stop);
+    let opts = Options {
+        controller_params: a.sets.clone(),
+        ..options(exp.start_time, exp.stop_time, exp.step_size, a.stop)
+    };
     let names: Vec<&str> = columns.iter().map(String::as_str).collect();
     let mut master = Master::new(&c, &p, opts, &names).map_err(|e| e.to_string())?;
     let mut record = Record::new(fmi_import::fmi3::PLATFORM3, "2.0", columns.clone())?;
@@ -199,7 +215,11 @@ fn run_fmi3(a: &Args) -> Result<String, String> {
     let mut columns = outputs(&c);
     columns.extend(outputs(&p));
     // The FMI 3.0 pair runs the FMI 2.0 pair's experiment: 0–280 s at 1 ms.
-    let opts = options(None, None, None, a.stop);
+    // (Master3 refuses parameters, with its reason, if `--set` gave any)
+    let opts = Options {
+        controller_params: a.sets.clone(),
+        ..options(None, None, None, a.stop)
+    };
     let names: Vec<&str> = columns.iter().map(String::as_str).collect();
     let mut master = Master3::new(&c, &p, opts, &names).map_err(|e| e.to_string())?;
     let mut record = Record::new(fmi_import::fmi3::PLATFORM3, "3.0", columns.clone())?;
