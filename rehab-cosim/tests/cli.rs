@@ -734,6 +734,44 @@ fn a_trajectory_table_holds_at_slow_loops() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// Beyond the slow loops the gains find for themselves: Jacobi at 20 ms with 20 ms of sensor
+/// delay (about 50 ms of loop delay). Declared (`loop_delay = 0.02`), the weak and the strong
+/// patient run 60 s on the paper's leg with the initial stop ending on time, no stop after it
+/// and no speed reading beyond dq_max (README, "Where the stop does not hold").
+#[test]
+fn a_declared_delay_holds_where_an_undeclared_one_is_too_long() {
+    for patient in ["weak", "strong"] {
+        let scenario = format!("leg.scenario={patient}");
+        let sets = [
+            scenario.as_str(),
+            "leg.delay_steps=1",
+            "controller.loop_delay=0.02",
+        ];
+        let s = with_sets("60", &sets, &["--step", "0.02", "--coupling", "jacobi"]);
+        let exit = f(&s["initial_stop_s"]);
+        assert!((exit - 4.435).abs() <= 0.05, "{patient}: exit at {exit} s");
+        assert_eq!(
+            s["safety_stop_count"], 0,
+            "{patient}: {}",
+            s["supervisor_events"]
+        );
+        let fastest = f(&s["max_abs_dq"]);
+        assert!(fastest <= 3.0, "{patient}: a joint at {fastest} rad/s");
+        println!("{patient}: exit {exit:.3} s, fastest {fastest:.3} rad/s");
+    }
+    // Undeclared, the same loop is beyond the stop (the README's limit, pinned like a strict
+    // xfail: a fix makes this fail, and the README's paragraph goes with it).
+    let s = with_sets(
+        "60",
+        &["leg.scenario=weak", "leg.delay_steps=1"],
+        &["--step", "0.02", "--coupling", "jacobi"],
+    );
+    assert!(
+        s["supervisor_stop_count"].as_u64().unwrap() >= 1 && f(&s["max_abs_dq"]) > 3.0,
+        "the undeclared 50 ms loop no longer trips the supervisor: {s}"
+    );
+}
+
 #[test]
 fn an_unknown_coupling_is_refused_with_the_choices() {
     let (c, l) = (fmu("RehabController"), fmu("Leg2Dof"));
