@@ -199,17 +199,6 @@ fn run_digests(sim: &mut CoSim<'_>) -> Vec<u64> {
     out
 }
 
-fn to_bytes(words: &[u64]) -> Vec<u8> {
-    words.iter().flat_map(|w| w.to_le_bytes()).collect()
-}
-
-fn from_bytes(bytes: &[u8]) -> Vec<u64> {
-    bytes
-        .chunks_exact(8)
-        .map(|c| u64::from_le_bytes(c.try_into().unwrap()))
-        .collect()
-}
-
 /// Deserializes `bytes` into an existing saved state `slot` of `inst` (raw, because the safe
 /// wrapper always asks for a new one); returns the status and the slot afterwards.
 fn deserialize_into(

@@ -38,14 +38,7 @@ fn run(f: &Fmus, i: usize, start: Option<&Barrier>) -> Vec<u64> {
     if let Some(b) = start {
         b.wait();
     }
-    let mut out = Vec::with_capacity(12_000);
-    while sim.time() < 12.0 - 0.5 * H {
-        let s = sim.step();
-        let mut words = sim.observe();
-        words.push(s.status.to_raw() as u64);
-        out.push(digest(&words));
-    }
-    out
+    sim.digests_until(12.0)
 }
 
 #[test]

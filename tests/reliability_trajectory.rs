@@ -354,18 +354,6 @@ fn the_shipped_tables_run_from_resources() {
 
 const CHILD_ENV: &str = "REHAB_FMU_TRAJECTORY_RESUME_DIR";
 
-/// One digest per step from the communication point k to `until`.
-fn digests(sim: &mut CoSim<'_>, until: f64) -> Vec<u64> {
-    let mut out = Vec::new();
-    while sim.time() < until - 0.5 * H {
-        let s = sim.step();
-        let mut words = sim.observe();
-        words.push(s.status.to_raw() as u64);
-        out.push(digest(&words));
-    }
-    out
-}
-
 /// An FMU state saved on a table trajectory holds the spline: serialized at 25 s of weak on
 /// a table given by an absolute path, the file removed, another process deserializes both
 /// instances and runs on to 50 s, step for step the uninterrupted run.
@@ -385,7 +373,7 @@ fn a_state_on_a_table_resumes_in_another_process_without_the_file() {
             "get",
         );
         assert!(name[0].as_deref().unwrap().ends_with("copied_gait.csv"));
-        let d = digests(&mut sim, 50.0);
+        let d = sim.digests_until(50.0);
         std::fs::write(dir.join("digests"), to_bytes(&d)).unwrap();
         return;
     }
@@ -415,7 +403,7 @@ fn a_state_on_a_table_resumes_in_another_process_without_the_file() {
         .env(CHILD_ENV, &d.0)
         .output()
         .unwrap();
-    let expected = digests(&mut sim, 50.0);
+    let expected = sim.digests_until(50.0);
     assert!(
         child.status.success(),
         "the resuming process failed: {}\n{}",
@@ -485,15 +473,4 @@ fn a_restored_state_brings_its_table_and_a_damaged_one_is_refused() {
     );
     assert_eq!(before, f.observe(Model::Controller, &c), "nothing changed");
     expect_ok(state.free(), &c, "free");
-}
-
-fn to_bytes(words: &[u64]) -> Vec<u8> {
-    words.iter().flat_map(|w| w.to_le_bytes()).collect()
-}
-
-fn from_bytes(bytes: &[u8]) -> Vec<u64> {
-    bytes
-        .chunks_exact(8)
-        .map(|c| u64::from_le_bytes(c.try_into().unwrap()))
-        .collect()
 }

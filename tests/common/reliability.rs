@@ -354,6 +354,32 @@ impl<'a> CoSim<'a> {
         bits.extend(self.fmus.observe(Model::Leg, &self.l));
         bits
     }
+
+    /// One [`digest`] per step, of what both instances show and the step's status, from the
+    /// current communication point to `until`.
+    pub fn digests_until(&mut self, until: f64) -> Vec<u64> {
+        let mut out = Vec::new();
+        while self.time() < until - 0.5 * H {
+            let s = self.step();
+            let mut words = self.observe();
+            words.push(s.status.to_raw() as u64);
+            out.push(digest(&words));
+        }
+        out
+    }
+}
+
+/// Words as little-endian bytes (a state's digest written for another process).
+pub fn to_bytes(words: &[u64]) -> Vec<u8> {
+    words.iter().flat_map(|w| w.to_le_bytes()).collect()
+}
+
+/// The words [`to_bytes`] wrote.
+pub fn from_bytes(bytes: &[u8]) -> Vec<u64> {
+    bytes
+        .chunks_exact(8)
+        .map(|c| u64::from_le_bytes(c.try_into().unwrap()))
+        .collect()
 }
 
 /// Fresh instances restored from serialized states taken at communication point k·H.
