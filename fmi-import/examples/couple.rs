@@ -20,7 +20,7 @@
 use fmi_import::fmi3::master::Master3;
 use fmi_import::fmi3::{Fmu3, VarType3};
 use fmi_import::master::{Master, Options};
-use fmi_import::{Causality, Fmu, Status, VarType};
+use fmi_import::{Causality, Error, Fmu, Status, VarType};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -167,6 +167,58 @@ fn options(start: Option<f64>, stop: Option<f64>, step: Option<f64>, cut: Option
     }
 }
 
+/// What the run needs of either version's master.
+trait Coupled {
+    fn done(&self) -> bool;
+    fn step(&mut self, row: &mut [f64]) -> Result<Status, Error>;
+    fn terminate(&self) -> Result<(), Error>;
+}
+
+impl Coupled for Master {
+    fn done(&self) -> bool {
+        Master::done(self)
+    }
+    fn step(&mut self, row: &mut [f64]) -> Result<Status, Error> {
+        Master::step(self, row)
+    }
+    fn terminate(&self) -> Result<(), Error> {
+        Master::terminate(self)
+    }
+}
+
+impl Coupled for Master3 {
+    fn done(&self) -> bool {
+        Master3::done(self)
+    }
+    fn step(&mut self, row: &mut [f64]) -> Result<Status, Error> {
+        Master3::step(self, row)
+    }
+    fn terminate(&self) -> Result<(), Error> {
+        Master3::terminate(self)
+    }
+}
+
+/// Run `master` to its stop time, recording `columns` (see [`Record`]).
+fn record_run(
+    master: &mut impl Coupled,
+    version: &str,
+    columns: Vec<String>,
+    every: u64,
+) -> Result<String, String> {
+    let mut row = vec![0.0; columns.len()];
+    let mut record = Record::new(fmi_import::fmi3::PLATFORM3, version, columns)?;
+    let mut k = 0;
+    while !master.done() {
+        let status = master
+            .step(&mut row)
+            .map_err(|e| format!("step {k}: {e}"))?;
+        record.step(k, &row, status, every);
+        k += 1;
+    }
+    master.terminate().map_err(|e| e.to_string())?;
+    Ok(record.finish(k))
+}
+
 fn run_fmi2(a: &Args) -> Result<String, String> {
     let c = Fmu::unpack(&a.controller).map_err(|e| e.to_string())?;
     let p = Fmu::unpack(&a.leg).map_err(|e| e.to_string())?;
@@ -187,18 +239,7 @@ fn run_fmi2(a: &Args) -> Result<String, String> {
     };
     let names: Vec<&str> = columns.iter().map(String::as_str).collect();
     let mut master = Master::new(&c, &p, opts, &names).map_err(|e| e.to_string())?;
-    let mut record = Record::new(fmi_import::fmi3::PLATFORM3, "2.0", columns.clone())?;
-    let mut row = vec![0.0; columns.len()];
-    let mut k = 0;
-    while !master.done() {
-        let status = master
-            .step(&mut row)
-            .map_err(|e| format!("step {k}: {e}"))?;
-        record.step(k, &row, status, a.every);
-        k += 1;
-    }
-    master.terminate().map_err(|e| e.to_string())?;
-    Ok(record.finish(k))
+    record_run(&mut master, "2.0", columns, a.every)
 }
 
 fn run_fmi3(a: &Args) -> Result<String, String> {
@@ -222,18 +263,7 @@ fn run_fmi3(a: &Args) -> Result<String, String> {
     };
     let names: Vec<&str> = columns.iter().map(String::as_str).collect();
     let mut master = Master3::new(&c, &p, opts, &names).map_err(|e| e.to_string())?;
-    let mut record = Record::new(fmi_import::fmi3::PLATFORM3, "3.0", columns.clone())?;
-    let mut row = vec![0.0; columns.len()];
-    let mut k = 0;
-    while !master.done() {
-        let status = master
-            .step(&mut row)
-            .map_err(|e| format!("step {k}: {e}"))?;
-        record.step(k, &row, status, a.every);
-        k += 1;
-    }
-    master.terminate().map_err(|e| e.to_string())?;
-    Ok(record.finish(k))
+    record_run(&mut master, "3.0", columns, a.every)
 }
 
 fn main() -> ExitCode {
