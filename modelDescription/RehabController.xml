@@ -337,7 +337,7 @@
       <Real unit="1/s" min="0" start="100"/>
     </ScalarVariable>
     <ScalarVariable name="observer_gain" valueReference="89" description="bandwidth of the momentum observer of the torque the estimated model does not explain (cancelled in patient-dominant mode), &lt;= 1/(2 ts)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0" start="30"/>
+      <Real unit="1/s" min="0" start="60"/>
     </ScalarVariable>
     <ScalarVariable name="release_force" valueReference="90" description="with adapt, no safety-stop is left while |Fh| exceeds this (a push that caused it goes on)" causality="parameter" variability="tunable">
       <Real unit="N" min="0" start="20"/>

@@ -123,24 +123,12 @@ fn gait() -> TableTrajectory {
 /// Eq 8's exit on gait.csv for the nominal leg at q0: where the path first comes within a.
 const GAIT_EXIT: f64 = 1.004;
 
-/// The legs that miss a check of the population on gait.csv (the README's "Any leg" says
-/// so), and by how much at most: (name, strong's RMS speed error bound in rad/s, strong's
-/// largest ‖e‖ after the exit in rad). On gait.csv q̈_d reaches 1.05 rad/s² (Eq 56: 0.044),
-/// and in the strong patient's run the model is estimated over one robot-dominant cycle only;
-/// in patient-dominant mode, where no position feedback acts, the torque the model misses is
-/// cancelled by the observer (30 1/s), which lags it on these legs (Coulomb friction, joint
-/// stiffness, sensor noise and delay): their true speed follows q̇_d + q̇_h to within
-/// 0.0083–0.0108 rad/s RMS, beyond s_min = 0.008 rad/s. "seeded 7" reads ‖e‖ = 0.26182 rad,
-/// 2·10⁻⁵ rad above a, one sample after Eq 8 let go at 1.004 s: its angle sensor's noise
-/// (10⁻⁴ rad) on a path that approaches q0 slowly there; below a + stop_hysteresis, so no stop.
-const GAIT_MISSES: [(&str, f64, f64); 6] = [
-    ("heavy, friction, noise, delay", 0.0095, A),
-    ("seeded 1", 0.0095, A),
-    ("seeded 6", 0.0095, A),
-    ("seeded 7", 0.0115, A + 1e-3),
-    ("seeded 8", 0.0095, A),
-    ("stiffness 5", 0.0095, A),
-];
+/// The leg that misses a check of the population on gait.csv (the README's "Any leg" says
+/// so), and by how much at most: (name, strong's largest ‖e‖ after the exit in rad). "seeded
+/// 7" reads ‖e‖ = 0.26182 rad, 2·10⁻⁵ rad above a, one sample after Eq 8 let go at 1.004 s:
+/// its angle sensor's noise (10⁻⁴ rad) on a path that approaches q0 slowly there; below a +
+/// stop_hysteresis, so no stop. Every leg's true speed follows q̇_d + q̇_h within s_min (RMS).
+const GAIT_MISSES: [(&str, f64); 1] = [("seeded 7", A + 1e-3)];
 /// a of Table 1 (π/12 rad).
 const A: f64 = std::f64::consts::PI / 12.0;
 
@@ -154,7 +142,7 @@ fn every_leg_of_the_population_is_held_tracked_and_followed_on_gait_csv() {
         GAIT_MISSES
             .iter()
             .find(|(n, ..)| *n == name)
-            .map_or((p.s_min, p.a), |&(_, speed, e)| (speed, e))
+            .map_or((p.s_min, p.a), |&(_, e)| (p.s_min, e))
     });
 }
 

@@ -149,7 +149,7 @@ fn the_paper_scenario_shows_the_modes_in_order() {
     // README ("The paper's run through each importer", the Gauss–Seidel row): the switches after
     // the exit, to the sample (the first row of the new mode, paper.csv's convention).
     let switches: Vec<f64> = segs[2..].iter().map(|s| s.1).collect();
-    for (got, want) in switches.iter().zip([80.850, 180.851, 240.851, 273.452]) {
+    for (got, want) in switches.iter().zip([80.850, 180.851, 240.851, 273.453]) {
         assert!(
             (got - want).abs() < 0.5 * H,
             "switch at {got}, README {want}: {segs:?}"

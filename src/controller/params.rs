@@ -181,7 +181,7 @@ impl Default for Params {
             adaptation: AdaptParams::default(),
             hold_lambda: 40.0,
             hold_bandwidth: 100.0,
-            observer_gain: 30.0,
+            observer_gain: 60.0,
             loop_delay: 0.0,
             stop_hysteresis: 1e-3,
             release_force: 20.0,

@@ -276,31 +276,24 @@ def test_strong_reaches_patient_dominant_mode_with_the_error_below_a(runs, maste
     assert stops_after(r, exit_time(r)) == []
 
 
-PASSIVE_XFAIL = pytest.mark.xfail(
-    strict=True,
-    reason="measured last-cycle RMS 0.0248 rad (Gauss-Seidel, 60 s; 0.0225 Jacobi, 30 s): a "
-    "passive patient reads as able (r_par = 0 > c), so the controller is patient-dominant, "
-    "with no position feedback and the estimated model frozen; the muscles' passive moments "
-    "(up to 8 N.m at the knee) are left to the 30 1/s observer and the error creeps up by "
-    "about 1 mrad a cycle. The same leg with its muscles taken out tracks to 0.007 rad",
-)
-
-
 @pytest.mark.parametrize("master", MASTERS)
 def test_passive_no_stop_after_the_exit(runs, master):
     r = runs[name(master, "passive")]
     assert stops_after(r, exit_time(r)) == []
 
 
-@pytest.mark.parametrize("master", [pytest.param(m, marks=PASSIVE_XFAIL) for m in MASTERS])
+@pytest.mark.parametrize("master", MASTERS)
 def test_passive_tracks_as_the_weak_patient_does(runs, master):
     assert last_cycle_rms(runs[name(master, "passive")]) <= 0.02
 
 
 @pytest.mark.parametrize("master", MASTERS)
 def test_passive_tracking_in_patient_dominant_mode(runs, master):
-    """What the passive run does instead: patient-dominant from the first evaluation, each
-    cycle's RMS error between 0.015 and 0.04 rad, well inside a."""
+    """How it tracks: a passive patient reads as able (r_par = 0 > c), so the controller is
+    patient-dominant from the first evaluation, with no position feedback; the observer
+    cancels the muscles' passive moments (up to 8 N.m at the knee) 17 ms behind them, and each
+    cycle's RMS error stays between 0.01 and 0.02 rad (0.0144 in the first, up by about
+    0.5 mrad a cycle)."""
     r = runs[name(master, "passive")]
     t = r["time"]
     assert np.all(r["mode"][t > 12.6] == 2)
@@ -308,7 +301,7 @@ def test_passive_tracking_in_patient_dominant_mode(runs, master):
         cycle = (t >= 10.0 * c) & (t < 10.0 * (c + 1))
         if cycle.any():
             rms = float(np.sqrt(np.mean(r["e_norm"][cycle] ** 2)))
-            assert 0.015 < rms < 0.04, (c, rms)
+            assert 0.01 < rms <= 0.02, (c, rms)
 
 
 def test_a_passive_patient_sends_no_force_though_its_muscles_pull(runs):
@@ -336,10 +329,10 @@ def test_the_shove_stops_the_robot_holds_the_leg_and_the_run_resumes(runs, maste
     assert rest.size and t[rest[0]] - stop <= 2.0
     held = (t >= t[rest[0]]) & (t <= SHOVE_END)
     assert np.all(r["mode"][held] == 0)
-    # (within 15 mrad: the 250 N thrust is beyond the sensor's Fh_max, so the controller does
+    # (within 10 mrad: the 250 N thrust is beyond the sensor's Fh_max, so the controller does
     # not neutralise a force it cannot trust; the observer finds what the leg really feels and
-    # the stop cancels that, 1/K_o = 33 ms behind it, most of all as the thrust ends)
-    assert np.linalg.norm(q[held] - q[rest[0]], axis=1).max() <= 0.015
+    # the stop cancels that, 1/K_o = 17 ms behind it, most of all as the thrust ends)
+    assert np.linalg.norm(q[held] - q[rest[0]], axis=1).max() <= 0.010
     # the run resumes: the stop ends after the push, and the run ends moving on the path again,
     # robot-dominant and tracking
     assert np.any((t > SHOVE_END) & (r["mode"] != 0))
