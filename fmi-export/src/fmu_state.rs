@@ -1,14 +1,14 @@
-//! The byte format of a saved FMU state. The same bytes serve fmi2GetFMUstate (kept in memory)
-//! and fmi2SerializeFMUstate (handed to the master, maybe written to disk and read back by a
-//! later build), so they carry everything needed to refuse foreign or damaged input:
+//! The byte format of a saved FMU state, for both faces. The same bytes serve GetFMUstate (kept
+//! in memory) and SerializeFMUstate (handed to the master, maybe written to disk and read back
+//! by a later build), so they carry everything needed to refuse foreign or damaged input:
 //!
 //! ```text
 //! magic        8 bytes  "RHBFMUST"
 //! version      u32      FORMAT_VERSION
 //! guid         u32 length + UTF-8 bytes   (the model the state belongs to)
-//! fmi state    u8       FmiState code
+//! fmi state    u8       the face's StateCode
 //! start time   f64
-//! time         f64      where the next fmi2DoStep must start
+//! time         f64      where the next DoStep must start
 //! stop time    u8 flag + f64
 //! step size    u8 flag + f64   (first step size, for FMUs that cannot vary it)
 //! model        u64 length + the model's own snapshot bytes
@@ -19,7 +19,6 @@
 
 use super::hash::Fnv1a;
 use super::model::ModelError;
-use super::state::FmiState;
 use std::fmt;
 
 const MAGIC: &[u8; 8] = b"RHBFMUST";
@@ -37,17 +36,25 @@ fn checksum(bytes: &[u8]) -> u64 {
 /// name and rows' lines), the `trajectory` parameter and `trajectory_period`.
 pub(crate) const FORMAT_VERSION: u32 = 5;
 
+/// Where in its life cycle an instance of a face stood, as the format stores it: one byte. The
+/// faces share one table of codes, so the byte means the same whichever version wrote it.
+pub(crate) trait StateCode: Copy {
+    fn code(self) -> u8;
+    /// The state `code` stands for, if a state saved by this face can carry it.
+    fn from_code(code: u8) -> Option<Self>;
+}
+
 /// What the layer itself must restore, besides the model.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct LayerState {
-    pub(crate) fmi_state: FmiState,
+pub(crate) struct LayerState<S> {
+    pub(crate) fmi_state: S,
     pub(crate) start_time: f64,
     pub(crate) time: f64,
     pub(crate) stop_time: Option<f64>,
     pub(crate) step_size: Option<f64>,
 }
 
-pub(crate) fn encode(guid: &str, layer: &LayerState, model: &[u8]) -> Vec<u8> {
+pub(crate) fn encode<S: StateCode>(guid: &str, layer: &LayerState<S>, model: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(80 + guid.len() + model.len());
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
@@ -90,9 +97,9 @@ pub(crate) enum StateError {
     TrailingBytes { count: usize },
     /// The checksum does not match the bytes.
     Checksum,
-    /// The FMI state stored is not one a state is saved in.
+    /// The FMI state stored is not one this face saves a state in.
     FmiStateCode { code: u8 },
-    /// The `fmi2FMUstate` handed back is not one of this instance's states.
+    /// The FMU-state handle handed back is not one of this instance's states.
     UnknownHandle,
     /// The model refused its part of the state.
     Model(ModelError),
@@ -221,10 +228,10 @@ impl<'a> Cursor<'a> {
 /// Checks `bytes` against the format and this model's GUID; returns the layer's fields and
 /// the model's part. Header problems are reported before the checksum so that a state from
 /// another model or version says so rather than "corrupted".
-pub(crate) fn decode<'a>(
+pub(crate) fn decode<'a, S: StateCode>(
     guid: &str,
     bytes: &'a [u8],
-) -> Result<(LayerState, &'a [u8]), StateError> {
+) -> Result<(LayerState<S>, &'a [u8]), StateError> {
     let mut c = Cursor { bytes, at: 0 };
     if c.take(MAGIC.len(), "format tag")? != MAGIC {
         return Err(StateError::UnknownTag);
@@ -262,7 +269,7 @@ pub(crate) fn decode<'a>(
     if checksum(&bytes[..body_end]) != stored_sum {
         return Err(StateError::Checksum);
     }
-    let fmi_state = FmiState::from_snapshot_code(code).ok_or(StateError::FmiStateCode { code })?;
+    let fmi_state = S::from_code(code).ok_or(StateError::FmiStateCode { code })?;
     let layer = LayerState {
         fmi_state,
         start_time,
@@ -279,9 +286,29 @@ mod tests {
 
     const GUID: &str = "{00000000-0000-8000-8000-000000000000}";
 
-    fn sample() -> (LayerState, Vec<u8>) {
+    /// A face's states: one that a state is saved in, one that it is never saved in.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    enum Phase {
+        Stepping,
+        Broken,
+    }
+
+    impl StateCode for Phase {
+        fn code(self) -> u8 {
+            match self {
+                Phase::Stepping => 2,
+                Phase::Broken => 7,
+            }
+        }
+
+        fn from_code(code: u8) -> Option<Self> {
+            (code == 2).then_some(Phase::Stepping)
+        }
+    }
+
+    fn sample() -> (LayerState<Phase>, Vec<u8>) {
         let layer = LayerState {
-            fmi_state: FmiState::StepComplete,
+            fmi_state: Phase::Stepping,
             start_time: 0.0,
             time: 1.25,
             stop_time: Some(10.0),
@@ -294,7 +321,7 @@ mod tests {
     fn round_trip() {
         let (layer, model) = sample();
         let bytes = encode(GUID, &layer, &model);
-        let (back, model_back) = decode(GUID, &bytes).unwrap();
+        let (back, model_back) = decode::<Phase>(GUID, &bytes).unwrap();
         assert_eq!(back, layer);
         assert_eq!(model_back, &model[..]);
     }
@@ -306,7 +333,7 @@ mod tests {
         for n in 0..bytes.len() {
             assert!(
                 matches!(
-                    decode(GUID, &bytes[..n]),
+                    decode::<Phase>(GUID, &bytes[..n]),
                     Err(StateError::Truncated { len, .. }) if len == n
                 ),
                 "accepted {n} bytes"
@@ -323,7 +350,7 @@ mod tests {
                 let mut damaged = bytes.clone();
                 damaged[i] ^= 1 << bit;
                 assert!(
-                    decode(GUID, &damaged).is_err(),
+                    decode::<Phase>(GUID, &damaged).is_err(),
                     "accepted flip at {i}.{bit}"
                 );
             }
@@ -334,7 +361,7 @@ mod tests {
     fn foreign_version_and_model_are_named() {
         let (layer, model) = sample();
         let mut bytes = encode(GUID, &layer, &model);
-        let other = decode("{other}", &bytes).unwrap_err();
+        let other = decode::<Phase>("{other}", &bytes).unwrap_err();
         assert_eq!(
             other,
             StateError::NotThisModel {
@@ -343,7 +370,7 @@ mod tests {
             }
         );
         bytes[8..12].copy_from_slice(&7u32.to_le_bytes());
-        let version = decode(GUID, &bytes).unwrap_err();
+        let version = decode::<Phase>(GUID, &bytes).unwrap_err();
         assert_eq!(
             version,
             StateError::Version {
@@ -366,12 +393,12 @@ mod tests {
     #[test]
     fn a_state_that_cannot_be_saved_is_refused() {
         let (mut layer, model) = sample();
-        layer.fmi_state = FmiState::Error;
+        layer.fmi_state = Phase::Broken;
         let bytes = encode(GUID, &layer, &model);
         assert_eq!(
-            decode(GUID, &bytes).unwrap_err(),
+            decode::<Phase>(GUID, &bytes).unwrap_err(),
             StateError::FmiStateCode {
-                code: FmiState::Error.code()
+                code: Phase::Broken.code()
             }
         );
     }

@@ -17,16 +17,48 @@
 //! concurrently with another call on the same instance.
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
-use super::boundary::{c_strings, panic_message, slice, slice_mut, with_instance, Handle};
-use super::instance::StatusOut;
+use super::assign::SetValues;
+use super::boundary::{c_strings, panic_message, slice, slice_mut};
+use super::instance::{AnyInstance, StatusOut};
 use super::instantiate::{instantiate, logger_from};
 use super::registry::ModelEntry;
 use super::state::Call;
+use super::status::Status;
 use super::types::*;
-use super::values::{GetValues, SetValues};
+use super::values::GetValues;
 use libc::{c_char, c_int, size_t};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
+
+/// What an `fmi2Component` points to: a box of a box, because a `dyn` pointer is two words
+/// and `fmi2Component` is one.
+type Handle = Box<dyn AnyInstance>;
+
+/// Runs `body` on the instance behind `c`.
+unsafe fn with_instance(
+    c: fmi2Component,
+    call: Call,
+    body: impl FnOnce(&mut dyn AnyInstance) -> Status,
+) -> Fmi2Status {
+    if c.is_null() {
+        return Fmi2Status::Error;
+    }
+    let handle = c.cast::<Handle>();
+    // SAFETY: by the module contract `c` came from fmi2Instantiate, which made it with
+    // Box::into_raw of a Handle, and no other call on this instance is running.
+    let outcome = catch_unwind(AssertUnwindSafe(|| body(unsafe { &mut **handle })));
+    match outcome {
+        Ok(status) => status.into(),
+        Err(payload) => {
+            let message = panic_message(payload.as_ref());
+            // SAFETY: as above; the borrow inside the closure ended with the unwind.
+            let _ = catch_unwind(AssertUnwindSafe(|| unsafe {
+                (**handle).panicked(call, &message)
+            }));
+            Fmi2Status::Fatal
+        }
+    }
+}
 
 pub fn fmi2GetTypesPlatform() -> *const c_char {
     // Nothing here can panic, so there is nothing to catch.

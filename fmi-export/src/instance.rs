@@ -10,6 +10,8 @@ use super::log::Logger;
 use super::model::{FmuModel, ModelError, StepOutcome};
 use super::snapshots::{FmuStates, SavedState};
 use super::state::{Call, FmiState};
+use super::status::Status;
+use super::time::time_tolerance;
 use super::types::{
     fmi2DoStepStatus, fmi2False, fmi2LastSuccessfulTime, fmi2Terminated, Fmi2Status,
 };
@@ -19,17 +21,6 @@ use std::collections::HashMap;
 use std::ffi::{CStr, CString};
 use std::fmt::Display;
 use std::path::PathBuf;
-
-/// How far a communication point may lie from where the last step ended and still count as
-/// the same instant. Masters compute points as `start + k·h` or by summing `h`; either way
-/// the value differs from ours by a few ulps (≈ 2e-16 relative) per step, and since each
-/// step adopts the master's own `t`, errors do not accumulate on our side. 1e-9 relative
-/// (absolute below 1 s) leaves six orders of magnitude for that rounding, even for a master
-/// that sums 10⁶ steps independently, and is still far below any step a master could skip
-/// by mistake (at t = 280 s: 2.8e-7 s against h = 1e-3 s).
-pub(crate) fn time_tolerance(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0)
-}
 
 /// Where the value of fmi2GetStatus & co. goes; `None` is a NULL pointer from the master.
 pub(crate) enum StatusOut<'a> {
@@ -46,18 +37,18 @@ pub(crate) enum StatusOut<'a> {
 /// references stand for the master's arrays and out-parameters; `None` means the master
 /// passed NULL where something was needed, which the instance reports after its state check.
 pub(crate) trait AnyInstance: Values + FmuStates {
-    fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Fmi2Status;
-    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Fmi2Status;
-    fn enter_initialization_mode(&mut self) -> Fmi2Status;
-    fn exit_initialization_mode(&mut self) -> Fmi2Status;
-    fn terminate(&mut self) -> Fmi2Status;
-    fn reset(&mut self) -> Fmi2Status;
+    fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Status;
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status;
+    fn enter_initialization_mode(&mut self) -> Status;
+    fn exit_initialization_mode(&mut self) -> Status;
+    fn terminate(&mut self) -> Status;
+    fn reset(&mut self) -> Status;
     /// True when fmi2FreeInstance is allowed; the caller then drops the instance.
     fn may_free(&mut self) -> bool;
     /// Directional derivatives, input/output derivatives, asynchronous steps.
-    fn unsupported(&mut self, call: Call) -> Fmi2Status;
-    fn do_step(&mut self, t: f64, h: f64) -> Fmi2Status;
-    fn get_status(&mut self, call: Call, kind: c_int, out: StatusOut<'_>) -> Fmi2Status;
+    fn unsupported(&mut self, call: Call) -> Status;
+    fn do_step(&mut self, t: f64, h: f64) -> Status;
+    fn get_status(&mut self, call: Call, kind: c_int, out: StatusOut<'_>) -> Status;
     /// A panic escaped the model: log it and refuse everything but fmi2FreeInstance.
     fn panicked(&mut self, call: Call, message: &str);
 }
@@ -133,22 +124,22 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Logs `message` under the function's name and answers fmi2Error.
-    pub(super) fn fail(&mut self, call: Call, message: impl Display) -> Fmi2Status {
+    pub(super) fn fail(&mut self, call: Call, message: impl Display) -> Status {
         self.log.error(&format!("{}: {message}", call.name()));
         self.enter_error();
-        Fmi2Status::Error
+        Status::Error
     }
 
-    fn null(&mut self, call: Call, argument: &str) -> Fmi2Status {
+    fn null(&mut self, call: Call, argument: &str) -> Status {
         self.fail(call, format_args!("{argument} is NULL"))
     }
 }
 
 impl<M: FmuModel> AnyInstance for Instance<M> {
-    fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Fmi2Status {
+    fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Status {
         let call = Call::SetDebugLogging;
         if !self.enter(call) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         let Some(categories) = categories else {
             return self.null(call, "categories[] with nCategories > 0");
@@ -164,15 +155,15 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
             }
         }
         match self.log.set_debug_logging(on, &names) {
-            Ok(()) => Fmi2Status::Ok,
+            Ok(()) => Status::Ok,
             Err(message) => self.fail(call, message),
         }
     }
 
-    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Fmi2Status {
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
         let call = Call::SetupExperiment;
         if !self.enter(call) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         if !start_time.is_finite() {
             return self.fail(call, format_args!("startTime = {start_time} is not finite"));
@@ -188,22 +179,22 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
         self.start_time = start_time;
         self.time = start_time;
         self.stop_time = stop_time;
-        Fmi2Status::Ok
+        Status::Ok
     }
 
-    fn enter_initialization_mode(&mut self) -> Fmi2Status {
+    fn enter_initialization_mode(&mut self) -> Status {
         if !self.enter(Call::EnterInitializationMode) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         self.state = FmiState::InitializationMode;
         self.model.refresh_outputs();
-        Fmi2Status::Ok
+        Status::Ok
     }
 
-    fn exit_initialization_mode(&mut self) -> Fmi2Status {
+    fn exit_initialization_mode(&mut self) -> Status {
         let call = Call::ExitInitializationMode;
         if !self.enter(call) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         // On Err the instance goes to Error, not back to InitializationMode: the standard
         // allows nothing but reading, a saved state, reset or free after fmi2Error. A master
@@ -213,24 +204,24 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
             Ok(()) => {
                 self.state = FmiState::StepComplete;
                 self.time = self.start_time;
-                Fmi2Status::Ok
+                Status::Ok
             }
             Err(message) => self.fail(call, message),
         }
     }
 
-    fn terminate(&mut self) -> Fmi2Status {
+    fn terminate(&mut self) -> Status {
         if !self.enter(Call::Terminate) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         self.state = FmiState::Terminated;
-        Fmi2Status::Ok
+        Status::Ok
     }
 
-    fn reset(&mut self) -> Fmi2Status {
+    fn reset(&mut self) -> Status {
         let call = Call::Reset;
         if !self.enter(call) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         match M::instantiate(self.resources.as_deref()) {
             Ok(model) => {
@@ -241,7 +232,7 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
                 self.stop_time = None;
                 self.step_size = None;
                 self.strings.clear();
-                Fmi2Status::Ok
+                Status::Ok
             }
             Err(message) => self.fail(call, message),
         }
@@ -251,9 +242,9 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
         self.enter(Call::FreeInstance)
     }
 
-    fn unsupported(&mut self, call: Call) -> Fmi2Status {
+    fn unsupported(&mut self, call: Call) -> Status {
         if !self.enter(call) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         let why = match call {
             Call::GetDirectionalDerivative => {
@@ -276,10 +267,10 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
         self.fail(call, why)
     }
 
-    fn do_step(&mut self, t: f64, h: f64) -> Fmi2Status {
+    fn do_step(&mut self, t: f64, h: f64) -> Status {
         let call = Call::DoStep;
         if !self.enter(call) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         if !t.is_finite() {
             return self.fail(
@@ -330,8 +321,8 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
             }
         }
         let status = match self.model.do_step(t, h, &mut self.log) {
-            StepOutcome::Ok => Fmi2Status::Ok,
-            StepOutcome::Warning => Fmi2Status::Warning,
+            StepOutcome::Ok => Status::Ok,
+            StepOutcome::Warning => Status::Warning,
             StepOutcome::Error(message) => return self.fail(call, message),
         };
         self.time = end;
@@ -339,9 +330,9 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
         status
     }
 
-    fn get_status(&mut self, call: Call, kind: c_int, out: StatusOut<'_>) -> Fmi2Status {
+    fn get_status(&mut self, call: Call, kind: c_int, out: StatusOut<'_>) -> Status {
         if !self.enter(call) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         match (out, kind) {
             (StatusOut::Status(value), k) if k == fmi2DoStepStatus => {
@@ -349,35 +340,35 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
                 let Some(value) = value else {
                     return self.null(call, "value");
                 };
-                *value = Fmi2Status::Ok as c_int;
-                Fmi2Status::Ok
+                *value = Fmi2Status::Ok.raw();
+                Status::Ok
             }
             (StatusOut::Real(value), k) if k == fmi2LastSuccessfulTime => {
                 let Some(value) = value else {
                     return self.null(call, "value");
                 };
                 *value = self.time;
-                Fmi2Status::Ok
+                Status::Ok
             }
             (StatusOut::Boolean(value), k) if k == fmi2Terminated => {
                 let Some(value) = value else {
                     return self.null(call, "value");
                 };
                 *value = fmi2False;
-                Fmi2Status::Ok
+                Status::Ok
             }
             _ => {
                 // fmi2Discard: "the information is not available", which is not an error and
                 // leaves the state as it is.
                 self.log.line(
-                    Fmi2Status::Discard,
+                    Status::Discard,
                     super::variables::LogCategory::StatusWarning,
                     &format!(
                         "{}: status kind {kind} is not available here (the FMU steps synchronously)",
                         call.name()
                     ),
                 );
-                Fmi2Status::Discard
+                Status::Discard
             }
         }
     }

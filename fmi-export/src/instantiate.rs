@@ -2,12 +2,40 @@
 //! instance. Refusals answer NULL and, when there is a logger to tell, say why.
 
 use super::boundary::c_str;
-use super::log::Logger;
+use super::log::{LogSink, Logger};
 use super::registry::{self, ModelEntry};
+use super::status::Status;
 use super::types::*;
 use super::uri::resource_path;
 use libc::{c_char, c_int};
+use std::ffi::CStr;
 use std::ptr;
+use std::rc::Rc;
+
+/// FMI 2.0's variadic logger, with the environment it is handed back.
+struct Fmi2Log {
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+}
+
+impl LogSink for Fmi2Log {
+    fn emit(&self, instance_name: &CStr, status: Status, category: &CStr, message: &CStr) {
+        // SAFETY: the callback is the non-NULL logger the importer gave to fmi2Instantiate,
+        // which must stay callable until fmi2FreeInstance. The message goes in as the
+        // argument of a constant "%s" format, so a '%' in it is never interpreted; every
+        // pointer passed points to a NUL-terminated string alive for the whole call.
+        unsafe {
+            (self.callback)(
+                self.environment,
+                instance_name.as_ptr(),
+                Fmi2Status::from(status).raw(),
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
+        }
+    }
+}
 
 /// The logger an instance would use, if the importer gave one.
 pub(super) unsafe fn logger_from(
@@ -19,10 +47,13 @@ pub(super) unsafe fn logger_from(
     let callbacks = unsafe { functions.as_ref() }?;
     // SAFETY: NULL or NUL-terminated, by the functions module's contract.
     let name = unsafe { c_str(name) }.map(|n| n.to_string_lossy().into_owned());
+    let sink = Fmi2Log {
+        callback: callbacks.logger?,
+        environment: callbacks.component_environment,
+    };
     Some(Logger::new(
         name.as_deref().unwrap_or(""),
-        callbacks.logger?,
-        callbacks.component_environment,
+        Some(Rc::new(sink)),
         logging_on,
     ))
 }

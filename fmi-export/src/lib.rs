@@ -17,6 +17,7 @@
 //!   state machine and C API over the same tables, values, FMU-state bytes and logging, and
 //!   the FMI 3.0 modelDescription.xml.
 
+mod assign;
 mod boundary;
 pub mod describe;
 mod documentation;
@@ -33,7 +34,9 @@ mod png;
 mod registry;
 mod snapshots;
 mod state;
+pub mod status;
 pub mod terminals;
+mod time;
 pub mod types;
 mod uri;
 mod values;

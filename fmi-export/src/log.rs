@@ -1,31 +1,30 @@
-//! The importer's logger callback, the instance name and the debug-logging settings.
+//! The importer's logger, the instance name and the debug-logging settings, for both faces.
 //!
-//! Filtering rule: lines with status fmi2Error or fmi2Fatal always reach the logger, whatever
-//! the debug-logging settings. FMI 2.0 calls the switch *debug* logging; an error message is
+//! Filtering rule: lines with status Error or Fatal always reach the logger, whatever the
+//! debug-logging settings. The standards call the switch *debug* logging; an error message is
 //! not a debug message, and without it a master that instantiated with `loggingOn = false`
-//! (fmpy's default) would get a bare fmi2Error with no reason. Every other line is passed only
-//! when its category (or `logAll`) is enabled.
+//! (fmpy's default) would get a bare error status with no reason. Every other line is passed
+//! only when its category (or `logAll`) is enabled.
 
 use super::model::EventSink;
-use super::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, Fmi2Status};
+use super::status::Status;
 use super::variables::LogCategory;
 use std::ffi::{CStr, CString};
 use std::fmt;
+use std::rc::Rc;
 
-/// The importer's callback: FMI 2.0's variadic logger, FMI 3.0's plain one, or none (FMI 3.0
-/// lets an importer pass NULL, and then nothing is told).
-#[derive(Clone, Copy)]
-enum Callback {
-    Fmi2(fmi2CallbackLogger),
-    Fmi3(fmi_sys::fmi3::fmi3LogMessageCallback),
-    Silent,
+/// Where the lines go: the importer's callback of one FMI version, which each face wraps.
+pub(crate) trait LogSink {
+    /// Passes one line on. Every string is NUL-terminated and alive for the whole call; the
+    /// message is final text, never a format.
+    fn emit(&self, instance_name: &CStr, status: Status, category: &CStr, message: &CStr);
 }
 
 #[derive(Clone)]
 pub(crate) struct Logger {
     name: CString,
-    callback: Callback,
-    environment: fmi2ComponentEnvironment,
+    /// `None` when the importer gave no callback (FMI 3.0 allows that): nothing is told.
+    sink: Option<Rc<dyn LogSink>>,
     /// Indexed like `LogCategory::ALL`.
     enabled: [bool; LogCategory::ALL.len()],
 }
@@ -54,31 +53,10 @@ pub(crate) fn lossless_cstring(text: &str) -> CString {
 }
 
 impl Logger {
-    pub(crate) fn new(
-        name: &str,
-        callback: fmi2CallbackLogger,
-        environment: fmi2ComponentEnvironment,
-        logging_on: bool,
-    ) -> Self {
+    pub(crate) fn new(name: &str, sink: Option<Rc<dyn LogSink>>, logging_on: bool) -> Self {
         Logger {
             name: lossless_cstring(name),
-            callback: Callback::Fmi2(callback),
-            environment,
-            enabled: [logging_on; LogCategory::ALL.len()],
-        }
-    }
-
-    /// The logger of an FMI 3.0 instance: `fmi3LogMessageCallback`, which may be absent.
-    pub(crate) fn new_fmi3(
-        name: &str,
-        callback: Option<fmi_sys::fmi3::fmi3LogMessageCallback>,
-        environment: fmi2ComponentEnvironment,
-        logging_on: bool,
-    ) -> Self {
-        Logger {
-            name: lossless_cstring(name),
-            callback: callback.map_or(Callback::Silent, Callback::Fmi3),
-            environment,
+            sink,
             enabled: [logging_on; LogCategory::ALL.len()],
         }
     }
@@ -91,8 +69,8 @@ impl Logger {
             || self.enabled[index(LogCategory::All)]
     }
 
-    /// fmi2SetDebugLogging: `categories` empty means all of them. All names are checked before
-    /// any flag changes, so a refused call leaves the settings as they were.
+    /// SetDebugLogging, of either version: `categories` empty means all of them. All names are
+    /// checked before any flag changes, so a refused call leaves the settings as they were.
     pub(crate) fn set_debug_logging(
         &mut self,
         on: bool,
@@ -122,71 +100,40 @@ impl Logger {
     }
 
     /// Passes the line to the importer if the filtering rule lets it through.
-    pub(crate) fn line(&self, status: Fmi2Status, category: LogCategory, message: &str) {
-        if status >= Fmi2Status::Error || self.is_enabled(category) {
+    pub(crate) fn line(&self, status: Status, category: LogCategory, message: &str) {
+        if status >= Status::Error || self.is_enabled(category) {
             self.emit(status, category, format_args!("{message}"));
         }
     }
 
     pub(crate) fn error(&self, message: &str) {
-        self.line(Fmi2Status::Error, LogCategory::StatusError, message);
+        self.line(Status::Error, LogCategory::StatusError, message);
     }
 
     pub(crate) fn warning(&self, message: &str) {
-        self.line(Fmi2Status::Warning, LogCategory::StatusWarning, message);
+        self.line(Status::Warning, LogCategory::StatusWarning, message);
     }
 
     pub(crate) fn fatal(&self, message: &str) {
-        self.line(Fmi2Status::Fatal, LogCategory::StatusFatal, message);
+        self.line(Status::Fatal, LogCategory::StatusFatal, message);
     }
 
     /// A call trace under `logAll`; formatted only when someone listens.
     pub(crate) fn trace<D: fmt::Display>(&self, message: impl FnOnce() -> D) {
         if self.enabled[index(LogCategory::All)] {
-            self.emit(
-                Fmi2Status::Ok,
-                LogCategory::All,
-                format_args!("{}", message()),
-            );
+            self.emit(Status::Ok, LogCategory::All, format_args!("{}", message()));
         }
     }
 
-    fn emit(&self, status: Fmi2Status, category: LogCategory, message: fmt::Arguments<'_>) {
-        if matches!(self.callback, Callback::Silent) {
+    fn emit(&self, status: Status, category: LogCategory, message: fmt::Arguments<'_>) {
+        let Some(sink) = &self.sink else {
             return;
-        }
+        };
         let mut text = LineBuffer::new();
         // Writing to a LineBuffer cannot fail; a Display impl that errs leaves a partial line,
         // which is still worth passing on.
         let _ = fmt::Write::write_fmt(&mut text, message);
-        let text = text.as_c_str();
-        // SAFETY: the callback is the non-NULL logger the importer gave to fmi2Instantiate,
-        // which must stay callable until fmi2FreeInstance. The message goes in as the
-        // argument of a constant "%s" format, so a '%' in it is never interpreted; every
-        // pointer passed points to a NUL-terminated string alive for the whole call.
-        match self.callback {
-            Callback::Fmi2(callback) => unsafe {
-                callback(
-                    self.environment,
-                    self.name.as_ptr(),
-                    status.raw(),
-                    category_cstr(category).as_ptr(),
-                    c"%s".as_ptr(),
-                    text.as_ptr(),
-                );
-            },
-            // SAFETY: as above; FMI 3.0's callback is not variadic and takes the text as is.
-            // The status values 0 (OK) to 4 (Fatal) are the same in both versions.
-            Callback::Fmi3(callback) => unsafe {
-                callback(
-                    self.environment,
-                    status.raw(),
-                    category_cstr(category).as_ptr(),
-                    text.as_ptr(),
-                );
-            },
-            Callback::Silent => {}
-        }
+        sink.emit(&self.name, status, category_cstr(category), text.as_c_str());
     }
 }
 
@@ -251,12 +198,12 @@ impl fmt::Write for LineBuffer {
     }
 }
 
-fn status_of(category: LogCategory) -> Fmi2Status {
+fn status_of(category: LogCategory) -> Status {
     match category {
-        LogCategory::StatusWarning => Fmi2Status::Warning,
-        LogCategory::StatusError => Fmi2Status::Error,
-        LogCategory::StatusFatal => Fmi2Status::Fatal,
-        LogCategory::Events | LogCategory::All => Fmi2Status::Ok,
+        LogCategory::StatusWarning => Status::Warning,
+        LogCategory::StatusError => Status::Error,
+        LogCategory::StatusFatal => Status::Fatal,
+        LogCategory::Events | LogCategory::All => Status::Ok,
     }
 }
 

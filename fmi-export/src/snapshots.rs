@@ -10,7 +10,8 @@ use super::fmu_state::{self, LayerState, StateError};
 use super::instance::Instance;
 use super::model::FmuModel;
 use super::state::{Call, FmiState};
-use super::types::{fmi2FMUstate, Fmi2Status};
+use super::status::Status;
+use super::types::fmi2FMUstate;
 
 pub(crate) struct SavedState {
     bytes: Vec<u8>,
@@ -26,24 +27,24 @@ fn before_initialization(state: FmiState) -> bool {
 
 /// The FMU-state functions: what the extern functions call.
 pub(crate) trait FmuStates {
-    fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status;
-    fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Fmi2Status;
-    fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status;
+    fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Status;
+    fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Status;
+    fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Status;
     fn serialized_fmu_state_size(
         &mut self,
         state: fmi2FMUstate,
         size: Option<&mut usize>,
-    ) -> Fmi2Status;
-    fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: Option<&mut [u8]>) -> Fmi2Status;
+    ) -> Status;
+    fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: Option<&mut [u8]>) -> Status;
     fn deserialize_fmu_state(
         &mut self,
         bytes: Option<&[u8]>,
         state: Option<&mut fmi2FMUstate>,
-    ) -> Fmi2Status;
+    ) -> Status;
 }
 
 impl<M: FmuModel> Instance<M> {
-    fn layer_state(&self) -> LayerState {
+    fn layer_state(&self) -> LayerState<FmiState> {
         LayerState {
             fmi_state: self.state,
             start_time: self.start_time,
@@ -79,18 +80,18 @@ impl<M: FmuModel> Instance<M> {
 
     /// Stores `bytes` as a saved state: into `*slot` if it is one of ours (the standard lets
     /// the FMU reuse it), as a new state if `*slot` is NULL.
-    fn store(&mut self, call: Call, slot: &mut fmi2FMUstate, bytes: Vec<u8>) -> Fmi2Status {
+    fn store(&mut self, call: Call, slot: &mut fmi2FMUstate, bytes: Vec<u8>) -> Status {
         if slot.is_null() {
             let mut saved = Box::new(SavedState { bytes });
             let handle = (&mut *saved as *mut SavedState).cast::<libc::c_void>();
             self.saved.insert(key(handle), saved);
             *slot = handle;
-            return Fmi2Status::Ok;
+            return Status::Ok;
         }
         match self.saved.get_mut(&key(*slot)) {
             Some(saved) => {
                 saved.bytes = bytes;
-                Fmi2Status::Ok
+                Status::Ok
             }
             None => self.fail(
                 call,
@@ -109,10 +110,10 @@ impl<M: FmuModel> Instance<M> {
 }
 
 impl<M: FmuModel> FmuStates for Instance<M> {
-    fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status {
+    fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Status {
         let call = Call::GetFMUstate;
         if !self.enter_fmu_state_call(call, false) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         let Some(slot) = state else {
             return self.fail(call, "FMUstate is NULL");
@@ -121,10 +122,10 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         self.store(call, slot, bytes)
     }
 
-    fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Fmi2Status {
+    fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Status {
         let call = Call::SetFMUstate;
         if !self.enter_fmu_state_call(call, false) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         let restored = match self.saved.get(&key(state)) {
             None => Err(StateError::UnknownHandle),
@@ -151,19 +152,19 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         if before_initialization(self.state) {
             self.model.refresh_outputs();
         }
-        Fmi2Status::Ok
+        Status::Ok
     }
 
-    fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Fmi2Status {
+    fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Status {
         let call = Call::FreeFMUstate;
         if !self.enter_fmu_state_call(call, false) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         let Some(slot) = state else {
             return self.fail(call, "FMUstate is NULL");
         };
         if slot.is_null() {
-            return Fmi2Status::Ok;
+            return Status::Ok;
         }
         if self.saved.remove(&key(*slot)).is_none() {
             return self.fail(
@@ -172,35 +173,35 @@ impl<M: FmuModel> FmuStates for Instance<M> {
             );
         }
         *slot = std::ptr::null_mut();
-        Fmi2Status::Ok
+        Status::Ok
     }
 
     fn serialized_fmu_state_size(
         &mut self,
         state: fmi2FMUstate,
         size: Option<&mut usize>,
-    ) -> Fmi2Status {
+    ) -> Status {
         let call = Call::SerializedFMUstateSize;
         if !self.enter_fmu_state_call(call, true) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         let Some(len) = self.saved_len(call, state) else {
-            return Fmi2Status::Error;
+            return Status::Error;
         };
         let Some(size) = size else {
             return self.fail(call, "size is NULL");
         };
         *size = len;
-        Fmi2Status::Ok
+        Status::Ok
     }
 
-    fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: Option<&mut [u8]>) -> Fmi2Status {
+    fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: Option<&mut [u8]>) -> Status {
         let call = Call::SerializeFMUstate;
         if !self.enter_fmu_state_call(call, true) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         let Some(len) = self.saved_len(call, state) else {
-            return Fmi2Status::Error;
+            return Status::Error;
         };
         let Some(out) = out else {
             return self.fail(call, "serializedState is NULL");
@@ -217,7 +218,7 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         if let Some(saved) = self.saved.get(&key(state)) {
             out.copy_from_slice(&saved.bytes);
         }
-        Fmi2Status::Ok
+        Status::Ok
     }
 
     /// The bytes are checked completely (format, version, model, length, checksum) before a
@@ -227,10 +228,10 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         &mut self,
         bytes: Option<&[u8]>,
         state: Option<&mut fmi2FMUstate>,
-    ) -> Fmi2Status {
+    ) -> Status {
         let call = Call::DeSerializeFMUstate;
         if !self.enter_fmu_state_call(call, true) {
-            return Fmi2Status::Error;
+            return Status::Error;
         }
         let Some(bytes) = bytes else {
             return self.fail(call, "serializedState is NULL");
@@ -238,7 +239,7 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         let Some(slot) = state else {
             return self.fail(call, "FMUstate is NULL");
         };
-        if let Err(message) = fmu_state::decode(guid::<M>(), bytes) {
+        if let Err(message) = fmu_state::decode::<FmiState>(guid::<M>(), bytes) {
             return self.fail(call, message);
         }
         self.store(call, slot, bytes.to_vec())

@@ -11,6 +11,8 @@
 //!   "formerly stored, non-erroneous" state the standard lets a master go back to.
 //! * `Fatal`, entered on a panic: only fmi2FreeInstance.
 
+use super::fmu_state::StateCode;
+
 /// Where an instance is in its life cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum FmiState {
@@ -58,13 +60,16 @@ impl FmiState {
     fn bit(self) -> u16 {
         1 << (self as u16)
     }
+}
 
-    /// The byte an FMU-state snapshot stores; only states a snapshot can be taken in.
-    pub(crate) fn code(self) -> u8 {
+impl StateCode for FmiState {
+    /// The state's place in the matrix; the format's table of codes is this one.
+    fn code(self) -> u8 {
         self as u8
     }
 
-    pub(crate) fn from_snapshot_code(code: u8) -> Option<FmiState> {
+    /// Only states a snapshot can be taken in.
+    fn from_code(code: u8) -> Option<FmiState> {
         FmiState::ALL
             .into_iter()
             .find(|s| s.code() == code)
@@ -226,5 +231,21 @@ impl Call {
 
     pub(crate) fn allowed_in(self, state: FmiState) -> bool {
         self.mask() & state.bit() != 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_state_saved_in_error_or_fatal_or_mid_step_does_not_read_back() {
+        for s in FmiState::ALL {
+            let readable = FmiState::from_code(s.code()) == Some(s);
+            assert_eq!(readable, Call::GetFMUstate.allowed_in(s), "{}", s.name());
+        }
+        for s in [FmiState::StepInProgress, FmiState::Error, FmiState::Fatal] {
+            assert_eq!(FmiState::from_code(s.code()), None, "{}", s.name());
+        }
     }
 }

@@ -27,3 +27,16 @@ impl Fmi2Status {
         self as fmi2Status
     }
 }
+
+impl From<crate::status::Status> for Fmi2Status {
+    fn from(status: crate::status::Status) -> Self {
+        use crate::status::Status;
+        match status {
+            Status::Ok => Fmi2Status::Ok,
+            Status::Warning => Fmi2Status::Warning,
+            Status::Discard => Fmi2Status::Discard,
+            Status::Error => Fmi2Status::Error,
+            Status::Fatal => Fmi2Status::Fatal,
+        }
+    }
+}

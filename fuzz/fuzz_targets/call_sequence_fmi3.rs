@@ -10,7 +10,7 @@
 
 use fmi_export::fmi3::functions::*;
 use fmi_export::fmi3::{fmi3FMUState, fmi3Instance, fmi3InstanceEnvironment, fmi3String};
-use fmi_export::types::Fmi2Status as Status;
+use fmi_export::fmi3::Fmi3Status as Status;
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
 use std::ffi::CString;
@@ -98,8 +98,7 @@ fn instantiate(which: usize, logging: bool, token: Option<&CString>) -> fmi3Inst
     }
 }
 
-/// The answers a synchronous Co-Simulation FMU may give: fmi3Fatal means a panic was caught,
-/// and anything past it (FMI 2.0's fmi2Pending) is no fmi3Status at all.
+/// The answers a synchronous Co-Simulation FMU may give: fmi3Fatal means a panic was caught.
 fn check(status: Status, what: &str) {
     let raw = status.raw();
     assert!(

@@ -22,13 +22,15 @@ use super::state::Call;
 use super::values::{Dependencies, Get, Set};
 use super::*;
 use crate::boundary::{c_str, c_strings, panic_message, slice, slice_mut};
-use crate::log::Logger;
+use crate::log::{LogSink, Logger};
 use crate::registry::{self, ModelEntry};
-use crate::types::Fmi2Status as Status;
+use crate::status::Status;
 use libc::c_char;
+use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 use std::ptr;
+use std::rc::Rc;
 
 /// What an `fmi3Instance` points to: a box of a box, as in the FMI 2.0 layer.
 type Handle = Box<dyn AnyInstance>;
@@ -38,23 +40,23 @@ unsafe fn with_instance(
     instance: fmi3Instance,
     call: Call,
     body: impl FnOnce(&mut dyn AnyInstance) -> Status,
-) -> Status {
+) -> Fmi3Status {
     if instance.is_null() {
-        return Status::Error;
+        return Fmi3Status::Error;
     }
     let handle = instance.cast::<Handle>();
     // SAFETY: by the module contract `instance` came from fmi3InstantiateCoSimulation, which
     // made it with Box::into_raw of a Handle, and no other call on it is running.
     let outcome = catch_unwind(AssertUnwindSafe(|| body(unsafe { &mut **handle })));
     match outcome {
-        Ok(status) => status,
+        Ok(status) => status.into(),
         Err(payload) => {
             let message = panic_message(payload.as_ref());
             // SAFETY: as above; the borrow inside the closure ended with the unwind.
             let _ = catch_unwind(AssertUnwindSafe(|| unsafe {
                 (**handle).panicked(call, &message)
             }));
-            Status::Fatal
+            Fmi3Status::Fatal
         }
     }
 }
@@ -68,13 +70,36 @@ pub unsafe fn fmi3SetDebugLogging(
     logging_on: fmi3Boolean,
     n_categories: usize,
     categories: *const fmi3String,
-) -> Status {
+) -> Fmi3Status {
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
         with_instance(instance, Call::SetDebugLogging, |i| {
             let names = c_strings(categories, n_categories);
             i.set_debug_logging(logging_on, names.as_deref())
         })
+    }
+}
+
+/// FMI 3.0's logger, with the environment it is handed back.
+struct Fmi3Log {
+    callback: fmi3LogMessageCallback,
+    environment: fmi3InstanceEnvironment,
+}
+
+impl LogSink for Fmi3Log {
+    fn emit(&self, _instance_name: &CStr, status: Status, category: &CStr, message: &CStr) {
+        // SAFETY: the callback is the logger the importer gave to the instantiation function,
+        // which must stay callable until fmi3FreeInstance; it is not variadic and takes the
+        // text as is, and every pointer passed points to a NUL-terminated string alive for
+        // the whole call.
+        unsafe {
+            (self.callback)(
+                self.environment,
+                Fmi3Status::from(status).raw(),
+                category.as_ptr(),
+                message.as_ptr(),
+            );
+        }
     }
 }
 
@@ -87,12 +112,13 @@ unsafe fn logger(
 ) -> Logger {
     // SAFETY: NULL or NUL-terminated, by the module contract.
     let name = unsafe { c_str(instance_name) }.map(|n| n.to_string_lossy().into_owned());
-    Logger::new_fmi3(
-        name.as_deref().unwrap_or(""),
-        log_message,
-        environment,
-        logging_on,
-    )
+    let sink = log_message.map(|callback| {
+        Rc::new(Fmi3Log {
+            callback,
+            environment,
+        }) as Rc<dyn LogSink>
+    });
+    Logger::new(name.as_deref().unwrap_or(""), sink, logging_on)
 }
 
 unsafe fn instantiate(
@@ -307,7 +333,7 @@ pub unsafe fn fmi3EnterInitializationMode(
     start_time: fmi3Float64,
     stop_time_defined: fmi3Boolean,
     stop_time: fmi3Float64,
-) -> Status {
+) -> Fmi3Status {
     // The tolerance is for the FMU's own integrator; the models step with fixed schemes.
     let stop = stop_time_defined.then_some(stop_time);
     // SAFETY: the module contract.
@@ -318,7 +344,7 @@ pub unsafe fn fmi3EnterInitializationMode(
     }
 }
 
-pub unsafe fn fmi3ExitInitializationMode(instance: fmi3Instance) -> Status {
+pub unsafe fn fmi3ExitInitializationMode(instance: fmi3Instance) -> Fmi3Status {
     // SAFETY: the module contract.
     unsafe {
         with_instance(instance, Call::ExitInitializationMode, |i| {
@@ -327,7 +353,7 @@ pub unsafe fn fmi3ExitInitializationMode(instance: fmi3Instance) -> Status {
     }
 }
 
-pub unsafe fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> Status {
+pub unsafe fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> Fmi3Status {
     // SAFETY: the module contract.
     unsafe {
         with_instance(instance, Call::EnterConfigurationMode, |i| {
@@ -336,7 +362,7 @@ pub unsafe fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> Status {
     }
 }
 
-pub unsafe fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> Status {
+pub unsafe fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> Fmi3Status {
     // SAFETY: the module contract.
     unsafe {
         with_instance(instance, Call::ExitConfigurationMode, |i| {
@@ -345,12 +371,12 @@ pub unsafe fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> Status {
     }
 }
 
-pub unsafe fn fmi3Terminate(instance: fmi3Instance) -> Status {
+pub unsafe fn fmi3Terminate(instance: fmi3Instance) -> Fmi3Status {
     // SAFETY: the module contract.
     unsafe { with_instance(instance, Call::Terminate, |i| i.terminate()) }
 }
 
-pub unsafe fn fmi3Reset(instance: fmi3Instance) -> Status {
+pub unsafe fn fmi3Reset(instance: fmi3Instance) -> Fmi3Status {
     // SAFETY: the module contract.
     unsafe { with_instance(instance, Call::Reset, |i| i.reset()) }
 }
@@ -361,7 +387,7 @@ pub unsafe fn fmi3GetFloat64(
     n_value_references: usize,
     values: *mut fmi3Float64,
     n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetFloat64;
     // SAFETY: the module contract.
     unsafe {
@@ -381,7 +407,7 @@ pub unsafe fn fmi3GetInt32(
     n_value_references: usize,
     values: *mut fmi3Int32,
     n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetInt32;
     // SAFETY: the module contract.
     unsafe {
@@ -401,7 +427,7 @@ pub unsafe fn fmi3GetBoolean(
     n_value_references: usize,
     values: *mut fmi3Boolean,
     n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetBoolean;
     // SAFETY: the module contract; the FMU only writes `bool`s into the array.
     unsafe {
@@ -421,7 +447,7 @@ pub unsafe fn fmi3GetString(
     n_value_references: usize,
     values: *mut fmi3String,
     n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetString;
     // SAFETY: the module contract.
     unsafe {
@@ -441,7 +467,7 @@ pub unsafe fn fmi3SetFloat64(
     n_value_references: usize,
     values: *const fmi3Float64,
     n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetFloat64;
     // SAFETY: the module contract.
     unsafe {
@@ -461,7 +487,7 @@ pub unsafe fn fmi3SetInt32(
     n_value_references: usize,
     values: *const fmi3Int32,
     n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetInt32;
     // SAFETY: the module contract.
     unsafe {
@@ -481,7 +507,7 @@ pub unsafe fn fmi3SetBoolean(
     n_value_references: usize,
     values: *const fmi3Boolean,
     n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetBoolean;
     // SAFETY: the module contract; read as bytes, so any byte is a value.
     unsafe {
@@ -501,7 +527,7 @@ pub unsafe fn fmi3SetString(
     n_value_references: usize,
     values: *const fmi3String,
     n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetString;
     // SAFETY: the module contract.
     unsafe {
@@ -520,7 +546,7 @@ pub unsafe fn fmi3GetNumberOfVariableDependencies(
     instance: fmi3Instance,
     value_reference: fmi3ValueReference,
     n_dependencies: *mut usize,
-) -> Status {
+) -> Fmi3Status {
     // SAFETY: the module contract.
     unsafe {
         with_instance(instance, Call::GetNumberOfVariableDependencies, |i| {
@@ -537,7 +563,7 @@ pub unsafe fn fmi3GetVariableDependencies(
     element_indices_of_independents: *mut usize,
     dependency_kinds: *mut fmi3DependencyKind,
     n_dependencies: usize,
-) -> Status {
+) -> Fmi3Status {
     // SAFETY: the module contract.
     unsafe {
         with_instance(instance, Call::GetVariableDependencies, |i| {
@@ -564,7 +590,7 @@ pub unsafe fn fmi3GetVariableDependencies(
     }
 }
 
-pub unsafe fn fmi3GetFMUState(instance: fmi3Instance, fmu_state: *mut fmi3FMUState) -> Status {
+pub unsafe fn fmi3GetFMUState(instance: fmi3Instance, fmu_state: *mut fmi3FMUState) -> Fmi3Status {
     // SAFETY: the module contract; `fmu_state` is NULL or writable.
     unsafe {
         with_instance(instance, Call::GetFMUState, |i| {
@@ -573,12 +599,12 @@ pub unsafe fn fmi3GetFMUState(instance: fmi3Instance, fmu_state: *mut fmi3FMUSta
     }
 }
 
-pub unsafe fn fmi3SetFMUState(instance: fmi3Instance, fmu_state: fmi3FMUState) -> Status {
+pub unsafe fn fmi3SetFMUState(instance: fmi3Instance, fmu_state: fmi3FMUState) -> Fmi3Status {
     // SAFETY: the module contract.
     unsafe { with_instance(instance, Call::SetFMUState, |i| i.set_fmu_state(fmu_state)) }
 }
 
-pub unsafe fn fmi3FreeFMUState(instance: fmi3Instance, fmu_state: *mut fmi3FMUState) -> Status {
+pub unsafe fn fmi3FreeFMUState(instance: fmi3Instance, fmu_state: *mut fmi3FMUState) -> Fmi3Status {
     // SAFETY: the module contract.
     unsafe {
         with_instance(instance, Call::FreeFMUState, |i| {
@@ -591,7 +617,7 @@ pub unsafe fn fmi3SerializedFMUStateSize(
     instance: fmi3Instance,
     fmu_state: fmi3FMUState,
     size: *mut usize,
-) -> Status {
+) -> Fmi3Status {
     // SAFETY: the module contract.
     unsafe {
         with_instance(instance, Call::SerializedFMUStateSize, |i| {
@@ -605,7 +631,7 @@ pub unsafe fn fmi3SerializeFMUState(
     fmu_state: fmi3FMUState,
     serialized_state: *mut fmi3Byte,
     size: usize,
-) -> Status {
+) -> Fmi3Status {
     // SAFETY: the module contract.
     unsafe {
         with_instance(instance, Call::SerializeFMUState, |i| {
@@ -619,7 +645,7 @@ pub unsafe fn fmi3DeserializeFMUState(
     serialized_state: *const fmi3Byte,
     size: usize,
     fmu_state: *mut fmi3FMUState,
-) -> Status {
+) -> Fmi3Status {
     // SAFETY: the module contract.
     unsafe {
         with_instance(instance, Call::DeserializeFMUState, |i| {
@@ -637,7 +663,7 @@ pub unsafe fn fmi3DoStep(
     terminate_simulation: *mut fmi3Boolean,
     early_return: *mut fmi3Boolean,
     last_successful_time: *mut fmi3Float64,
-) -> Status {
+) -> Fmi3Status {
     // SAFETY: the module contract: each out-pointer is NULL or writable.
     unsafe {
         with_instance(instance, Call::DoStep, |i| {
@@ -663,7 +689,7 @@ pub unsafe fn fmi3DoStep(
     }
 }
 
-pub unsafe fn fmi3EnterEventMode(instance: fmi3Instance) -> Status {
+pub unsafe fn fmi3EnterEventMode(instance: fmi3Instance) -> Fmi3Status {
     let call = Call::EnterEventMode;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -675,7 +701,7 @@ pub unsafe fn fmi3GetFloat32(
     n_value_references: usize,
     _values: *mut fmi3Float32,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetFloat32;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -691,7 +717,7 @@ pub unsafe fn fmi3GetInt8(
     n_value_references: usize,
     _values: *mut fmi3Int8,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetInt8;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -707,7 +733,7 @@ pub unsafe fn fmi3GetUInt8(
     n_value_references: usize,
     _values: *mut fmi3UInt8,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetUInt8;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -723,7 +749,7 @@ pub unsafe fn fmi3GetInt16(
     n_value_references: usize,
     _values: *mut fmi3Int16,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetInt16;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -739,7 +765,7 @@ pub unsafe fn fmi3GetUInt16(
     n_value_references: usize,
     _values: *mut fmi3UInt16,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetUInt16;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -755,7 +781,7 @@ pub unsafe fn fmi3GetUInt32(
     n_value_references: usize,
     _values: *mut fmi3UInt32,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetUInt32;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -771,7 +797,7 @@ pub unsafe fn fmi3GetInt64(
     n_value_references: usize,
     _values: *mut fmi3Int64,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetInt64;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -787,7 +813,7 @@ pub unsafe fn fmi3GetUInt64(
     n_value_references: usize,
     _values: *mut fmi3UInt64,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetUInt64;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -804,7 +830,7 @@ pub unsafe fn fmi3GetBinary(
     _value_sizes: *mut usize,
     _values: *mut fmi3Binary,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetBinary;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -819,7 +845,7 @@ pub unsafe fn fmi3GetClock(
     value_references: *const fmi3ValueReference,
     n_value_references: usize,
     _values: *mut fmi3Clock,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetClock;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -835,7 +861,7 @@ pub unsafe fn fmi3SetFloat32(
     n_value_references: usize,
     _values: *const fmi3Float32,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetFloat32;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -851,7 +877,7 @@ pub unsafe fn fmi3SetInt8(
     n_value_references: usize,
     _values: *const fmi3Int8,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetInt8;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -867,7 +893,7 @@ pub unsafe fn fmi3SetUInt8(
     n_value_references: usize,
     _values: *const fmi3UInt8,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetUInt8;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -883,7 +909,7 @@ pub unsafe fn fmi3SetInt16(
     n_value_references: usize,
     _values: *const fmi3Int16,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetInt16;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -899,7 +925,7 @@ pub unsafe fn fmi3SetUInt16(
     n_value_references: usize,
     _values: *const fmi3UInt16,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetUInt16;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -915,7 +941,7 @@ pub unsafe fn fmi3SetUInt32(
     n_value_references: usize,
     _values: *const fmi3UInt32,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetUInt32;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -931,7 +957,7 @@ pub unsafe fn fmi3SetInt64(
     n_value_references: usize,
     _values: *const fmi3Int64,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetInt64;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -947,7 +973,7 @@ pub unsafe fn fmi3SetUInt64(
     n_value_references: usize,
     _values: *const fmi3UInt64,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetUInt64;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -964,7 +990,7 @@ pub unsafe fn fmi3SetBinary(
     _value_sizes: *const usize,
     _values: *const fmi3Binary,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetBinary;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -979,7 +1005,7 @@ pub unsafe fn fmi3SetClock(
     value_references: *const fmi3ValueReference,
     n_value_references: usize,
     _values: *const fmi3Clock,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetClock;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe {
@@ -999,7 +1025,7 @@ pub unsafe fn fmi3GetDirectionalDerivative(
     _n_seed: usize,
     _sensitivity: *mut fmi3Float64,
     _n_sensitivity: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetDirectionalDerivative;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1015,7 +1041,7 @@ pub unsafe fn fmi3GetAdjointDerivative(
     _n_seed: usize,
     _sensitivity: *mut fmi3Float64,
     _n_sensitivity: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetAdjointDerivative;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1027,7 +1053,7 @@ pub unsafe fn fmi3GetIntervalDecimal(
     _n_value_references: usize,
     _intervals: *mut fmi3Float64,
     _qualifiers: *mut fmi3IntervalQualifier,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetIntervalDecimal;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1040,7 +1066,7 @@ pub unsafe fn fmi3GetIntervalFraction(
     _counters: *mut fmi3UInt64,
     _resolutions: *mut fmi3UInt64,
     _qualifiers: *mut fmi3IntervalQualifier,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetIntervalFraction;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1051,7 +1077,7 @@ pub unsafe fn fmi3GetShiftDecimal(
     _value_references: *const fmi3ValueReference,
     _n_value_references: usize,
     _shifts: *mut fmi3Float64,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetShiftDecimal;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1063,7 +1089,7 @@ pub unsafe fn fmi3GetShiftFraction(
     _n_value_references: usize,
     _counters: *mut fmi3UInt64,
     _resolutions: *mut fmi3UInt64,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetShiftFraction;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1074,7 +1100,7 @@ pub unsafe fn fmi3SetIntervalDecimal(
     _value_references: *const fmi3ValueReference,
     _n_value_references: usize,
     _intervals: *const fmi3Float64,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetIntervalDecimal;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1086,7 +1112,7 @@ pub unsafe fn fmi3SetIntervalFraction(
     _n_value_references: usize,
     _counters: *const fmi3UInt64,
     _resolutions: *const fmi3UInt64,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetIntervalFraction;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1097,7 +1123,7 @@ pub unsafe fn fmi3SetShiftDecimal(
     _value_references: *const fmi3ValueReference,
     _n_value_references: usize,
     _shifts: *const fmi3Float64,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetShiftDecimal;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1109,13 +1135,13 @@ pub unsafe fn fmi3SetShiftFraction(
     _n_value_references: usize,
     _counters: *const fmi3UInt64,
     _resolutions: *const fmi3UInt64,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetShiftFraction;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
 }
 
-pub unsafe fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> Status {
+pub unsafe fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> Fmi3Status {
     let call = Call::EvaluateDiscreteStates;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1129,13 +1155,13 @@ pub unsafe fn fmi3UpdateDiscreteStates(
     _values_of_continuous_states_changed: *mut fmi3Boolean,
     _next_event_time_defined: *mut fmi3Boolean,
     _next_event_time: *mut fmi3Float64,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::UpdateDiscreteStates;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
 }
 
-pub unsafe fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> Status {
+pub unsafe fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> Fmi3Status {
     let call = Call::EnterContinuousTimeMode;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1146,13 +1172,13 @@ pub unsafe fn fmi3CompletedIntegratorStep(
     _no_set_fmu_state_prior_to_current_point: fmi3Boolean,
     _enter_event_mode: *mut fmi3Boolean,
     _terminate_simulation: *mut fmi3Boolean,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::CompletedIntegratorStep;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
 }
 
-pub unsafe fn fmi3SetTime(instance: fmi3Instance, _time: fmi3Float64) -> Status {
+pub unsafe fn fmi3SetTime(instance: fmi3Instance, _time: fmi3Float64) -> Fmi3Status {
     let call = Call::SetTime;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1162,7 +1188,7 @@ pub unsafe fn fmi3SetContinuousStates(
     instance: fmi3Instance,
     _continuous_states: *const fmi3Float64,
     _n_continuous_states: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::SetContinuousStates;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1172,7 +1198,7 @@ pub unsafe fn fmi3GetContinuousStateDerivatives(
     instance: fmi3Instance,
     _derivatives: *mut fmi3Float64,
     _n_continuous_states: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetContinuousStateDerivatives;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1182,7 +1208,7 @@ pub unsafe fn fmi3GetEventIndicators(
     instance: fmi3Instance,
     _event_indicators: *mut fmi3Float64,
     _n_event_indicators: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetEventIndicators;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1192,7 +1218,7 @@ pub unsafe fn fmi3GetContinuousStates(
     instance: fmi3Instance,
     _continuous_states: *mut fmi3Float64,
     _n_continuous_states: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetContinuousStates;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1202,7 +1228,7 @@ pub unsafe fn fmi3GetNominalsOfContinuousStates(
     instance: fmi3Instance,
     _nominals: *mut fmi3Float64,
     _n_continuous_states: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetNominalsOfContinuousStates;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1211,7 +1237,7 @@ pub unsafe fn fmi3GetNominalsOfContinuousStates(
 pub unsafe fn fmi3GetNumberOfEventIndicators(
     instance: fmi3Instance,
     _n_event_indicators: *mut usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetNumberOfEventIndicators;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1220,13 +1246,13 @@ pub unsafe fn fmi3GetNumberOfEventIndicators(
 pub unsafe fn fmi3GetNumberOfContinuousStates(
     instance: fmi3Instance,
     _n_continuous_states: *mut usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetNumberOfContinuousStates;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
 }
 
-pub unsafe fn fmi3EnterStepMode(instance: fmi3Instance) -> Status {
+pub unsafe fn fmi3EnterStepMode(instance: fmi3Instance) -> Fmi3Status {
     let call = Call::EnterStepMode;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1239,7 +1265,7 @@ pub unsafe fn fmi3GetOutputDerivatives(
     _orders: *const fmi3Int32,
     _values: *mut fmi3Float64,
     _n_values: usize,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::GetOutputDerivatives;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }
@@ -1249,7 +1275,7 @@ pub unsafe fn fmi3ActivateModelPartition(
     instance: fmi3Instance,
     _clock_reference: fmi3ValueReference,
     _activation_time: fmi3Float64,
-) -> Status {
+) -> Fmi3Status {
     let call = Call::ActivateModelPartition;
     // SAFETY: the module contract: the instance and the pointers come from a conforming master.
     unsafe { with_instance(instance, call, |i| i.unsupported(call)) }

@@ -5,13 +5,14 @@
 //! Error policy, as in FMI 2.0: every call answered fmi3Error puts the instance in `Error`,
 //! and no refused call changes a value, the time or the model.
 
+use super::fmi3FMUState;
 use super::state::{Call, State};
 use super::values::{Dependencies, Get, Set};
 use crate::describe::guid;
-use crate::instance::time_tolerance;
 use crate::log::Logger;
 use crate::model::{FmuModel, ModelError, StepOutcome};
-use crate::types::{fmi2FMUstate as fmi3FMUState, Fmi2Status as Status};
+use crate::status::Status;
+use crate::time::time_tolerance;
 use std::collections::HashMap;
 use std::ffi::{CStr, CString};
 use std::fmt::Display;

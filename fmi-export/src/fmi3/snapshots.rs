@@ -3,17 +3,18 @@
 //! stores in place of the GUID (`FMI 3.0 {…}`), so an FMI 2.0 state is refused by an FMI 3.0
 //! instance by name, and an FMI 3.0 state by an FMI 2.0 instance as a state of another model.
 //!
-//! The layer's own state maps onto the FMI 2.0 codes the format stores: Instantiated,
-//! InitializationMode and Terminated to themselves, StepMode to StepComplete (the state a
-//! step leaves an FMI 2.0 instance in). Configuration mode cannot be saved.
+//! The format stores the life-cycle state as one byte from a table both faces share; FMI 3.0's
+//! states take the codes of their FMI 2.0 counterparts: Instantiated, InitializationMode and
+//! Terminated those of the same names, StepMode that of StepComplete (the state a step leaves
+//! an FMI 2.0 instance in). Configuration mode cannot be saved.
 
+use super::fmi3FMUState;
 use super::instance::{Instance, Saved};
 use super::state::{Call, State};
 use crate::describe::guid;
-use crate::fmu_state::{self, LayerState};
+use crate::fmu_state::{self, LayerState, StateCode};
 use crate::model::FmuModel;
-use crate::state::FmiState;
-use crate::types::{fmi2FMUstate as fmi3FMUState, Fmi2Status as Status};
+use crate::status::Status;
 
 /// What the format stores as the owner of an FMI 3.0 state.
 pub(crate) fn identity<M: FmuModel>() -> String {
@@ -24,23 +25,25 @@ fn key(state: fmi3FMUState) -> usize {
     state as usize
 }
 
-fn to_stored(state: State) -> FmiState {
-    match state {
-        State::Instantiated => FmiState::Instantiated,
-        State::InitializationMode => FmiState::InitializationMode,
-        State::Terminated => FmiState::Terminated,
-        // GetFMUState is refused in every other state before it gets here.
-        _ => FmiState::StepComplete,
+impl StateCode for State {
+    fn code(self) -> u8 {
+        match self {
+            State::Instantiated => 0,
+            State::InitializationMode => 1,
+            State::Terminated => 6,
+            // GetFMUState is refused in every other state before it gets here.
+            _ => 2,
+        }
     }
-}
 
-fn from_stored(state: FmiState) -> Option<State> {
-    match state {
-        FmiState::Instantiated => Some(State::Instantiated),
-        FmiState::InitializationMode => Some(State::InitializationMode),
-        FmiState::StepComplete => Some(State::StepMode),
-        FmiState::Terminated => Some(State::Terminated),
-        _ => None,
+    fn from_code(code: u8) -> Option<State> {
+        match code {
+            0 => Some(State::Instantiated),
+            1 => Some(State::InitializationMode),
+            2 => Some(State::StepMode),
+            6 => Some(State::Terminated),
+            _ => None,
+        }
     }
 }
 
@@ -49,16 +52,10 @@ fn before_initialization(state: State) -> bool {
 }
 
 /// Checks `bytes` as an FMI 3.0 state of `M`; an FMI 2.0 state of the same model is named.
-fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState, State, &[u8]), String> {
+fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState<State>, &[u8]), String> {
     match fmu_state::decode(&identity::<M>(), bytes) {
-        Ok((layer, model)) => match from_stored(layer.fmi_state) {
-            Some(state) => Ok((layer, state, model)),
-            None => Err(format!(
-                "corrupted FMU state: state {} has no FMI 3.0 counterpart",
-                layer.fmi_state.name()
-            )),
-        },
-        Err(_) if fmu_state::decode(guid::<M>(), bytes).is_ok() => Err(
+        Ok(decoded) => Ok(decoded),
+        Err(_) if fmu_state::decode::<State>(guid::<M>(), bytes).is_ok() => Err(
             "this is an FMI 2.0 FMU state of this model; an FMI 3.0 instance restores FMI 3.0 \
              states only"
                 .to_string(),
@@ -120,7 +117,7 @@ impl<M: FmuModel> Instance<M> {
             return self.null(call, "FMUState");
         };
         let layer = LayerState {
-            fmi_state: to_stored(self.state),
+            fmi_state: self.state,
             start_time: self.start_time,
             time: self.time,
             stop_time: self.stop_time,
@@ -137,22 +134,20 @@ impl<M: FmuModel> Instance<M> {
         }
         let restored = match self.saved.get(&key(state)) {
             None => Err("FMUState is not a state of this instance (or was freed)".to_string()),
-            Some(saved) => decode::<M>(&saved.0).and_then(|(layer, fmi_state, model)| {
-                let restored = if before_initialization(fmi_state) {
+            Some(saved) => decode::<M>(&saved.0).and_then(|(layer, model)| {
+                let restored = if before_initialization(layer.fmi_state) {
                     self.model.restore_before_initialization(model)
                 } else {
                     self.model.restore(model)
                 };
-                restored
-                    .map(|()| (layer, fmi_state))
-                    .map_err(|e| e.to_string())
+                restored.map(|()| layer).map_err(|e| e.to_string())
             }),
         };
-        let (layer, fmi_state) = match restored {
-            Ok(r) => r,
+        let layer = match restored {
+            Ok(layer) => layer,
             Err(message) => return self.fail(call, message),
         };
-        self.state = fmi_state;
+        self.state = layer.fmi_state;
         self.start_time = layer.start_time;
         self.time = layer.time;
         self.stop_time = layer.stop_time;

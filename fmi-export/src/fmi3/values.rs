@@ -1,15 +1,16 @@
 //! fmi3Get*/fmi3Set* and the variable dependencies, against the same variable table and with
-//! the same checks, setters and undo as the FMI 2.0 layer (`crate::values`). FMI 3.0 names
+//! the checks, setters and undo both faces share (`crate::assign`). FMI 3.0 names
 //! the types differently (Real → Float64, Integer → Int32) and adds the independent variable
 //! `time`, whose value reference is the table's length, one past the last row.
 //!
 //! A set is all-or-nothing, as in FMI 2.0.
 
+use super::fmi3String;
 use super::instance::Instance;
 use super::state::{Call, State};
+use crate::assign::{check_value, who, write, CBoolean, SetValues, Undo, Write};
 use crate::model::FmuModel;
-use crate::types::{fmi2Boolean, fmi2String as fmi3String, Fmi2Status as Status};
-use crate::values::{check_value, who, write, SetValues, Undo, Write};
+use crate::status::Status;
 use crate::variables::{Access, Causality, VarType, Variability, Variable};
 use libc::c_int;
 use std::ffi::{CStr, CString};
@@ -107,8 +108,16 @@ enum Row<M: 'static> {
     Time,
 }
 
-/// How many booleans a set converts on the stack; longer calls convert on the heap.
-const BOOLEANS_INLINE: usize = 16;
+/// FMI 3.0's `bool`, read as its byte: any byte but 0 is true, as C reads it.
+impl CBoolean for u8 {
+    fn truth(self) -> Option<bool> {
+        Some(self != 0)
+    }
+
+    fn refusal(self) -> String {
+        format!("{self} is not a Boolean")
+    }
+}
 
 // The hit is the hot path of every get and set: inlined, and the misses' messages built out
 // of line (an outlined lookup returning the message's String cost more than the values'
@@ -299,24 +308,11 @@ impl<M: FmuModel> Instance<M> {
             return Status::Ok;
         }
         let var_type = values.var_type();
-        // Filled only for Booleans: zeroing it on every Float64 set is a cost of its own.
-        let mut inline: [fmi2Boolean; BOOLEANS_INLINE];
-        let spilled: Vec<fmi2Boolean>;
         let values = match values {
             Set::Float64(v) => SetValues::Real(v),
             Set::Int32(v) => SetValues::Integer(v),
+            Set::Boolean(v) => SetValues::Boolean(v),
             Set::String(v) => SetValues::String(v),
-            Set::Boolean(v) if v.len() <= BOOLEANS_INLINE => {
-                inline = [0; BOOLEANS_INLINE];
-                for (slot, &b) in inline.iter_mut().zip(v) {
-                    *slot = fmi2Boolean::from(b != 0);
-                }
-                SetValues::Boolean(&inline[..v.len()])
-            }
-            Set::Boolean(v) => {
-                spilled = v.iter().map(|&b| fmi2Boolean::from(b != 0)).collect();
-                SetValues::Boolean(&spilled)
-            }
         };
         let table = M::VARIABLES;
         let mut tunable = false;

@@ -6,6 +6,13 @@ pub(crate) mod fixture;
 mod xml;
 
 pub(crate) mod c_api;
+// Where the FMI 2.0 harness's variadic logger can be written in Rust.
+#[cfg(all(
+    any(target_arch = "x86_64", target_arch = "aarch64"),
+    not(target_vendor = "apple"),
+    not(windows)
+))]
+mod cross_version;
 
 /// The fixtures exported the way a product exports its models: through the macro, into this
 /// test binary.

@@ -370,36 +370,3 @@ fn a_state_rolls_back_bit_for_bit_and_serializes_to_the_same_bytes() {
     assert_eq!(g.deserialize(&damaged).0, Status::Error);
     assert!(g.logged("checksum"), "{:?}", g.messages());
 }
-
-/// FMI 2.0 and FMI 3.0 states of the same model are refused by the other version.
-#[cfg(all(
-    any(target_arch = "x86_64", target_arch = "aarch64"),
-    not(target_vendor = "apple"),
-    not(windows)
-))]
-#[test]
-fn an_fmi2_state_is_refused_by_fmi3_and_an_fmi3_state_by_fmi2() {
-    use crate::tests::c_api::harness::Fmu as Fmu2;
-    let two = Fmu2::lag_running();
-    let s2 = two.get_state();
-    let bytes2 = two.serialize(s2);
-    let three = Fmu::lag_stepping();
-    let (status, _) = three.deserialize(&bytes2);
-    assert_eq!(status, Status::Error);
-    assert!(
-        three.logged("this is an FMI 2.0 FMU state of this model"),
-        "{:?}",
-        three.messages()
-    );
-
-    let three = Fmu::lag_stepping();
-    let s3 = three.get_state();
-    let bytes3 = three.serialize(s3);
-    let (status, _) = two.deserialize(&bytes3);
-    assert_eq!(status, Status::Error);
-    assert!(
-        two.logged("belongs to the model with GUID FMI 3.0"),
-        "{:?}",
-        two.lines()
-    );
-}

@@ -7,10 +7,10 @@ mod describe;
 
 use super::functions::*;
 use super::state::{Call, State};
+use super::Fmi3Status as Status;
 use super::*;
 use crate::guid;
 use crate::tests::fixture::Lag;
-use crate::types::Fmi2Status as Status;
 use std::ffi::{CStr, CString};
 use std::ptr;
 use std::sync::Mutex;

@@ -1,8 +1,8 @@
 //! fmi2DoStep: step sizes, communication points, start and stop time, refused steps.
 
 use super::harness::{gain_guid, Fmu};
-use crate::instance::time_tolerance;
 use crate::tests::fixture::{vr, REFUSED_INPUT};
+use crate::time::time_tolerance;
 use crate::types::Fmi2Status;
 
 #[test]
