@@ -95,14 +95,32 @@ pub(crate) fn tools(target: &Path) -> Result<(PathBuf, PathBuf), BuildError> {
     Ok((zigbuild, zig))
 }
 
-/// zig from the wheel, not whatever `zig` the PATH has; its caches under `<target>/tools/`.
-fn with_tool_env<'c>(command: &'c mut Command, target: &Path, zig: &Path) -> &'c mut Command {
+/// The one way the build runs `program` (the pinned `zig` or `cargo-zigbuild`): with zig from
+/// the wheel, not whatever `zig` the PATH has, and its caches under `<target>/tools/`; `what`
+/// names the call if it fails.
+fn run_pinned(
+    command: &mut Command,
+    program: &Path,
+    target: &Path,
+    zig: &Path,
+    what: impl FnOnce() -> String,
+) -> Result<(), BuildError> {
     let tools = target.join("tools");
-    command
+    let status = command
         .env("CARGO_ZIGBUILD_ZIG_PATH", zig)
         .env("CARGO_ZIGBUILD_CACHE_DIR", tools.join("zigbuild-cache"))
         .env("ZIG_GLOBAL_CACHE_DIR", tools.join("zig-cache"))
         .env("ZIG_LOCAL_CACHE_DIR", tools.join("zig-cache"))
+        .status()
+        .map_err(BuildError::run(program))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(BuildError::Tool {
+            what: what(),
+            status,
+        })
+    }
 }
 
 /// Runs the pinned `zig` or `cargo-zigbuild` (installing them first if need be) with `args`
@@ -121,17 +139,9 @@ pub fn run_tool(target: &Path, dir: &Path, tool: &str, args: &[String]) -> Resul
     };
     let mut command = Command::new(&program);
     command.current_dir(dir).args(args);
-    let status = with_tool_env(&mut command, target, &zig)
-        .status()
-        .map_err(BuildError::run(&program))?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(BuildError::Tool {
-            what: format!("{tool} {}", args.join(" ")),
-            status,
-        })
-    }
+    run_pinned(&mut command, &program, target, &zig, || {
+        format!("{tool} {}", args.join(" "))
+    })
 }
 
 /// The variable that limits the build to the host's platform, the developer's inner loop.
@@ -322,15 +332,9 @@ pub fn build(
     for p in platforms.iter().filter(|p| p.os == Os::MacOs) {
         macos_linking(&mut command, p, target, &zig)?;
     }
-    let status = with_tool_env(&mut command, target, &zig)
-        .status()
-        .map_err(BuildError::run(&zigbuild))?;
-    if !status.success() {
-        return Err(BuildError::Tool {
-            what: "cargo zigbuild".to_string(),
-            status,
-        });
-    }
+    run_pinned(&mut command, &zigbuild, target, &zig, || {
+        "cargo zigbuild".to_string()
+    })?;
     platforms
         .iter()
         .map(|p| {
