@@ -9,7 +9,7 @@
 
 #![allow(non_camel_case_types, non_upper_case_globals)]
 
-use std::ffi::{c_char, c_int, c_uint, c_void, CStr};
+use std::ffi::{c_char, c_int, c_uint, c_void};
 
 /// `fmi2Component`: the FMU's opaque instance pointer.
 pub type fmi2Component = *mut c_void;
@@ -283,66 +283,8 @@ pub type fmi2GetBooleanStatusTYPE = unsafe extern "C" fn(
 pub type fmi2GetStringStatusTYPE =
     unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;
 
-macro_rules! function_table {
-    ($($field:ident: $ty:ident = $name:literal,)*) => {
-        /// Every function of the FMI 2.0 common and Co-Simulation API, resolved
-        /// from one shared library.
-        ///
-        /// Calling any of them is `unsafe`: the pointers are only as good as the
-        /// FMU behind them, and the arguments must follow the FMI 2.0 rules.
-        #[derive(Debug, Clone, Copy)]
-        pub struct Functions {
-            $(
-                #[doc = concat!("`", $name, "`")]
-                pub $field: $ty,
-            )*
-        }
-
-        /// The C names of every function in [`Functions`], in declaration order.
-        pub const FUNCTION_NAMES: &[&str] = &[$($name),*];
-
-        impl Functions {
-            /// Builds the table from `lookup`, which maps a symbol name to its
-            /// address or to null when the library lacks it. Every missing name
-            /// is reported, not just the first, so a broken FMU is diagnosed in
-            /// one go.
-            ///
-            /// # Safety
-            ///
-            /// Every non-null address `lookup` returns must be a function with
-            /// the FMI 2.0 signature of the name it was asked for, and must stay
-            /// valid for as long as the table is used.
-            pub unsafe fn resolve(
-                mut lookup: impl FnMut(&CStr) -> *mut c_void,
-            ) -> Result<Self, Vec<&'static str>> {
-                let mut missing = Vec::new();
-                $(
-                    let name = CStr::from_bytes_with_nul(concat!($name, "\0").as_bytes())
-                        .expect("FMI function names contain no NUL");
-                    let $field = lookup(name);
-                    if $field.is_null() {
-                        missing.push($name);
-                    }
-                )*
-                if !missing.is_empty() {
-                    return Err(missing);
-                }
-                Ok(Functions {
-                    $(
-                        // SAFETY: the address is non-null (checked above) and,
-                        // by this function's contract, points to a function of
-                        // exactly this type; data and function pointers have the
-                        // same size and representation on every platform that
-                        // has dlsym.
-                        $field: unsafe { std::mem::transmute::<*mut c_void, $ty>($field) },
-                    )*
-                })
-            }
-        }
-    };
-}
-
 function_table! {
+    "FMI 2.0", "the FMI 2.0 common and Co-Simulation API";
     get_types_platform: fmi2GetTypesPlatformTYPE = "fmi2GetTypesPlatform",
     get_version: fmi2GetVersionTYPE = "fmi2GetVersion",
     set_debug_logging: fmi2SetDebugLoggingTYPE = "fmi2SetDebugLogging",

@@ -10,7 +10,7 @@
 
 #![allow(non_camel_case_types, non_upper_case_globals)]
 
-use std::ffi::{c_char, c_int, c_void, CStr};
+use std::ffi::{c_char, c_int, c_void};
 
 /// `fmi3Instance`: the FMU's opaque instance pointer.
 pub type fmi3Instance = *mut c_void;
@@ -718,61 +718,8 @@ pub type fmi3ActivateModelPartitionTYPE = unsafe extern "C" fn(
     activation_time: fmi3Float64,
 ) -> fmi3Status;
 
-macro_rules! function_table {
-    ($($field:ident: $ty:ident = $name:literal,)*) => {
-        /// Every function of the FMI 3.0 API (common, Model Exchange, Co-Simulation and
-        /// Scheduled Execution), resolved from one shared library.
-        ///
-        /// Calling any of them is `unsafe`: the pointers are only as good as the FMU behind
-        /// them, and the arguments must follow the FMI 3.0 rules.
-        #[derive(Debug, Clone, Copy)]
-        pub struct Functions {
-            $(
-                #[doc = concat!("`", $name, "`")]
-                pub $field: $ty,
-            )*
-        }
-
-        /// The C names of every function in [`Functions`], in declaration order.
-        pub const FUNCTION_NAMES: &[&str] = &[$($name),*];
-
-        impl Functions {
-            /// Builds the table from `lookup`, which maps a symbol name to its address or to
-            /// null when the library lacks it; every missing name is reported.
-            ///
-            /// # Safety
-            ///
-            /// Every non-null address `lookup` returns must be a function with the FMI 3.0
-            /// signature of the name it was asked for, valid for as long as the table is used.
-            pub unsafe fn resolve(
-                mut lookup: impl FnMut(&CStr) -> *mut c_void,
-            ) -> Result<Self, Vec<&'static str>> {
-                let mut missing = Vec::new();
-                $(
-                    let name = CStr::from_bytes_with_nul(concat!($name, "\0").as_bytes())
-                        .expect("FMI function names contain no NUL");
-                    let $field = lookup(name);
-                    if $field.is_null() {
-                        missing.push($name);
-                    }
-                )*
-                if !missing.is_empty() {
-                    return Err(missing);
-                }
-                Ok(Functions {
-                    $(
-                        // SAFETY: non-null (checked above) and, by this function's contract,
-                        // a function of exactly this type; data and function pointers have the
-                        // same representation wherever dlsym exists.
-                        $field: unsafe { std::mem::transmute::<*mut c_void, $ty>($field) },
-                    )*
-                })
-            }
-        }
-    };
-}
-
 function_table! {
+    "FMI 3.0", "the FMI 3.0 API (common, Model Exchange, Co-Simulation and Scheduled Execution)";
     get_version: fmi3GetVersionTYPE = "fmi3GetVersion",
     set_debug_logging: fmi3SetDebugLoggingTYPE = "fmi3SetDebugLogging",
     instantiate_model_exchange: fmi3InstantiateModelExchangeTYPE = "fmi3InstantiateModelExchange",

@@ -4,6 +4,9 @@
 //! [`Initial`], [`VarType`]). The exporter (`fmi-export`) and the importer (`fmi-import`)
 //! both use these, so a mismatch between them cannot compile.
 
+#[macro_use]
+mod table;
+
 pub mod fmi2;
 pub mod fmi3;
 mod keywords;
