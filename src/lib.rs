@@ -1,6 +1,6 @@
 //! rehab-fmu: the multi-mode adaptive controller of Liang et al. (2024) for a lower-limb
-//! rehabilitation robot, and the 2-DOF leg it is validated against, exported as FMI 2.0
-//! Co-Simulation FMUs.
+//! rehabilitation robot, and the 2-DOF leg it is validated against, exported as FMI 2.0 and
+//! FMI 3.0 Co-Simulation FMUs.
 //!
 //! | module | what it holds |
 //! | --- | --- |
@@ -11,10 +11,10 @@
 //! | [`range`] | the ranges parameters are declared with |
 //! | [`sim`] | the closed loop in one process |
 //! | [`report`] | mode timeline, per-cycle table, CSV |
-//! | [`models`] | the exported models (their variable tables) and the registry `fmi2Instantiate` searches by GUID |
+//! | [`models`] | the exported models (their variable tables) and the registry both versions' instantiation functions search by GUID |
 //!
-//! The FMI 2.0 Co-Simulation API itself is the generic `fmi-export` crate's, exported here for
-//! the models of [`models::REGISTRY`].
+//! The FMI 2.0 and FMI 3.0 Co-Simulation APIs themselves are the generic `fmi-export` crate's,
+//! exported here for the models of [`models::REGISTRY`].
 
 pub mod controller;
 pub mod dynamics;

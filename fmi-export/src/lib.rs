@@ -1,14 +1,16 @@
-//! The FMI 2.0 Co-Simulation export layer, generic over [`model::FmuModel`]. It knows nothing
-//! of the models it exports.
+//! The FMI 2.0 and FMI 3.0 Co-Simulation export layer, generic over [`model::FmuModel`]. It
+//! knows nothing of the models it exports.
 //!
 //! A model adapter implements [`model::FmuModel`] (its variable table and life-cycle hooks);
 //! the product crate lists its models with [`entry`] in a `static` slice and invokes
-//! [`export_fmi2!`] with it once. The layer then provides:
+//! [`export_fmi2!`] and [`export_fmi3!`] with it once each. The layer then provides:
 //!
 //! * the exported C API ([`export_fmi2!`], bodies in [`functions`]), dispatching to the model
 //!   whose GUID the importer passes to `fmi2Instantiate` — one shared library serves every
 //!   listed model;
 //! * the FMI state machine, value-reference checks, logging and FMU-state (de)serialization;
+//!   what both versions share speaks neither (a call ends in one [`status::Status`], which
+//!   each version maps to its own C status);
 //! * modelDescription.xml ([`model_description`]), the GUID ([`guid`]), a table check
 //!   ([`check_variables`]) and documentation/index.html ([`documentation_html`]), all from the
 //!   same variable table the code uses;
