@@ -16,7 +16,7 @@ pub(crate) enum SetValues<'a, B> {
 
 /// A C boolean as a face receives it.
 pub(crate) trait CBoolean: Copy {
-    /// Its truth, or `None` for a value the face's standard gives none.
+    /// Its truth, or `None` for a value the face's standard does not define.
     fn truth(self) -> Option<bool>;
     /// Why a value without a truth is refused.
     fn refusal(self) -> String;
