@@ -133,9 +133,10 @@ pub fn guid<M: FmuModel>() -> &'static str {
     guid.as_str()
 }
 
-/// A GUID derived from a model's interface: the model identifier and every variable's name,
-/// type, causality, variability, initial and unit, in value-reference order. Changing any of
-/// them changes the GUID, so an importer holding an old modelDescription.xml is refused at
+/// A GUID derived from the generating product's name ([`ModelInfo::generation_tool`]) and a
+/// model's interface: the model identifier and every variable's name, type, causality,
+/// variability, initial and unit, in value-reference order. Changing any of them changes the
+/// GUID, so an importer holding an old modelDescription.xml is refused at
 /// fmi2Instantiate instead of exchanging values with the wrong variables; start values,
 /// ranges and descriptions do not count, so they may change freely.
 ///
@@ -144,11 +145,19 @@ pub struct Guid([u8; 38]);
 
 impl Guid {
     /// Computed at compile time (`FmuModel::GUID` is a constant).
-    pub const fn of<M>(model_identifier: &str, variables: &[Variable<M>]) -> Guid {
+    pub const fn of<M>(
+        generation_tool: &str,
+        model_identifier: &str,
+        variables: &[Variable<M>],
+    ) -> Guid {
+        // FNV-1a takes its bytes one at a time, so the tool's name followed by the suffix
+        // hashes exactly like the one tag "{generation_tool} GUID, high half" would.
         let mut halves = [
-            Fnv1a::with_tag(b"rehab-fmu GUID, high half"),
-            Fnv1a::with_tag(b"rehab-fmu GUID, low half"),
+            Fnv1a::with_tag(generation_tool.as_bytes()),
+            Fnv1a::with_tag(generation_tool.as_bytes()),
         ];
+        halves[0].write(b" GUID, high half");
+        halves[1].write(b" GUID, low half");
         let mut k = 0;
         while k < 2 {
             let h = &mut halves[k];
@@ -573,7 +582,7 @@ pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
             ("modelName", info.model_name.into()),
             ("guid", guid::<M>().into()),
             ("description", info.description.into()),
-            ("generationTool", "rehab-fmu".into()),
+            ("generationTool", info.generation_tool.into()),
             ("variableNamingConvention", "flat".into()),
             ("numberOfEventIndicators", "0".into()),
         ],

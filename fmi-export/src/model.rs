@@ -65,6 +65,10 @@ impl From<&str> for ModelError {
 
 /// Static facts about a model that go into modelDescription.xml and the archive.
 pub struct ModelInfo {
+    /// The product that generates the FMU, written as `generationTool` and hashed into the
+    /// GUID. The product names itself here because this layer is generic: it exports any
+    /// product's models and must not claim them as its own.
+    pub generation_tool: &'static str,
     pub model_name: &'static str,
     pub model_identifier: &'static str,
     pub description: &'static str,
@@ -104,7 +108,11 @@ pub trait FmuModel: Sized + Send + 'static {
     const VARIABLES: &'static [Variable<Self>];
 
     /// The GUID, derived from the interface at compile time ([`Guid::of`]).
-    const GUID: Guid = Guid::of(Self::INFO.model_identifier, Self::VARIABLES);
+    const GUID: Guid = Guid::of(
+        Self::INFO.generation_tool,
+        Self::INFO.model_identifier,
+        Self::VARIABLES,
+    );
 
     /// A new instance with every start value. `resources` is the FMU's `resources/` folder,
     /// when the importer gave one.

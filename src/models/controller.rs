@@ -101,6 +101,7 @@ impl From<ParamError> for ModelError {
 }
 
 static INFO: ModelInfo = ModelInfo {
+    generation_tool: super::GENERATION_TOOL,
     model_name: "RehabController",
     model_identifier: "RehabController",
     description: "Multi-mode adaptive controller for a lower-limb rehabilitation robot \

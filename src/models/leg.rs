@@ -31,6 +31,7 @@ pub struct Leg2Dof {
 const MAX_SUBSTEPS: f64 = 1e6;
 
 static INFO: ModelInfo = ModelInfo {
+    generation_tool: super::GENERATION_TOOL,
     model_name: "Leg2Dof",
     model_identifier: "Leg2Dof",
     description: "2-DOF human-robot leg (Eq 55 of Liang et al. 2024) with a virtual patient \

@@ -7,6 +7,10 @@ pub mod terminals;
 
 use fmi_export::{entry, ModelEntry};
 
+/// The product that generates these FMUs: their `generationTool`, and part of their GUIDs (the
+/// export layer is generic and takes the name from here).
+pub(crate) const GENERATION_TOOL: &str = "rehab-fmu";
+
 /// Every model the shared library serves, by the identifier that names its FMU.
 pub static REGISTRY: &[ModelEntry] = &[
     entry::<controller::RehabController>(),

@@ -56,7 +56,7 @@ pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
             ("modelName", info.model_name.into()),
             ("instantiationToken", guid::<M>().into()),
             ("description", info.description.into()),
-            ("generationTool", "rehab-fmu".into()),
+            ("generationTool", info.generation_tool.into()),
             ("variableNamingConvention", "flat".into()),
         ],
     )?;

@@ -82,7 +82,12 @@ pub(crate) mod vr {
     pub(crate) const RESOURCES: u32 = 11;
 }
 
+/// The fixtures' generating product: a name of their own, so that the layer's tests show it
+/// writes whatever a product hands it.
+pub(crate) const FIXTURE_TOOL: &str = "fmi-export test fixture";
+
 static LAG_INFO: ModelInfo = ModelInfo {
+    generation_tool: FIXTURE_TOOL,
     model_name: "Lag",
     model_identifier: "Lag",
     description: "First-order lag <test fixture> & friends",
@@ -370,6 +375,7 @@ pub(crate) struct Gain {
 }
 
 static GAIN_INFO: ModelInfo = ModelInfo {
+    generation_tool: FIXTURE_TOOL,
     model_name: "Gain",
     model_identifier: "Gain",
     description: "y = g u",
@@ -462,6 +468,7 @@ impl FmuModel for Gain {
 pub(crate) struct Broken;
 
 static BROKEN_INFO: ModelInfo = ModelInfo {
+    generation_tool: FIXTURE_TOOL,
     model_name: "Broken",
     model_identifier: "Broken model",
     description: "",

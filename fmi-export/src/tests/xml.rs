@@ -1,8 +1,8 @@
 //! modelDescription.xml, parsed back: well-formed, indices and dependencies right, start
 //! values equal to the getters; the GUID; documentation/index.html.
 
-use super::fixture::{Broken, Gain, Lag};
-use crate::describe::{check_variables, format_real, guid, model_description};
+use super::fixture::{Broken, Gain, Lag, FIXTURE_TOOL};
+use crate::describe::{check_variables, format_real, guid, model_description, Guid};
 use crate::documentation_html;
 use crate::model::FmuModel;
 use crate::variables::{Access, Causality};
@@ -80,6 +80,7 @@ fn header_and_capabilities() {
     assert_eq!(root.attr("fmiVersion"), Some("2.0"));
     assert_eq!(root.attr("guid"), Some(guid::<Lag>()));
     assert_eq!(root.attr("description"), Some(Lag::INFO.description));
+    assert_eq!(root.attr("generationTool"), Some(FIXTURE_TOOL));
     assert_eq!(root.attr("variableNamingConvention"), Some("flat"));
     assert_eq!(root.attr("generationDateAndTime"), None);
     let cs = root.child("CoSimulation").unwrap();
@@ -317,6 +318,12 @@ fn guids_are_well_formed_stable_and_distinct() {
     assert_eq!(guid::<Lag>(), g);
     assert_ne!(guid::<Gain>(), g);
     assert_ne!(guid::<Broken>(), g);
+    // The product's name is part of the GUID: another product's model with the same
+    // interface gets another GUID.
+    let other = Guid::of("another product", "Lag", Lag::VARIABLES);
+    assert_ne!(other.as_str(), g);
+    let same = Guid::of(FIXTURE_TOOL, "Lag", Lag::VARIABLES);
+    assert_eq!(same.as_str(), g);
 }
 
 #[test]

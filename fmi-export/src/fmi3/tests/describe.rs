@@ -9,6 +9,11 @@ fn the_description_is_fmi3_with_the_token_time_and_typed_elements() {
     assert!(xml.contains(r#"fmiVersion="3.0""#), "{xml}");
     let token = format!(r#"instantiationToken="{}""#, crate::guid::<Lag>());
     assert!(xml.contains(&token), "{xml}");
+    let tool = format!(
+        r#"generationTool="{}""#,
+        crate::tests::fixture::FIXTURE_TOOL
+    );
+    assert!(xml.contains(&tool), "{xml}");
     assert!(
         xml.contains(r#"<CoSimulation modelIdentifier="Lag""#),
         "{xml}"
