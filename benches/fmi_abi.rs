@@ -20,7 +20,7 @@ use fmi_import::master::{Master, Options};
 use fmi_import::{Fmu, FmuState, Instance, Library, Status};
 use rehab_fmu::controller::modes::Mode;
 use rehab_fmu::controller::params::Params;
-use rehab_fmu::controller::supervisor::Sample;
+use rehab_fmu::controller::sample::Sample;
 use rehab_fmu::controller::MultiModeController;
 use rehab_fmu::plant::leg::Leg;
 use rehab_fmu::plant::patient::Target;

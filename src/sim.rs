@@ -6,7 +6,7 @@
 //! controller computed at t − h.
 
 use crate::controller::params::{ParamError, Params};
-use crate::controller::supervisor::Sample;
+use crate::controller::sample::Sample;
 use crate::controller::{Command, MultiModeController};
 use crate::plant::leg::Leg;
 use crate::plant::patient::Target;

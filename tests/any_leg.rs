@@ -468,7 +468,7 @@ fn an_estimate_at_its_bound_is_held_there_and_logged_once() {
 /// that comes, and never anchors on a reading it could not trust.
 #[test]
 fn a_stop_on_untrusted_readings_holds_the_first_trusted_posture_after_them() {
-    use rehab_fmu::controller::supervisor::Sample;
+    use rehab_fmu::controller::sample::Sample;
     let mut spec = nominal("masses +20 %");
     spec.robot.m1 = 9.6;
     spec.robot.m2 = 9.6;

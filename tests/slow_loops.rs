@@ -498,7 +498,7 @@ fn a_real_overspeed_is_braked_to_rest_and_its_energy_only_falls() {
 }
 
 /// A fault of the controller's readings.
-type Fault = Box<dyn Fn(&mut rehab_fmu::controller::supervisor::Sample)>;
+type Fault = Box<dyn Fn(&mut rehab_fmu::controller::sample::Sample)>;
 
 /// Every fault the supervisor knows, injected into the controller's readings for 20 ms from
 /// 30 s (robot-dominant mode, the leg moving; the leg itself feels nothing of it): while the

@@ -8,8 +8,8 @@ use super::learning::{self, Learned};
 use super::loop_gains::Gains;
 use super::modes::Mode;
 use super::params::Params;
+use super::sample::Sample;
 use super::stop::{Braking, Previous};
-use super::supervisor::Sample;
 use super::{assistance, compensation, MultiModeController};
 use crate::dynamics::Posture;
 use nalgebra::{Matrix2, Vector2};
@@ -28,11 +28,11 @@ pub(super) struct Frame {
     pub alpha: f64,
     pub beta: f64,
     pub slot: Option<usize>,
-    /// the speed a stop brakes from (sample.rs)
+    /// the speed a stop brakes from (supervisor.rs)
     pub brake_from: Vector2<f64>,
     /// the measured posture can be trusted this sample
     pub posture_trusted: bool,
-    /// a real overspeed (sample.rs): the stop damps the leg to rest
+    /// a real overspeed (supervisor.rs): the stop damps the leg to rest
     pub overspeed: bool,
     /// the supervisor holds the robot (a fault of the inputs or of the torque)
     pub fault: bool,

@@ -43,12 +43,12 @@ use nalgebra::{Matrix2, Vector2};
 use observer::Observer;
 use params::Params;
 use recovery::Homing;
-use sample::Supervised;
+use sample::Sample;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::sync::Arc;
 use stop::{Braking, Latch, StopState, Why};
-use supervisor::{Fault, Sample};
+use supervisor::{Fault, Supervised};
 
 /// Everything the controller outputs for one step (the FMU's outputs, and a few diagnostics).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -112,8 +112,8 @@ pub struct MultiModeController {
     stop: StopState,
     last_trusted: Sample,
     /// the inputs of the last sample and its time, raw: whether an angle and a speed beyond
-    /// their limits agree with each other (sample.rs)
-    before: Option<sample::Before>,
+    /// their limits agree with each other (supervisor.rs)
+    before: Option<supervisor::Before>,
     /// trajectory time minus controller time, set when `resume` re-anchors the phase
     phase_offset: f64,
     /// the `resume` input of the previous sample, for its rising edge
@@ -350,7 +350,7 @@ impl MultiModeController {
         }
 
         // Supervise, before anything uses the inputs.
-        let sup = sample::supervise(
+        let sup = supervisor::supervise(
             t,
             input,
             &self.last_trusted,

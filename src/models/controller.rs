@@ -7,7 +7,7 @@ use crate::controller::adaptation::PARAMETERS;
 use crate::controller::events::{EventKind, Reason};
 use crate::controller::param_table::{BOOLEAN_PARAMS, REAL_PARAMS};
 use crate::controller::params::{ParamError, Params};
-use crate::controller::supervisor::Sample;
+use crate::controller::sample::Sample;
 use crate::controller::{Command, MultiModeController};
 use crate::plant::leg::Q0;
 use crate::trajectory::table::{Table, TableTrajectory};
