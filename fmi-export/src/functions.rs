@@ -22,7 +22,7 @@ use super::boundary::{c_strings, panic_message, slice, slice_mut};
 use super::instance::{AnyInstance, StatusOut};
 use super::instantiate::{instantiate, logger_from};
 use super::registry::ModelEntry;
-use super::state::Call;
+use super::state_machine::Call;
 use super::status::Status;
 use super::types::*;
 use super::values::GetValues;

@@ -1,15 +1,15 @@
 //! One FMU instance: the FMI state machine around a model value. Value access lives in
-//! `values.rs`, FMU states in `snapshots.rs`; both are further `impl` blocks of [`Instance`].
+//! `values.rs`, FMU states in `fmu_state_api.rs`; both are further `impl` blocks of [`Instance`].
 //!
 //! Error policy: every call answered fmi2Error puts the instance in the `Error` state (see
-//! `state.rs` for what is still allowed there), and no refused call changes a value, the
+//! `state_machine.rs` for what is still allowed there), and no refused call changes a value, the
 //! time or the model: each call checks everything before it writes anything.
 
 use super::describe::guid;
+use super::fmu_state_api::{FmuStates, SavedState};
 use super::log::Logger;
 use super::model::{FmuModel, ModelError, StepOutcome};
-use super::snapshots::{FmuStates, SavedState};
-use super::state::{Call, FmiState};
+use super::state_machine::{Call, FmiState};
 use super::status::Status;
 use super::time::time_tolerance;
 use super::types::{
@@ -33,9 +33,10 @@ pub(crate) enum StatusOut<'a> {
 }
 
 /// The object-safe face of `Instance<M>` that the extern functions call through; the value
-/// and FMU-state functions are its supertraits, implemented in `values.rs` and `snapshots.rs`. Slices and
-/// references stand for the master's arrays and out-parameters; `None` means the master
-/// passed NULL where something was needed, which the instance reports after its state check.
+/// and FMU-state functions are its supertraits, implemented in `values.rs` and
+/// `fmu_state_api.rs`. Slices and references stand for the master's arrays and
+/// out-parameters; `None` means the master passed NULL where something was needed, which the
+/// instance reports after its state check.
 pub(crate) trait AnyInstance: Values + FmuStates {
     fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Status;
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status;

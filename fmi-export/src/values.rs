@@ -7,7 +7,7 @@
 use super::assign::{check_value, who, write, CBoolean, SetValues, Undo, Write};
 use super::instance::Instance;
 use super::model::FmuModel;
-use super::state::{Call, FmiState};
+use super::state_machine::{Call, FmiState};
 use super::status::Status;
 use super::types::{fmi2Boolean, fmi2False, fmi2String, fmi2True};
 use super::variables::{Access, Causality, VarType, Variability, Variable};

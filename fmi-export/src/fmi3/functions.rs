@@ -18,7 +18,7 @@
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
 use super::instance::{AnyInstance, StepOut};
-use super::state::Call;
+use super::state_machine::Call;
 use super::values::{Dependencies, Get, Set};
 use super::*;
 use crate::boundary::{c_str, c_strings, panic_message, slice, slice_mut};

@@ -1,12 +1,13 @@
-//! One FMI 3.0 Co-Simulation instance: the FMI 3.0 state machine (`state.rs`) around the same
-//! model value, variable table, logger and FMU-state bytes the FMI 2.0 layer uses. Values live
-//! in `values.rs`, FMU states in `snapshots.rs`, both further `impl` blocks of [`Instance`].
+//! One FMI 3.0 Co-Simulation instance: the FMI 3.0 state machine (`state_machine.rs`) around
+//! the same model value, variable table, logger and FMU-state bytes the FMI 2.0 layer uses.
+//! Values live in `values.rs`, FMU states in `fmu_state_api.rs`, both further `impl` blocks of
+//! [`Instance`].
 //!
 //! Error policy, as in FMI 2.0: every call answered fmi3Error puts the instance in `Error`,
 //! and no refused call changes a value, the time or the model.
 
 use super::fmi3FMUState;
-use super::state::{Call, State};
+use super::state_machine::{Call, State};
 use super::values::{Dependencies, Get, Set};
 use crate::describe::guid;
 use crate::log::Logger;
@@ -18,7 +19,7 @@ use std::ffi::{CStr, CString};
 use std::fmt::Display;
 use std::path::PathBuf;
 
-/// A saved FMU state: the bytes of `fmu_state.rs`, at the address handed to the master.
+/// A saved FMU state: the bytes of `fmu_state_bytes.rs`, at the address handed to the master.
 pub(crate) struct Saved(pub(crate) Vec<u8>);
 
 /// The out-arguments of fmi3DoStep.

@@ -15,10 +15,10 @@ pub use fmi_sys::fmi3::*;
 
 mod describe;
 mod export;
+mod fmu_state_api;
 pub mod functions;
 mod instance;
-mod snapshots;
-mod state;
+mod state_machine;
 mod values;
 
 #[cfg(test)]

@@ -7,7 +7,7 @@
 
 use super::fmi3String;
 use super::instance::Instance;
-use super::state::{Call, State};
+use super::state_machine::{Call, State};
 use crate::assign::{check_value, who, write, CBoolean, SetValues, Undo, Write};
 use crate::model::FmuModel;
 use crate::status::Status;

@@ -6,7 +6,7 @@ mod calls;
 mod describe;
 
 use super::functions::*;
-use super::state::{Call, State};
+use super::state_machine::{Call, State};
 use super::Fmi3Status as Status;
 use super::*;
 use crate::guid;

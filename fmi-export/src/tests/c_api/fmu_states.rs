@@ -2,9 +2,9 @@
 //! instance left as it was.
 
 use super::harness::{gain_guid, lag_guid, Fmu};
-use crate::fmu_state::{self, LayerState};
+use crate::fmu_state_bytes::{self, LayerState};
 use crate::functions::*;
-use crate::state::FmiState;
+use crate::state_machine::FmiState;
 use crate::tests::fixture::vr;
 use crate::types::*;
 use std::ptr;
@@ -101,7 +101,7 @@ fn damaged_or_foreign_bytes_are_refused_and_change_nothing() {
         stop_time: None,
         step_size: None,
     };
-    let other_model = fmu_state::encode(gain_guid(), &layer, &[0; 8]);
+    let other_model = fmu_state_bytes::encode(gain_guid(), &layer, &[0; 8]);
     let mut foreign_version = bytes.clone();
     foreign_version[8..12].copy_from_slice(&99u32.to_le_bytes());
     let mut corrupted = bytes.clone();

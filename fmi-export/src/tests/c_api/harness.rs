@@ -4,7 +4,7 @@
 
 use crate::functions::*;
 use crate::guid;
-use crate::state::Call;
+use crate::state_machine::Call;
 use crate::tests::fixture::{Gain, Lag};
 use crate::types::*;
 use fmi_import::{Instance, Library, LogLine, Status};

@@ -2,7 +2,7 @@
 
 use super::harness::{gain_guid, lag_guid, Fmu};
 use crate::functions::*;
-use crate::state::Call;
+use crate::state_machine::Call;
 use crate::tests::fixture::vr;
 use crate::types::*;
 use fmi_import::{LogSink, Status};

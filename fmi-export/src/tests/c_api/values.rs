@@ -2,7 +2,7 @@
 
 use super::harness::Fmu;
 use crate::functions::*;
-use crate::state::FmiState;
+use crate::state_machine::FmiState;
 use crate::tests::fixture::{vr, MAX_GAIN};
 use crate::types::*;
 use std::ptr;

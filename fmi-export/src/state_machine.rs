@@ -1,3 +1,5 @@
+//! The FMI 2.0 state machine; FMU states are `fmu_state_api.rs` and `fmu_state_bytes.rs`.
+//!
 //! The FMI 2.0 Co-Simulation calling-sequence matrix (standard §4.2.4).
 //!
 //! Columns Instantiated … Terminated are the standard's table verbatim. Two states are ours:
@@ -11,7 +13,7 @@
 //!   "formerly stored, non-erroneous" state the standard lets a master go back to.
 //! * `Fatal`, entered on a panic: only fmi2FreeInstance.
 
-use super::fmu_state::StateCode;
+use super::fmu_state_bytes::StateCode;
 
 /// Where an instance is in its life cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

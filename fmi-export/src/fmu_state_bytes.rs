@@ -1,3 +1,5 @@
+//! The bytes of a saved FMU state; its calls: `fmu_state_api.rs`; life cycle: `state_machine.rs`.
+//!
 //! The byte format of a saved FMU state, for both faces. The same bytes serve GetFMUstate (kept
 //! in memory) and SerializeFMUstate (handed to the master, maybe written to disk and read back
 //! by a later build), so they carry everything needed to refuse foreign or damaged input:

@@ -1,7 +1,10 @@
+//! The FMI 3.0 FMU-state calls; bytes: `../fmu_state_bytes.rs`; life cycle: `state_machine.rs`.
+//!
 //! fmi3GetFMUState & co., on `FmuModel::snapshot`/`restore` and the versioned byte format of
-//! `fmu_state.rs`, the one FMI 2.0 uses. The FMI version is part of the identity the format
-//! stores in place of the GUID (`FMI 3.0 {…}`), so an FMI 2.0 state is refused by an FMI 3.0
-//! instance by name, and an FMI 3.0 state by an FMI 2.0 instance as a state of another model.
+//! `fmu_state_bytes.rs`, the one FMI 2.0 uses. The FMI version is part of the identity the
+//! format stores in place of the GUID (`FMI 3.0 {…}`), so an FMI 2.0 state is refused by an
+//! FMI 3.0 instance by name, and an FMI 3.0 state by an FMI 2.0 instance as a state of another
+//! model.
 //!
 //! The format stores the life-cycle state as one byte from a table both faces share; FMI 3.0's
 //! states take the codes of their FMI 2.0 counterparts: Instantiated, InitializationMode and
@@ -10,9 +13,9 @@
 
 use super::fmi3FMUState;
 use super::instance::{Instance, Saved};
-use super::state::{Call, State};
+use super::state_machine::{Call, State};
 use crate::describe::guid;
-use crate::fmu_state::{self, LayerState, StateCode};
+use crate::fmu_state_bytes::{self, LayerState, StateCode};
 use crate::model::FmuModel;
 use crate::status::Status;
 
@@ -53,9 +56,9 @@ fn before_initialization(state: State) -> bool {
 
 /// Checks `bytes` as an FMI 3.0 state of `M`; an FMI 2.0 state of the same model is named.
 fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState<State>, &[u8]), String> {
-    match fmu_state::decode(&identity::<M>(), bytes) {
+    match fmu_state_bytes::decode(&identity::<M>(), bytes) {
         Ok(decoded) => Ok(decoded),
-        Err(_) if fmu_state::decode::<State>(guid::<M>(), bytes).is_ok() => Err(
+        Err(_) if fmu_state_bytes::decode::<State>(guid::<M>(), bytes).is_ok() => Err(
             "this is an FMI 2.0 FMU state of this model; an FMI 3.0 instance restores FMI 3.0 \
              states only"
                 .to_string(),
@@ -123,7 +126,7 @@ impl<M: FmuModel> Instance<M> {
             stop_time: self.stop_time,
             step_size: self.step_size,
         };
-        let bytes = fmu_state::encode(&identity::<M>(), &layer, &self.model.snapshot());
+        let bytes = fmu_state_bytes::encode(&identity::<M>(), &layer, &self.model.snapshot());
         self.store(call, slot, bytes)
     }
 

@@ -1,3 +1,5 @@
+//! The FMI 3.0 state machine; FMU states are `fmu_state_api.rs` and `../fmu_state_bytes.rs`.
+//!
 //! The FMI 3.0 Co-Simulation calling-sequence matrix this layer implements (the standard's
 //! state machine of §4.3, restricted to what a Co-Simulation FMU without event mode, clocks
 //! or intermediate updates can reach); `docs/fmi3-cs-states.md` shows it as a table.

@@ -1,15 +1,17 @@
+//! The FMI 2.0 FMU-state calls; bytes: `fmu_state_bytes.rs`; life cycle: `state_machine.rs`.
+//!
 //! fmi2GetFMUstate & co. for every model, built on `FmuModel::snapshot`/`restore` and the
-//! byte format of `fmu_state.rs`.
+//! byte format of `fmu_state_bytes.rs`.
 //!
 //! An `fmi2FMUstate` handed to the master is the address of a `SavedState` owned by the
 //! instance's table. The layer only compares it with the table's keys; it never reads
 //! through a pointer the master gives back.
 
 use super::describe::guid;
-use super::fmu_state::{self, LayerState, StateError};
+use super::fmu_state_bytes::{self, LayerState, StateError};
 use super::instance::Instance;
 use super::model::FmuModel;
-use super::state::{Call, FmiState};
+use super::state_machine::{Call, FmiState};
 use super::status::Status;
 use super::types::fmi2FMUstate;
 
@@ -118,7 +120,8 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         let Some(slot) = state else {
             return self.fail(call, "FMUstate is NULL");
         };
-        let bytes = fmu_state::encode(guid::<M>(), &self.layer_state(), &self.model.snapshot());
+        let bytes =
+            fmu_state_bytes::encode(guid::<M>(), &self.layer_state(), &self.model.snapshot());
         self.store(call, slot, bytes)
     }
 
@@ -130,7 +133,7 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         let restored = match self.saved.get(&key(state)) {
             None => Err(StateError::UnknownHandle),
             Some(saved) => {
-                fmu_state::decode(guid::<M>(), &saved.bytes).and_then(|(layer, model)| {
+                fmu_state_bytes::decode(guid::<M>(), &saved.bytes).and_then(|(layer, model)| {
                     let restored = if before_initialization(layer.fmi_state) {
                         self.model.restore_before_initialization(model)
                     } else {
@@ -239,7 +242,7 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         let Some(slot) = state else {
             return self.fail(call, "FMUstate is NULL");
         };
-        if let Err(message) = fmu_state::decode::<FmiState>(guid::<M>(), bytes) {
+        if let Err(message) = fmu_state_bytes::decode::<FmiState>(guid::<M>(), bytes) {
             return self.fail(call, message);
         }
         self.store(call, slot, bytes.to_vec())
