@@ -8,6 +8,7 @@
 //! | [`trajectory`] | the desired trajectory (Eq 56) |
 //! | [`controller`] | the paper's controller, one file per idea (Eq 3–25) |
 //! | [`plant`] | the leg, the virtual patient, scenario files |
+//! | [`param_spec`] | the declaration of one parameter, for the controller and the leg |
 //! | [`range`] | the ranges parameters are declared with |
 //! | [`sim`] | the closed loop in one process |
 //! | [`report`] | mode timeline, per-cycle table, CSV |
@@ -19,6 +20,7 @@
 pub mod controller;
 pub mod dynamics;
 pub mod models;
+pub mod param_spec;
 pub mod plant;
 pub mod range;
 pub mod report;

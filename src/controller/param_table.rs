@@ -1,7 +1,8 @@
-//! Every parameter of the controller as one declaration each: its name (as the FMU calls it),
-//! unit, whether it may change while the controller runs, its range, its description and where
-//! it lives in [`Params`]. The FMU's variable table, modelDescription.xml (with `min`/`max`)
-//! and [`Params::validate`] all read this table, so a parameter's range is written once.
+//! Every parameter of the controller as one declaration each ([`ParamSpec`], the type the leg's
+//! parameters use too): its name (as the FMU calls it), unit, whether it may change while the
+//! controller runs, its range, its description and where it lives in [`Params`]. The FMU's
+//! variable table, modelDescription.xml (with `min`/`max`) and [`Params::validate`] all read
+//! this table, so a parameter's range is written once.
 //!
 //! Rules that tie several parameters together (b < a, d < c, T a whole number of ts, the
 //! matrices positive definite, …) are not ranges; `validate` keeps them by hand.
@@ -9,26 +10,12 @@
 pub use crate::range::{Bound, Range};
 
 use super::params::Params;
+use crate::param_spec::ParamSpec;
 use std::f64::consts::PI;
 
 /// No interaction force a lower-limb rehabilitation robot meets comes near this; it bounds the
 /// force thresholds (c, d, the bounds of Eqs 15 and 17) and the supervisor's force limit, N.
 pub const FORCE_LIMIT: f64 = 2000.0;
-
-/// One parameter, of type `T` (`f64` or `bool`).
-pub struct ParamSpec<T: 'static> {
-    /// The name the FMU gives it.
-    pub name: &'static str,
-    /// Unit of a Real; `None` for a Boolean.
-    pub unit: Option<&'static str>,
-    /// May it change while the controller runs (between steps)?
-    pub tunable: bool,
-    pub range: Range,
-    pub description: &'static str,
-    /// Where it lives in [`Params`].
-    pub get: fn(&Params) -> T,
-    pub set: fn(&mut Params, T),
-}
 
 const fn real(
     name: &'static str,
@@ -38,7 +25,7 @@ const fn real(
     description: &'static str,
     get: fn(&Params) -> f64,
     set: fn(&mut Params, f64),
-) -> ParamSpec<f64> {
+) -> ParamSpec<Params, f64> {
     ParamSpec {
         name,
         unit: Some(unit),
@@ -55,7 +42,7 @@ const fn boolean(
     description: &'static str,
     get: fn(&Params) -> bool,
     set: fn(&mut Params, bool),
-) -> ParamSpec<bool> {
+) -> ParamSpec<Params, bool> {
     ParamSpec {
         name,
         unit: None,
@@ -68,7 +55,7 @@ const fn boolean(
 }
 
 /// The Real parameters, in the FMU's value-reference order.
-pub const REAL_PARAMS: &[ParamSpec<f64>] = &[
+pub const REAL_PARAMS: &[ParamSpec<Params, f64>] = &[
     real(
         "a",
         "rad",
@@ -882,7 +869,7 @@ pub const REAL_PARAMS: &[ParamSpec<f64>] = &[
 ];
 
 /// The Boolean parameters, in the FMU's value-reference order.
-pub const BOOLEAN_PARAMS: &[ParamSpec<bool>] = &[
+pub const BOOLEAN_PARAMS: &[ParamSpec<Params, bool>] = &[
     boolean(
         "adapt",
         "estimate the leg's model online, hold the posture in every stop and cancel the torque the model misses in patient-dominant mode (true); false: the paper's law, whose stop only damps",

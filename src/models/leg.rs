@@ -3,6 +3,7 @@
 
 use super::table::{self, continuous, fixed_int, fixed_real, out_real, real_input};
 use crate::dynamics::Robot;
+use crate::param_spec::ParamSpec;
 use crate::plant::leg::{Leg, Q0};
 use crate::plant::scenario::{Scenario, ScenarioError};
 use crate::plant::sensor::MAX_DELAY;
@@ -63,215 +64,226 @@ const SIGNALS: &[Variable<Leg2Dof>] = &[
     continuous(out_real("y", "m", "end point y = l1 sin q1 + l2 sin(q1+q2)", |m| m.leg.end_point()[1], STATE)),
 ];
 
-/// A Real parameter of the leg: one declaration each, from which come its FMU row (with the
-/// range as `min`/`max`) and its check before a run.
-struct LegParam {
+/// A Real parameter of the leg, fixed before a run (the leg's body and sensors do not change
+/// during one): its FMU row (with the range as `min`/`max`) and its check before a run both
+/// come from this declaration.
+const fn fixed(
     name: &'static str,
     unit: &'static str,
     range: Range,
     description: &'static str,
     get: fn(&Leg2Dof) -> f64,
     set: fn(&mut Leg2Dof, f64),
+) -> ParamSpec<Leg2Dof, f64> {
+    ParamSpec {
+        name,
+        unit: Some(unit),
+        tunable: false,
+        range,
+        description,
+        get,
+        set,
+    }
 }
 
 /// Every Real parameter, in value-reference order (the Integer ones sit between the
 /// sensors' and the initial posture's, as in the releases before).
-const PARAMS: &[LegParam] = &[
-    LegParam {
-        name: "m1",
-        unit: "kg",
-        range: Range::above(0.0),
-        description: "thigh mass",
-        get: |m| m.leg.robot.m1,
-        set: |m, v| m.leg.robot.m1 = v,
-    },
-    LegParam {
-        name: "m2",
-        unit: "kg",
-        range: Range::above(0.0),
-        description: "calf mass",
-        get: |m| m.leg.robot.m2,
-        set: |m, v| m.leg.robot.m2 = v,
-    },
-    LegParam {
-        name: "l1",
-        unit: "m",
-        range: Range::above(0.0),
-        description: "thigh length",
-        get: |m| m.leg.robot.l1,
-        set: |m, v| m.leg.robot.l1 = v,
-    },
-    LegParam {
-        name: "l2",
-        unit: "m",
-        range: Range::above(0.0),
-        description: "calf length",
-        get: |m| m.leg.robot.l2,
-        set: |m, v| m.leg.robot.l2 = v,
-    },
-    LegParam {
-        name: "lc1",
-        unit: "m",
-        range: Range::above(0.0),
-        description: "hip to thigh centre of mass",
-        get: |m| m.leg.robot.lc1,
-        set: |m, v| m.leg.robot.lc1 = v,
-    },
-    LegParam {
-        name: "lc2",
-        unit: "m",
-        range: Range::above(0.0),
-        description: "knee to calf centre of mass",
-        get: |m| m.leg.robot.lc2,
-        set: |m, v| m.leg.robot.lc2 = v,
-    },
-    LegParam {
-        name: "g",
-        unit: "m/s2",
-        range: Range::at_least(0.0),
-        description: "acceleration of gravity",
-        get: |m| m.leg.robot.g,
-        set: |m, v| m.leg.robot.g = v,
-    },
-    LegParam {
-        name: "I1c",
-        unit: "kg.m2",
-        range: Range::at_least(0.0),
-        description: "thigh inertia about its centre of mass (Eq 55: 0, point masses)",
-        get: |m| m.leg.robot.i1c,
-        set: |m, v| m.leg.robot.i1c = v,
-    },
-    LegParam {
-        name: "I2c",
-        unit: "kg.m2",
-        range: Range::at_least(0.0),
-        description: "calf inertia about its centre of mass (Eq 55: 0, point masses)",
-        get: |m| m.leg.robot.i2c,
-        set: |m, v| m.leg.robot.i2c = v,
-    },
-    LegParam {
-        name: "b1",
-        unit: "N.m.s/rad",
-        range: Range::at_least(0.0),
-        description: "viscous damping of the hip",
-        get: |m| m.leg.joints.b[0],
-        set: |m, v| m.leg.joints.b[0] = v,
-    },
-    LegParam {
-        name: "b2",
-        unit: "N.m.s/rad",
-        range: Range::at_least(0.0),
-        description: "viscous damping of the knee",
-        get: |m| m.leg.joints.b[1],
-        set: |m, v| m.leg.joints.b[1] = v,
-    },
-    LegParam {
-        name: "fc1",
-        unit: "N.m",
-        range: Range::at_least(0.0),
-        description: "Coulomb friction of the hip, fc1 tanh(dq1/fc_speed)",
-        get: |m| m.leg.joints.fc[0],
-        set: |m, v| m.leg.joints.fc[0] = v,
-    },
-    LegParam {
-        name: "fc2",
-        unit: "N.m",
-        range: Range::at_least(0.0),
-        description: "Coulomb friction of the knee, fc2 tanh(dq2/fc_speed)",
-        get: |m| m.leg.joints.fc[1],
-        set: |m, v| m.leg.joints.fc[1] = v,
-    },
-    LegParam {
-        name: "fc_speed",
-        unit: "rad/s",
-        range: Range::above(0.0),
-        description: "speed over which the Coulomb friction rises to its full value",
-        get: |m| m.leg.joints.fc_speed,
-        set: |m, v| m.leg.joints.fc_speed = v,
-    },
-    LegParam {
-        name: "k1",
-        unit: "N.m/rad",
-        range: Range::at_least(0.0),
-        description: "passive elastic moment of the hip, -k1 (q1 - q1_rest)",
-        get: |m| m.leg.joints.k[0],
-        set: |m, v| m.leg.joints.k[0] = v,
-    },
-    LegParam {
-        name: "k2",
-        unit: "N.m/rad",
-        range: Range::at_least(0.0),
-        description: "passive elastic moment of the knee, -k2 (q2 - q2_rest)",
-        get: |m| m.leg.joints.k[1],
-        set: |m, v| m.leg.joints.k[1] = v,
-    },
-    LegParam {
-        name: "q1_rest",
-        unit: "rad",
-        range: Range::ANY,
-        description: "hip angle where the passive moment vanishes",
-        get: |m| m.leg.joints.q_rest[0],
-        set: |m, v| m.leg.joints.q_rest[0] = v,
-    },
-    LegParam {
-        name: "q2_rest",
-        unit: "rad",
-        range: Range::ANY,
-        description: "knee angle where the passive moment vanishes",
-        get: |m| m.leg.joints.q_rest[1],
-        set: |m, v| m.leg.joints.q_rest[1] = v,
-    },
-    LegParam {
-        name: "noise_q",
-        unit: "rad",
-        range: Range::at_least(0.0),
-        description: "standard deviation of the Gaussian noise on the measured angles q1, q2",
-        get: |m| m.leg.sensor.params.noise_q,
-        set: |m, v| m.leg.sensor.params.noise_q = v,
-    },
-    LegParam {
-        name: "noise_dq",
-        unit: "rad/s",
-        range: Range::at_least(0.0),
-        description: "standard deviation of the Gaussian noise on the measured speeds dq1, dq2",
-        get: |m| m.leg.sensor.params.noise_dq,
-        set: |m, v| m.leg.sensor.params.noise_dq = v,
-    },
-    LegParam {
-        name: "q1_0",
-        unit: "rad",
-        range: Range::ANY,
-        description: "initial hip angle (7 pi/36)",
-        get: |m| m.q0[0],
-        set: |m, v| m.q0[0] = v,
-    },
-    LegParam {
-        name: "q2_0",
-        unit: "rad",
-        range: Range::ANY,
-        description: "initial knee angle (-13 pi/36)",
-        get: |m| m.q0[1],
-        set: |m, v| m.q0[1] = v,
-    },
-    LegParam {
-        name: "max_substep",
-        unit: "s",
-        range: Range::above(0.0),
-        description: "longest RK4 sub-step inside a communication step",
-        get: |m| m.leg.max_substep,
-        set: |m, v| m.leg.max_substep = v,
-    },
+const PARAMS: &[ParamSpec<Leg2Dof, f64>] = &[
+    fixed(
+        "m1",
+        "kg",
+        Range::above(0.0),
+        "thigh mass",
+        |m| m.leg.robot.m1,
+        |m, v| m.leg.robot.m1 = v,
+    ),
+    fixed(
+        "m2",
+        "kg",
+        Range::above(0.0),
+        "calf mass",
+        |m| m.leg.robot.m2,
+        |m, v| m.leg.robot.m2 = v,
+    ),
+    fixed(
+        "l1",
+        "m",
+        Range::above(0.0),
+        "thigh length",
+        |m| m.leg.robot.l1,
+        |m, v| m.leg.robot.l1 = v,
+    ),
+    fixed(
+        "l2",
+        "m",
+        Range::above(0.0),
+        "calf length",
+        |m| m.leg.robot.l2,
+        |m, v| m.leg.robot.l2 = v,
+    ),
+    fixed(
+        "lc1",
+        "m",
+        Range::above(0.0),
+        "hip to thigh centre of mass",
+        |m| m.leg.robot.lc1,
+        |m, v| m.leg.robot.lc1 = v,
+    ),
+    fixed(
+        "lc2",
+        "m",
+        Range::above(0.0),
+        "knee to calf centre of mass",
+        |m| m.leg.robot.lc2,
+        |m, v| m.leg.robot.lc2 = v,
+    ),
+    fixed(
+        "g",
+        "m/s2",
+        Range::at_least(0.0),
+        "acceleration of gravity",
+        |m| m.leg.robot.g,
+        |m, v| m.leg.robot.g = v,
+    ),
+    fixed(
+        "I1c",
+        "kg.m2",
+        Range::at_least(0.0),
+        "thigh inertia about its centre of mass (Eq 55: 0, point masses)",
+        |m| m.leg.robot.i1c,
+        |m, v| m.leg.robot.i1c = v,
+    ),
+    fixed(
+        "I2c",
+        "kg.m2",
+        Range::at_least(0.0),
+        "calf inertia about its centre of mass (Eq 55: 0, point masses)",
+        |m| m.leg.robot.i2c,
+        |m, v| m.leg.robot.i2c = v,
+    ),
+    fixed(
+        "b1",
+        "N.m.s/rad",
+        Range::at_least(0.0),
+        "viscous damping of the hip",
+        |m| m.leg.joints.b[0],
+        |m, v| m.leg.joints.b[0] = v,
+    ),
+    fixed(
+        "b2",
+        "N.m.s/rad",
+        Range::at_least(0.0),
+        "viscous damping of the knee",
+        |m| m.leg.joints.b[1],
+        |m, v| m.leg.joints.b[1] = v,
+    ),
+    fixed(
+        "fc1",
+        "N.m",
+        Range::at_least(0.0),
+        "Coulomb friction of the hip, fc1 tanh(dq1/fc_speed)",
+        |m| m.leg.joints.fc[0],
+        |m, v| m.leg.joints.fc[0] = v,
+    ),
+    fixed(
+        "fc2",
+        "N.m",
+        Range::at_least(0.0),
+        "Coulomb friction of the knee, fc2 tanh(dq2/fc_speed)",
+        |m| m.leg.joints.fc[1],
+        |m, v| m.leg.joints.fc[1] = v,
+    ),
+    fixed(
+        "fc_speed",
+        "rad/s",
+        Range::above(0.0),
+        "speed over which the Coulomb friction rises to its full value",
+        |m| m.leg.joints.fc_speed,
+        |m, v| m.leg.joints.fc_speed = v,
+    ),
+    fixed(
+        "k1",
+        "N.m/rad",
+        Range::at_least(0.0),
+        "passive elastic moment of the hip, -k1 (q1 - q1_rest)",
+        |m| m.leg.joints.k[0],
+        |m, v| m.leg.joints.k[0] = v,
+    ),
+    fixed(
+        "k2",
+        "N.m/rad",
+        Range::at_least(0.0),
+        "passive elastic moment of the knee, -k2 (q2 - q2_rest)",
+        |m| m.leg.joints.k[1],
+        |m, v| m.leg.joints.k[1] = v,
+    ),
+    fixed(
+        "q1_rest",
+        "rad",
+        Range::ANY,
+        "hip angle where the passive moment vanishes",
+        |m| m.leg.joints.q_rest[0],
+        |m, v| m.leg.joints.q_rest[0] = v,
+    ),
+    fixed(
+        "q2_rest",
+        "rad",
+        Range::ANY,
+        "knee angle where the passive moment vanishes",
+        |m| m.leg.joints.q_rest[1],
+        |m, v| m.leg.joints.q_rest[1] = v,
+    ),
+    fixed(
+        "noise_q",
+        "rad",
+        Range::at_least(0.0),
+        "standard deviation of the Gaussian noise on the measured angles q1, q2",
+        |m| m.leg.sensor.params.noise_q,
+        |m, v| m.leg.sensor.params.noise_q = v,
+    ),
+    fixed(
+        "noise_dq",
+        "rad/s",
+        Range::at_least(0.0),
+        "standard deviation of the Gaussian noise on the measured speeds dq1, dq2",
+        |m| m.leg.sensor.params.noise_dq,
+        |m, v| m.leg.sensor.params.noise_dq = v,
+    ),
+    fixed(
+        "q1_0",
+        "rad",
+        Range::ANY,
+        "initial hip angle (7 pi/36)",
+        |m| m.q0[0],
+        |m, v| m.q0[0] = v,
+    ),
+    fixed(
+        "q2_0",
+        "rad",
+        Range::ANY,
+        "initial knee angle (-13 pi/36)",
+        |m| m.q0[1],
+        |m, v| m.q0[1] = v,
+    ),
+    fixed(
+        "max_substep",
+        "s",
+        Range::above(0.0),
+        "longest RK4 sub-step inside a communication step",
+        |m| m.leg.max_substep,
+        |m, v| m.leg.max_substep = v,
+    ),
 ];
 
 const fn param<const I: usize>() -> Variable<Leg2Dof> {
     let p = &PARAMS[I];
-    let mut v = fixed_real(
-        p.name,
-        p.unit,
-        p.description,
-        |m| (PARAMS[I].get)(m),
-        |m, v| (PARAMS[I].set)(m, v),
-    );
+    // Checked when the table is built, at compile time: a row is a fixed Real with a unit,
+    // so a declaration that says otherwise must not become one silently.
+    assert!(!p.tunable, "a leg parameter is fixed");
+    let Some(unit) = p.unit else {
+        panic!("a leg parameter has a unit")
+    };
+    let mut v = fixed_real(p.name, unit, p.description, p.get, p.set);
     v.min = p.range.min();
     v.max = p.range.max();
     v
