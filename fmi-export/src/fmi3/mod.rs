@@ -8,8 +8,8 @@
 //!   ([`functions`]);
 //! * modelDescription.xml for FMI 3.0 ([`model_description`]).
 //!
-//! A binary exports one version: the product crate invokes either `export_fmi2!` or
-//! `export_fmi3!`.
+//! One binary exports both versions: the product crate invokes `export_fmi2!` and
+//! `export_fmi3!` once each, and the two sets of C names do not overlap.
 
 pub use fmi_sys::fmi3::*;
 
