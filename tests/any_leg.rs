@@ -509,3 +509,48 @@ fn a_stop_on_untrusted_readings_holds_the_first_trusted_posture_after_them() {
     );
     assert_eq!(sim.controller.mode(), Mode::SafetyStop);
 }
+
+/// The stop a run starts in: once the leg's first answer has dated the loop's delay and that
+/// delay leaves the hold its full gain, the observer's estimate of what the nominal model
+/// misses is cancelled there too, and learned into θ̂ before the exit (law.rs). A 20 % heavier
+/// leg then gives way by a third of what the hold alone lets it; declared 5 ms of delay, which
+/// cuts the hold's gain, leaves the hold alone.
+#[test]
+fn the_starting_stop_cancels_what_the_model_misses_and_learns_it() {
+    let mut spec = nominal("masses +20 %");
+    spec.robot.m1 = 9.6;
+    spec.robot.m2 = 9.6;
+    let start = |params: Params| {
+        let mut sim = ClosedLoop::with_leg(params, leg(&spec, "weak"), H).unwrap();
+        let q0 = sim.leg.q;
+        let (mut drift, mut peak, mut at_exit) = (0.0f64, 0.0f64, None);
+        while sim.time() < 5.0 && at_exit.is_none() {
+            let r = sim.step();
+            let unexplained = sim.controller.unexplained_torque().norm();
+            if r.cmd.beta < 1.0 {
+                at_exit = Some(unexplained);
+            }
+            drift = drift.max((sim.leg.q - q0).norm());
+            peak = peak.max(unexplained);
+        }
+        (drift, peak, at_exit.expect("the initial stop ends"))
+    };
+    let (drift, peak, at_exit) = start(Params::default());
+    println!("full gain: drift {drift:.2e} rad, unexplained {peak:.2} N.m at most, {at_exit:.3} at the exit");
+    assert!(drift <= 4e-4, "drift {drift}");
+    assert!(peak > 5.0, "the model misses {peak} N.m only");
+    assert!(
+        at_exit <= 0.1 * peak,
+        "{at_exit} N.m still unexplained at the exit"
+    );
+    let cut = Params {
+        loop_delay: 5e-3,
+        ..Params::default()
+    };
+    let (drift_cut, _, _) = start(cut);
+    println!("5 ms declared: drift {drift_cut:.2e} rad");
+    assert!(
+        drift_cut > 2.0 * drift,
+        "drift {drift_cut} with the hold alone"
+    );
+}

@@ -230,7 +230,21 @@ impl MultiModeController {
         // too, but for a real overspeed's brake (whose cause the estimate has taken in): when
         // readings fail, robot-dominant mode's learned terms drop out of the command while
         // the hold can trust nothing to catch the model's error, which would speed the leg up.
-        let cancel = if mode == Mode::SafetyStop && f.fault && !damping {
+        // The stop a run starts in holds the leg on the nominal model, which this leg may
+        // miss by its whole gravity at once: the hold alone gives way by ΔG/(L·Λ) while the
+        // estimate learns ΔG over a second. There, once the leg's first answer has dated the
+        // loop's delay and that delay allows the hold its full gain, the observer's estimate
+        // is cancelled as well, and the estimate learns from the torque the hold delivers,
+        // s − L⁻¹·r (Eq 3 with the cancellation in it), so that what is cancelled passes into
+        // θ̂ before the exit. A delay nobody declared and no answer has dated gets no such
+        // second loop: the hold alone is what the monitor watches.
+        let start_hold = p.adapt
+            && !self.moved
+            && self.monitor.answered()
+            && matches!(braking, Braking::Held { .. })
+            && p.hold_bandwidth > 0.0
+            && f.gains.kappa >= p.hold_bandwidth;
+        let cancel = if (mode == Mode::SafetyStop && f.fault && !damping) || start_hold {
             1.0
         } else {
             (1.0 - f.alpha) * (1.0 - f.beta)
@@ -260,7 +274,15 @@ impl MultiModeController {
             tau_c,
             store,
             braking,
-            regressor,
+            regressor: match (regressor, start_hold) {
+                (Some((y, s)), true) => {
+                    let back = l
+                        .try_inverse()
+                        .map_or(Vector2::zeros(), |li| li * unexplained);
+                    Some((y, s + back))
+                }
+                (r, _) => r,
+            },
         }
     }
 }

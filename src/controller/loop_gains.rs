@@ -270,6 +270,12 @@ impl Monitor {
         self.seen
     }
 
+    /// The leg's first answer was clear enough to date the loop's delay
+    /// ([`Monitor::first_answer`]).
+    pub fn answered(&self) -> bool {
+        self.onset.found
+    }
+
     /// The start's caution `age` seconds into the run at communication step h (see
     /// [`gains`]): until [`ONSET_WINDOW`] has passed without a clear first answer of the leg,
     /// the gains are those for [`UNDECLARED`] more delay than declared; then that caution

@@ -128,6 +128,9 @@ pub struct MultiModeController {
     observer: Observer,
     /// watches the loop for an oscillation that grows, and cuts the gains (adapt only)
     monitor: Monitor,
+    /// the robot has moved since the run began: until then the run is in the stop it starts
+    /// in, whose estimate is the nominal robot's, never yet checked against this leg (law.rs)
+    moved: bool,
 }
 
 /// Tolerance for deciding that t has reached a cycle boundary: far below any sample time,
@@ -177,6 +180,7 @@ impl MultiModeController {
             at_bound: 0,
             observer: Observer::default(),
             monitor: Monitor::default(),
+            moved: false,
             rates: Rates::new(0.0, &params, 1.0),
             l_last: params.l0,
             buffer: LearningBuffer::default(),
@@ -467,6 +471,7 @@ impl MultiModeController {
         if mode == Mode::RobotDominant {
             self.l_last = law.l;
         }
+        self.moved |= mode != Mode::SafetyStop;
         if let Some((y, s)) = &law.regressor {
             // Adaptation runs in robot-dominant mode and in a stop that holds a trusted
             // posture, never on untrusted inputs or a saturated command; it is frozen in

@@ -211,33 +211,25 @@ def test_two_instances_in_one_process_agree(runs):
 
 # --- the weak patient: the initial stop, its exit, assistance --------------------------------
 
-HOLD_XFAIL = pytest.mark.xfail(
-    strict=True,
-    reason="measured 1.54 mrad at 80 ms under both masters: the controller starts from its nominal "
-    "robot, whose holding torque at q0 is 78.6/27.2 N.m where this leg needs 37.5/9.0; the hold "
-    "(L = 100 M_hat, Lambda = 40) gives way by about that 41 N.m over its stiffness before "
-    "the estimated gravity catches up; from 0.5 s on the leg is back within 1 mrad",
-)
-
-
-@pytest.mark.parametrize("master", [pytest.param(m, marks=HOLD_XFAIL) for m in MASTERS])
+@pytest.mark.parametrize("master", MASTERS)
 def test_the_initial_stop_holds_the_leg_within_a_milliradian(runs, master):
     assert excursion(runs[name(master, "weak")]) <= 1e-3
 
 
 @pytest.mark.parametrize("master", MASTERS)
-def test_the_initial_stop_gives_way_only_in_its_first_half_second(runs, master):
-    """What the hold does instead of 1 mrad: the leg gives way while the estimated gravity
-    falls from the nominal robot's to this leg's (its peak in the first 0.2 s, under 2 mrad),
-    then is brought back and held within 1 mrad until the exit."""
+def test_the_initial_stop_learns_what_it_cancels_before_the_exit(runs, master):
+    """The controller starts from its nominal robot, whose holding torque at q0 is some 41 N.m
+    more than this leg needs at the hip. The stop a run starts in cancels the observer's
+    estimate of that torque (the hold alone gave way by 1.5 mrad) and learns it into the
+    estimated model, so that by the exit the observer finds almost nothing left: what was
+    cancelled does not vanish from the command when the stop lets go."""
     r = runs[name(master, "weak")]
     t = r["time"]
-    q = np.stack([r["q1"], r["q2"]], axis=1)
-    d = np.linalg.norm(q - q[0], axis=1)
+    dist = np.hypot(r["tau_dist1"], r["tau_dist2"])
     before = t < exit_time(r)
-    assert d[before].max() < 2e-3
-    assert t[np.argmax(np.where(before, d, 0.0))] < 0.2
-    assert d[before & (t >= 0.5)].max() <= 1e-3
+    peak = dist[before].max()
+    assert peak > 20.0  # the nominal model misses this leg by tens of N.m at first
+    assert dist[before][-1] <= 0.1 * peak
 
 
 @pytest.mark.parametrize("master", MASTERS)
