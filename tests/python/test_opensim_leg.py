@@ -10,8 +10,7 @@ weak patient for 120 s, the strong one for 120 s, the passive one for 60 s and t
 stop, its exit, two cycles of assistance and the shove with its recovery; 2 s with
 adapt = false. Rows every 10 ms.
 
-Where a figure of the issue is not met on this leg, the test keeps the figure and is marked
-xfail(strict=True) with what was measured and why; a test beside it pins what happens instead.
+Each figure the README's section gives is a test here, at the limit the section states.
 """
 
 import math
