@@ -21,3 +21,13 @@ pub struct ParamSpec<O: 'static, T: 'static> {
     pub get: fn(&O) -> T,
     pub set: fn(&mut O, T),
 }
+
+/// The first of `specs` whose value in `o` lies outside its range: its name, and its range
+/// with the value it has. The one range check of every model that declares its parameters
+/// here, before a run and on a restored state.
+pub fn out_of_range<O>(specs: &[ParamSpec<O, f64>], o: &O) -> Option<(&'static str, String)> {
+    specs.iter().find_map(|spec| {
+        let v = (spec.get)(o);
+        (!spec.range.contains(v)).then(|| (spec.name, format!("{}, is {v}", spec.range)))
+    })
+}

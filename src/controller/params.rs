@@ -5,6 +5,7 @@
 use super::adaptation::AdaptParams;
 use super::param_table::REAL_PARAMS;
 use crate::dynamics::{max_eigenvalue, min_eigenvalue, Robot};
+use crate::param_spec::out_of_range;
 use crate::trajectory::Trajectory;
 use nalgebra::Matrix2;
 use serde::{Deserialize, Serialize};
@@ -266,11 +267,8 @@ impl Params {
     /// own range (the table of [`super::param_table`]), then the rules that tie several
     /// together.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for spec in REAL_PARAMS {
-            let v = (spec.get)(self);
-            if !spec.range.contains(v) {
-                fail(spec.name, format!("{}, is {v}", spec.range))?;
-            }
+        if let Some((name, rule)) = out_of_range(REAL_PARAMS, self) {
+            fail(name, rule)?;
         }
         if self.b >= self.a {
             fail("b", format!("must be < a = {}, is {}", self.a, self.b))?;

@@ -3,7 +3,7 @@
 
 use super::table::{self, continuous, fixed_int, fixed_real, out_real, real_input};
 use crate::dynamics::Robot;
-use crate::param_spec::ParamSpec;
+use crate::param_spec::{out_of_range, ParamSpec};
 use crate::plant::leg::{Leg, Q0};
 use crate::plant::scenario::{Scenario, ScenarioError};
 use crate::plant::sensor::MAX_DELAY;
@@ -335,14 +335,8 @@ static TABLE: [Variable<Leg2Dof>; ROWS] = table::concat(&[
 
 impl Leg2Dof {
     fn check(&self) -> Result<(), ModelError> {
-        for p in PARAMS {
-            let v = (p.get)(self);
-            if !p.range.contains(v) {
-                return Err(ModelError::parameter(
-                    p.name,
-                    format_args!("{}, is {v}", p.range),
-                ));
-            }
+        if let Some((name, rule)) = out_of_range(PARAMS, self) {
+            return Err(ModelError::parameter(name, rule));
         }
         let sp = &self.leg.sensor.params;
         if sp.delay > MAX_DELAY {
