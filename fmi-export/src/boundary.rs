@@ -1,10 +1,45 @@
-//! Turning the master's raw pointers into references and slices, and a caught panic into a
-//! message, for both faces. Every function here is `unsafe` with the contract stated in the
+//! What both faces do at the C boundary: run a call on the instance behind the master's
+//! handle (and free it) with every panic caught, and turn the master's raw pointers into
+//! references and slices. Every function here is `unsafe` with the contract stated in the
 //! faces' `functions` modules: the pointers come from a master that keeps the FMI conventions.
 
+use crate::status::Status;
 use libc::{c_char, size_t};
 use std::any::Any;
 use std::ffi::CStr;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// Runs `body` on the instance behind `handle`, for either face: a NULL handle answers
+/// `Error` (there is no logger to tell), and a panic, which must not unwind into C, answers
+/// `Fatal` after `panicked` has told the instance (itself caught: a second panic is dropped).
+/// Each face passes its own instance type and turns the status into its C one.
+///
+/// # Safety
+///
+/// `handle` is NULL or was made by `Box::into_raw` of a `Box<I>` that is still alive, and no
+/// other call on that instance is running.
+pub(super) unsafe fn with_instance<I: ?Sized>(
+    handle: *mut Box<I>,
+    body: impl FnOnce(&mut I) -> Status,
+    panicked: impl FnOnce(&mut I, &str),
+) -> Status {
+    if handle.is_null() {
+        return Status::Error;
+    }
+    // SAFETY: by this function's contract.
+    let outcome = catch_unwind(AssertUnwindSafe(|| body(unsafe { &mut **handle })));
+    match outcome {
+        Ok(status) => status,
+        Err(payload) => {
+            let message = panic_message(payload.as_ref());
+            // SAFETY: as above; the borrow inside the closure ended with the unwind.
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                panicked(unsafe { &mut **handle }, &message)
+            }));
+            Status::Fatal
+        }
+    }
+}
 
 pub(super) fn panic_message(payload: &(dyn Any + Send)) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {
@@ -14,6 +49,29 @@ pub(super) fn panic_message(payload: &(dyn Any + Send)) -> String {
     } else {
         "panic".to_string()
     }
+}
+
+/// Frees the instance behind `handle` if `may_free` allows it (the state machine's say), for
+/// either face; NULL is a no-op and a panic is caught, since the call has no status to answer.
+///
+/// # Safety
+///
+/// As for [`with_instance`]; after a successful free nothing may use `handle` again.
+pub(super) unsafe fn free_instance<I: ?Sized>(
+    handle: *mut Box<I>,
+    may_free: impl FnOnce(&mut I) -> bool,
+) {
+    if handle.is_null() {
+        return;
+    }
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: a live instance (contract); after a successful state check it is turned
+        // back into the Box it was made from, exactly once.
+        if may_free(unsafe { &mut **handle }) {
+            // SAFETY: see above; nothing uses `handle` after this.
+            drop(unsafe { Box::from_raw(handle) });
+        }
+    }));
 }
 
 /// The `n` elements at `ptr`: `Some(&[])` for `n == 0` whatever `ptr` is, `None` for NULL.

@@ -18,7 +18,7 @@
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
 use super::assign::SetValues;
-use super::boundary::{c_strings, panic_message, slice, slice_mut};
+use super::boundary::{self, c_strings, panic_message, slice, slice_mut};
 use super::instance::{AnyInstance, StatusOut};
 use super::instantiate::{instantiate, logger_from};
 use super::registry::ModelEntry;
@@ -27,37 +27,29 @@ use super::status::Status;
 use super::types::*;
 use super::values::GetValues;
 use libc::{c_char, c_int, size_t};
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::panic::catch_unwind;
 use std::ptr;
 
 /// What an `fmi2Component` points to: a box of a box, because a `dyn` pointer is two words
 /// and `fmi2Component` is one.
 type Handle = Box<dyn AnyInstance>;
 
-/// Runs `body` on the instance behind `c`.
+/// Runs `body` on the instance behind `c` ([`boundary::with_instance`]), as an fmi2Status.
 unsafe fn with_instance(
     c: fmi2Component,
     call: Call,
     body: impl FnOnce(&mut dyn AnyInstance) -> Status,
 ) -> Fmi2Status {
-    if c.is_null() {
-        return Fmi2Status::Error;
+    // SAFETY: by the module contract `c` is NULL or came from fmi2Instantiate, which made it
+    // with Box::into_raw of a Handle, and no other call on this instance is running.
+    unsafe {
+        boundary::with_instance(
+            c.cast::<Handle>(),
+            |i| body(i),
+            |i, message| i.panicked(call, message),
+        )
     }
-    let handle = c.cast::<Handle>();
-    // SAFETY: by the module contract `c` came from fmi2Instantiate, which made it with
-    // Box::into_raw of a Handle, and no other call on this instance is running.
-    let outcome = catch_unwind(AssertUnwindSafe(|| body(unsafe { &mut **handle })));
-    match outcome {
-        Ok(status) => status.into(),
-        Err(payload) => {
-            let message = panic_message(payload.as_ref());
-            // SAFETY: as above; the borrow inside the closure ended with the unwind.
-            let _ = catch_unwind(AssertUnwindSafe(|| unsafe {
-                (**handle).panicked(call, &message)
-            }));
-            Fmi2Status::Fatal
-        }
-    }
+    .into()
 }
 
 pub fn fmi2GetTypesPlatform() -> *const c_char {
@@ -125,18 +117,8 @@ pub unsafe fn fmi2Instantiate(
 }
 
 pub unsafe fn fmi2FreeInstance(c: fmi2Component) {
-    if c.is_null() {
-        return;
-    }
-    let handle = c.cast::<Handle>();
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: `c` is a live component (module contract); after a successful state check
-        // it is turned back into the Box it was made from, exactly once.
-        if unsafe { (**handle).may_free() } {
-            // SAFETY: see above; nothing uses `c` after this.
-            drop(unsafe { Box::from_raw(handle) });
-        }
-    }));
+    // SAFETY: the module contract: `c` is NULL or a live instance, made from a Handle.
+    unsafe { boundary::free_instance(c.cast::<Handle>(), |i| i.may_free()) }
 }
 
 pub unsafe fn fmi2SetupExperiment(

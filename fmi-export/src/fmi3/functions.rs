@@ -21,13 +21,13 @@ use super::instance::{AnyInstance, StepOut};
 use super::state_machine::Call;
 use super::values::{Dependencies, Get, Set};
 use super::*;
-use crate::boundary::{c_str, c_strings, panic_message, slice, slice_mut};
+use crate::boundary::{self, c_str, c_strings, panic_message, slice, slice_mut};
 use crate::log::{LogSink, Logger};
 use crate::registry::{self, ModelEntry};
 use crate::status::Status;
 use libc::c_char;
 use std::ffi::CStr;
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::panic::catch_unwind;
 use std::path::PathBuf;
 use std::ptr;
 use std::rc::Rc;
@@ -35,30 +35,24 @@ use std::rc::Rc;
 /// What an `fmi3Instance` points to: a box of a box, as in the FMI 2.0 layer.
 type Handle = Box<dyn AnyInstance>;
 
-/// Runs `body` on the instance behind `instance`, catching any panic.
+/// Runs `body` on the instance behind `instance` ([`boundary::with_instance`]), as an
+/// fmi3Status.
 unsafe fn with_instance(
     instance: fmi3Instance,
     call: Call,
     body: impl FnOnce(&mut dyn AnyInstance) -> Status,
 ) -> Fmi3Status {
-    if instance.is_null() {
-        return Fmi3Status::Error;
+    // SAFETY: by the module contract `instance` is NULL or came from
+    // fmi3InstantiateCoSimulation, which made it with Box::into_raw of a Handle, and no other
+    // call on it is running.
+    unsafe {
+        boundary::with_instance(
+            instance.cast::<Handle>(),
+            |i| body(i),
+            |i, message| i.panicked(call, message),
+        )
     }
-    let handle = instance.cast::<Handle>();
-    // SAFETY: by the module contract `instance` came from fmi3InstantiateCoSimulation, which
-    // made it with Box::into_raw of a Handle, and no other call on it is running.
-    let outcome = catch_unwind(AssertUnwindSafe(|| body(unsafe { &mut **handle })));
-    match outcome {
-        Ok(status) => status.into(),
-        Err(payload) => {
-            let message = panic_message(payload.as_ref());
-            // SAFETY: as above; the borrow inside the closure ended with the unwind.
-            let _ = catch_unwind(AssertUnwindSafe(|| unsafe {
-                (**handle).panicked(call, &message)
-            }));
-            Fmi3Status::Fatal
-        }
-    }
+    .into()
 }
 
 pub fn fmi3GetVersion() -> *const c_char {
@@ -312,18 +306,8 @@ pub unsafe fn fmi3InstantiateScheduledExecution(
 }
 
 pub unsafe fn fmi3FreeInstance(instance: fmi3Instance) {
-    if instance.is_null() {
-        return;
-    }
-    let handle = instance.cast::<Handle>();
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: a live instance (module contract); after a successful state check it is
-        // turned back into the Box it was made from, exactly once.
-        if unsafe { (**handle).may_free() } {
-            // SAFETY: see above; nothing uses `instance` after this.
-            drop(unsafe { Box::from_raw(handle) });
-        }
-    }));
+    // SAFETY: the module contract: `instance` is NULL or a live instance, made from a Handle.
+    unsafe { boundary::free_instance(instance.cast::<Handle>(), |i| i.may_free()) }
 }
 
 pub unsafe fn fmi3EnterInitializationMode(
