@@ -125,21 +125,14 @@ impl fmt::Display for Error {
             Error::Nul(e) => write!(f, "string passed to the FMU contains NUL: {e}"),
             // An FMI 3.0 function answered an fmi3Status: named as such.
             Error::Status { function, status } if function.starts_with("fmi3") => {
-                let name = match status {
-                    Status::Ok => "fmi3OK",
-                    Status::Warning => "fmi3Warning",
-                    Status::Discard => "fmi3Discard",
-                    Status::Error => "fmi3Error",
-                    Status::Fatal => "fmi3Fatal",
-                    Status::Pending | Status::Unknown(_) => {
-                        return write!(
-                            f,
-                            "{function} returned invalid fmi3Status {}",
-                            status.to_raw()
-                        )
-                    }
-                };
-                write!(f, "{function} returned {name}")
+                match status.shared() {
+                    Some(status) => write!(f, "{function} returned fmi3{}", status.name()),
+                    None => write!(
+                        f,
+                        "{function} returned invalid fmi3Status {}",
+                        status.to_raw()
+                    ),
+                }
             }
             Error::Status { function, status } => write!(f, "{function} returned {status}"),
         }

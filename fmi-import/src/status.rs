@@ -1,4 +1,6 @@
-//! `fmi2Status` and `fmi2StatusKind` as Rust enums.
+//! The status an FMU answered, as a Rust enum: the five values both FMI versions share
+//! ([`fmi_sys::Status`], the exporter's own), and what only a foreign FMU can answer beyond
+//! them; and `fmi2StatusKind`.
 
 use std::ffi::c_int;
 use std::fmt;
@@ -30,30 +32,53 @@ pub enum Status {
     Unknown(c_int),
 }
 
+impl From<fmi_sys::Status> for Status {
+    fn from(status: fmi_sys::Status) -> Status {
+        match status {
+            fmi_sys::Status::Ok => Status::Ok,
+            fmi_sys::Status::Warning => Status::Warning,
+            fmi_sys::Status::Discard => Status::Discard,
+            fmi_sys::Status::Error => Status::Error,
+            fmi_sys::Status::Fatal => Status::Fatal,
+        }
+    }
+}
+
 impl Status {
     /// Interprets a raw `fmi2Status`.
     pub fn from_raw(raw: ffi::fmi2Status) -> Status {
-        match raw {
-            ffi::fmi2OK => Status::Ok,
-            ffi::fmi2Warning => Status::Warning,
-            ffi::fmi2Discard => Status::Discard,
-            ffi::fmi2Error => Status::Error,
-            ffi::fmi2Fatal => Status::Fatal,
-            ffi::fmi2Pending => Status::Pending,
-            other => Status::Unknown(other),
+        match fmi_sys::Status::from_raw(raw) {
+            Some(status) => status.into(),
+            None if raw == ffi::fmi2Pending => Status::Pending,
+            None => Status::Unknown(raw),
+        }
+    }
+
+    /// Interprets a raw `fmi3Status`: the shared five, and no `Pending` (FMI 3.0 has none).
+    pub(crate) fn from_raw3(raw: fmi_sys::fmi3::fmi3Status) -> Status {
+        fmi_sys::Status::from_raw(raw).map_or(Status::Unknown(raw), Status::from)
+    }
+
+    /// The status both versions share that this is; `None` for `Pending` and `Unknown`.
+    pub fn shared(self) -> Option<fmi_sys::Status> {
+        match self {
+            Status::Ok => Some(fmi_sys::Status::Ok),
+            Status::Warning => Some(fmi_sys::Status::Warning),
+            Status::Discard => Some(fmi_sys::Status::Discard),
+            Status::Error => Some(fmi_sys::Status::Error),
+            Status::Fatal => Some(fmi_sys::Status::Fatal),
+            Status::Pending | Status::Unknown(_) => None,
         }
     }
 
     /// The raw `fmi2Status` value.
     pub fn to_raw(self) -> ffi::fmi2Status {
         match self {
-            Status::Ok => ffi::fmi2OK,
-            Status::Warning => ffi::fmi2Warning,
-            Status::Discard => ffi::fmi2Discard,
-            Status::Error => ffi::fmi2Error,
-            Status::Fatal => ffi::fmi2Fatal,
             Status::Pending => ffi::fmi2Pending,
             Status::Unknown(other) => other,
+            shared => shared
+                .shared()
+                .map_or(ffi::fmi2Pending, fmi_sys::Status::raw),
         }
     }
 
@@ -81,14 +106,10 @@ impl Status {
 
 impl fmt::Display for Status {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Status::Ok => f.write_str("fmi2OK"),
-            Status::Warning => f.write_str("fmi2Warning"),
-            Status::Discard => f.write_str("fmi2Discard"),
-            Status::Error => f.write_str("fmi2Error"),
-            Status::Fatal => f.write_str("fmi2Fatal"),
-            Status::Pending => f.write_str("fmi2Pending"),
-            Status::Unknown(raw) => write!(f, "invalid fmi2Status {raw}"),
+        match (self, self.shared()) {
+            (_, Some(status)) => write!(f, "fmi2{}", status.name()),
+            (Status::Pending, _) => f.write_str("fmi2Pending"),
+            (_, None) => write!(f, "invalid fmi2Status {}", self.to_raw()),
         }
     }
 }

@@ -11,7 +11,7 @@ use std::ptr;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use super::ffi::{
-    self, fmi3FMUState, fmi3Instance, fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3Status,
+    fmi3FMUState, fmi3Instance, fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3Status,
     fmi3String, Functions,
 };
 use super::Library3;
@@ -20,10 +20,7 @@ use crate::{Error, LogLine, Status, ECHO_ENV_VAR};
 
 /// An `fmi3Status` as a [`Status`]; anything outside `fmi3OK` … `fmi3Fatal` stays a number.
 pub fn status3(raw: fmi3Status) -> Status {
-    match raw {
-        ffi::fmi3OK..=ffi::fmi3Fatal => Status::from_raw(raw),
-        other => Status::Unknown(other),
-    }
+    Status::from_raw3(raw)
 }
 
 #[track_caller]
@@ -606,6 +603,7 @@ fn native_path_bytes(path: &Path) -> Result<Vec<u8>, Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fmi3::ffi;
 
     #[test]
     fn fmi3_statuses_keep_their_names_and_values() {
