@@ -8,6 +8,7 @@ use std::sync::Arc;
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use crate::error::io_error;
+use crate::loaded::Loaded;
 use crate::{Error, Library, ModelDescription};
 
 /// This build's row of the platforms the FMUs ship for (fmi-sys's one list of them).
@@ -136,10 +137,7 @@ impl Fmu {
     /// Loads the binary. The library keeps the unpacked files alive, so the
     /// resources stay readable even if this `Fmu` is dropped first.
     pub fn load(&self) -> Result<Library, Error> {
-        if !self.binary.is_file() {
-            return Err(Error::MissingBinary(self.binary.clone()));
-        }
-        Library::open_inner(&self.binary, Some(Arc::clone(&self.dir)))
+        Loaded::unpacked(&self.binary, &self.dir).map(Library::new)
     }
 }
 

@@ -10,7 +10,7 @@ use std::ptr;
 use std::sync::{Arc, Mutex};
 
 use crate::ffi::{self, fmi2Boolean, fmi2Component, fmi2FMUstate, Functions};
-use crate::library::c_str_to_string;
+use crate::loaded::c_str_to_string;
 use crate::{Error, Library, LogLine, LogSink, Status, StatusKind};
 
 fn fmi_bool(value: bool) -> fmi2Boolean {

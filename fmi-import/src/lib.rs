@@ -38,6 +38,7 @@ pub use fmi_sys::fmi2 as ffi;
 mod fmu;
 mod instance;
 mod library;
+mod loaded;
 mod logging;
 pub mod master;
 mod model_description;

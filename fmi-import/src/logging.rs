@@ -6,7 +6,7 @@ use std::io::Write;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use crate::ffi;
-use crate::library::c_str_to_string;
+use crate::loaded::c_str_to_string;
 use crate::Status;
 
 /// Set to anything but empty or `0` to echo every FMU log message to stderr.

@@ -15,7 +15,7 @@ use super::ffi::{
     fmi3String, Functions,
 };
 use super::Library3;
-use crate::library::c_str_to_string;
+use crate::loaded::c_str_to_string;
 use crate::{Error, LogLine, Status, ECHO_ENV_VAR};
 
 /// An `fmi3Status` as a [`Status`]; anything outside `fmi3OK` … `fmi3Fatal` stays a number.

@@ -6,9 +6,8 @@ use std::sync::Arc;
 
 use super::ffi::{fmi3InstanceEnvironment, fmi3LogMessageCallback, Functions};
 use super::{Instance3, ModelDescription3};
-use crate::dynlib;
 use crate::fmu::{unpack_archive, TempDir};
-use crate::library::c_str_to_string;
+use crate::loaded::{c_str_to_string, FunctionTable, Loaded};
 use crate::{Error, LIBRARY_EXTENSION};
 
 pub use crate::fmu::PLATFORM3;
@@ -66,10 +65,7 @@ impl Fmu3 {
 
     /// Loads the binary; the library keeps the unpacked files alive.
     pub fn load(&self) -> Result<Library3, Error> {
-        if !self.binary.is_file() {
-            return Err(Error::MissingBinary(self.binary.clone()));
-        }
-        Library3::open_inner(&self.binary, Some(Arc::clone(&self.dir)))
+        Loaded::unpacked(&self.binary, &self.dir).map(Library3::new)
     }
 }
 
@@ -80,33 +76,19 @@ impl Fmu3 {
 /// initialisers and every call trusts it to implement the C API: only load FMUs you trust.
 #[derive(Clone, Debug)]
 pub struct Library3 {
-    inner: Arc<Inner>,
+    inner: Arc<Loaded<Functions>>,
 }
 
-#[derive(Debug)]
-struct Inner {
-    /// NULL for the functions of this very process ([`Library3::in_process`]).
-    handle: *mut c_void,
-    functions: Functions,
-    path: PathBuf,
-    _unpacked: Option<Arc<TempDir>>,
-}
+impl FunctionTable for Functions {
+    unsafe fn resolve(
+        lookup: &mut dyn FnMut(&CStr) -> *mut c_void,
+    ) -> Result<Functions, Vec<&'static str>> {
+        // SAFETY: forwarded contract.
+        unsafe { Functions::resolve(lookup) }
+    }
 
-// SAFETY: as for the FMI 2.0 library: the handle is only passed to dlclose, once, on drop;
-// the function pointers are code addresses; instance-bound calls go through Instance3, which
-// is not Sync.
-unsafe impl Send for Inner {}
-// SAFETY: see Send; a shared `&Inner` only reads immutable fields.
-unsafe impl Sync for Inner {}
-
-impl Drop for Inner {
-    fn drop(&mut self) {
-        if self.handle.is_null() {
-            return;
-        }
-        // SAFETY: the handle came from a successful open and no instance remains (each
-        // holds a clone of the Arc that owns this).
-        unsafe { dynlib::close(self.handle) };
+    fn missing(path: PathBuf, symbols: Vec<&'static str>) -> Error {
+        Error::MissingFmi3Symbols { path, symbols }
     }
 }
 
@@ -114,7 +96,7 @@ impl Library3 {
     /// Loads a shared library directly (no archive) and resolves every FMI 3.0 function by
     /// name; a library missing any is refused with [`Error::MissingFmi3Symbols`].
     pub fn open(path: impl AsRef<Path>) -> Result<Library3, Error> {
-        Self::open_inner(path.as_ref(), None)
+        Loaded::open(path.as_ref(), None).map(Library3::new)
     }
 
     /// The FMI 3.0 functions of this very process (for example the table
@@ -125,62 +107,29 @@ impl Library3 {
     /// Every pointer in `functions` must be a function of this process with the FMI 3.0
     /// signature of its field, implementing the FMI 3.0 C API.
     pub unsafe fn in_process(functions: Functions) -> Library3 {
-        Library3 {
-            inner: Arc::new(Inner {
-                handle: std::ptr::null_mut(),
-                functions,
-                path: PathBuf::from("<this process>"),
-                _unpacked: None,
-            }),
-        }
+        Library3::new(Loaded::in_process(functions))
     }
 
-    fn open_inner(path: &Path, unpacked: Option<Arc<TempDir>>) -> Result<Library3, Error> {
-        if path.as_os_str().is_empty() {
-            return Err(Error::Load {
-                path: path.to_path_buf(),
-                message: "empty path".into(),
-            });
-        }
-        let (path, handle) =
-            dynlib::open(path).map_err(|(path, message)| Error::Load { path, message })?;
-        let lookup = |name: &CStr| {
-            // SAFETY: a live handle (closed only below or on drop).
-            unsafe { dynlib::symbol(handle, name) }
-        };
-        // SAFETY: the names are the FMI 3.0 function names and the types their signatures;
-        // the addresses stay valid until the library is closed, which only Inner's drop does.
-        match unsafe { Functions::resolve(lookup) } {
-            Ok(functions) => Ok(Library3 {
-                inner: Arc::new(Inner {
-                    handle,
-                    functions,
-                    path,
-                    _unpacked: unpacked,
-                }),
-            }),
-            Err(symbols) => {
-                // SAFETY: the handle came from open above and nothing else holds it.
-                unsafe { dynlib::close(handle) };
-                Err(Error::MissingFmi3Symbols { path, symbols })
-            }
+    fn new(loaded: Loaded<Functions>) -> Library3 {
+        Library3 {
+            inner: Arc::new(loaded),
         }
     }
 
     /// The file that was loaded.
     pub fn path(&self) -> &Path {
-        &self.inner.path
+        self.inner.path()
     }
 
     /// The raw function table, for calls the safe API does not offer.
     pub fn functions(&self) -> &Functions {
-        &self.inner.functions
+        self.inner.functions()
     }
 
     /// `fmi3GetVersion()`, or `None` if the FMU returns NULL.
     pub fn version(&self) -> Option<String> {
         // SAFETY: no arguments; NULL or a static NUL-terminated string.
-        unsafe { c_str_to_string((self.inner.functions.get_version)()) }
+        unsafe { c_str_to_string((self.functions().get_version)()) }
     }
 
     /// `fmi3InstantiateCoSimulation` with `visible`, `eventModeUsed` and
