@@ -10,6 +10,8 @@
 //! deterministic.
 #![allow(dead_code)]
 
+pub mod fmi3;
+
 use fmi_import::ffi::{self, fmi2Component};
 use fmi_import::{Instance, Library, ModelDescription, Status};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -113,26 +115,49 @@ unsafe extern "C" fn count_line(
 ) {
     // SAFETY: the environment is the `Log` the instance was created with, alive for as long
     // as the instance is; the strings are NULL or NUL-terminated.
-    let log = unsafe { &*(env as *const Log) };
-    log.lines.set(log.lines.get() + 1);
-    if !category.is_null() && unsafe { CStr::from_ptr(category) } == c"logEvents" {
-        log.events.set(log.events.get() + 1);
-    }
-    match status {
-        1 => log.warnings.set(log.warnings.get() + 1),
-        3 | 4 => log.errors.set(log.errors.get() + 1),
-        _ => {}
-    }
-    if !message.is_null() {
-        let bytes = unsafe { CStr::from_ptr(message) }.to_bytes();
-        let mut last = [0u8; 160];
-        let n = bytes.len().min(last.len());
-        last[..n].copy_from_slice(&bytes[..n]);
-        log.last.set(last);
-    }
+    unsafe { (*(env as *const Log)).record(status, category, message) }
 }
 
 impl Log {
+    /// A fresh record, with the FMI 2.0 sink (FMI 3.0's logger calls [`Log::record`] itself).
+    pub fn new() -> Box<Log> {
+        Box::new(Log {
+            sink: count_line,
+            lines: Cell::new(0),
+            events: Cell::new(0),
+            warnings: Cell::new(0),
+            errors: Cell::new(0),
+            last: Cell::new([0; 160]),
+        })
+    }
+
+    /// Counts one line (its status is the same number in both versions) and keeps the start
+    /// of its message, without allocating.
+    ///
+    /// # Safety
+    ///
+    /// `category` and `message` are NULL or NUL-terminated.
+    pub unsafe fn record(&self, status: c_int, category: *const c_char, message: *const c_char) {
+        self.lines.set(self.lines.get() + 1);
+        // SAFETY: NULL is checked; NUL-terminated by the contract.
+        if !category.is_null() && unsafe { CStr::from_ptr(category) } == c"logEvents" {
+            self.events.set(self.events.get() + 1);
+        }
+        match status {
+            1 => self.warnings.set(self.warnings.get() + 1),
+            3 | 4 => self.errors.set(self.errors.get() + 1),
+            _ => {}
+        }
+        if !message.is_null() {
+            // SAFETY: as above.
+            let bytes = unsafe { CStr::from_ptr(message) }.to_bytes();
+            let mut last = [0u8; 160];
+            let n = bytes.len().min(last.len());
+            last[..n].copy_from_slice(&bytes[..n]);
+            self.last.set(last);
+        }
+    }
+
     pub fn last_message(&self) -> String {
         let last = self.last.get();
         let end = last.iter().position(|&b| b == 0).unwrap_or(last.len());
@@ -153,7 +178,7 @@ pub struct Fmu {
     pub log: Box<Log>,
 }
 
-fn check(status: Status, what: &str, log: &Log) {
+pub fn check(status: Status, what: &str, log: &Log) {
     assert!(
         matches!(status, Status::Ok | Status::Warning),
         "{what} answered {status:?}: {}",
@@ -167,14 +192,7 @@ impl Fmu {
         let entry =
             rehab_fmu::models::find(identifier).unwrap_or_else(|| panic!("no model {identifier}"));
         let md = ModelDescription::parse(&entry.model_description().unwrap()).unwrap();
-        let log = Box::new(Log {
-            sink: count_line,
-            lines: Cell::new(0),
-            events: Cell::new(0),
-            warnings: Cell::new(0),
-            errors: Cell::new(0),
-            last: Cell::new([0; 160]),
-        });
+        let log = Log::new();
         // SAFETY: the table is this crate's own exports, the FMI 2.0 functions of its models.
         let library = unsafe { Library::in_process(rehab_fmu::fmi2_functions()) };
         // fmi-import's callbacks give the C logger and calloc/free; the environment is ours.
