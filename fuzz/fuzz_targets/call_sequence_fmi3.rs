@@ -6,32 +6,31 @@
 //! answer must be an fmi3Status a synchronous Co-Simulation FMU gives (fmi3OK … fmi3Error; a
 //! caught panic answers fmi3Fatal and fails here), and afterwards the instance resets,
 //! initializes and steps again.
+//!
+//! The FMI 3.0 face of `sequence.rs`, which runs the case; here are the FMI 3.0 calls and
+//! the ops only FMI 3.0 has.
 #![no_main]
 
+#[path = "sequence.rs"]
+mod sequence;
+
 use fmi_export::fmi3::functions::*;
-use fmi_export::fmi3::{fmi3FMUState, fmi3Instance, fmi3InstanceEnvironment, fmi3String};
 use fmi_export::fmi3::Fmi3Status as Status;
+use fmi_export::fmi3::{fmi3Instance, fmi3InstanceEnvironment, fmi3String};
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
-use std::ffi::CString;
+use sequence::{cstrings, vrs, Api, Case, Handle, Harness, VR_RANGE};
+use std::ffi::{c_char, CString};
 use std::ptr;
 
-/// Past the last row of either model's table, so unknown value references are exercised.
-const VR_RANGE: u8 = 120;
-
 #[derive(Debug, Arbitrary)]
-enum Op {
+enum Own {
     /// toleranceDefined/tolerance, startTime, stopTime if defined
     Enter(Option<f64>, f64, Option<f64>),
-    Exit,
     EnterConfiguration,
     ExitConfiguration,
-    Terminate,
-    Reset,
-    /// a step from where the last one ended (plus an offset), of size h; which out-pointer
-    /// (if any) is NULL
-    Step(Option<f64>, f64, u8),
-    Steps(u8),
+    /// a step as the shared one, with one out-pointer NULL (which, of the four)
+    StepNull(Option<f64>, f64, u8),
     /// value references, and how many values more (or fewer) than references are passed
     GetFloat64(Vec<u8>, i8),
     GetInt32(Vec<u8>, i8),
@@ -42,25 +41,11 @@ enum Op {
     SetBoolean(Vec<(u8, bool)>, i8),
     SetString(Vec<(u8, Option<String>)>, i8),
     Dependencies(u8, u8, bool),
-    GetState(u8),
-    SetState(u8),
-    FreeState(u8),
-    Serialize(u8, bool),
-    Deserialize(u8, Vec<(u16, u8)>, u8),
-    Logging(bool, Vec<Option<String>>),
     Unsupported(u8, Vec<u8>),
     NullArray(u8),
     NullInstance(u8),
     /// an instantiation that must be refused (or, if it is not, freed again)
     OddInstantiation(u8, Option<String>),
-}
-
-#[derive(Debug, Arbitrary)]
-struct Case {
-    model: bool,
-    logging: bool,
-    initialized: bool,
-    ops: Vec<Op>,
 }
 
 /// Discards every message; the layer has formatted it before it calls.
@@ -107,26 +92,6 @@ fn check(status: Status, what: &str) {
     );
 }
 
-struct Harness {
-    c: fmi3Instance,
-    model: usize,
-    slots: [fmi3FMUState; 4],
-    pool: Vec<Vec<u8>>,
-    now: f64,
-}
-
-fn cstrings(texts: &[Option<String>]) -> (Vec<Option<CString>>, Vec<fmi3String>) {
-    let owned: Vec<Option<CString>> = texts
-        .iter()
-        .map(|t| t.as_ref().and_then(|t| CString::new(t.as_str()).ok()))
-        .collect();
-    let ptrs = owned
-        .iter()
-        .map(|s| s.as_ref().map_or(ptr::null(), |s| s.as_ptr()))
-        .collect();
-    (owned, ptrs)
-}
-
 /// A count of values `delta` away from `n` (at least 0).
 fn count(n: usize, delta: i8) -> usize {
     // Mostly the right count, sometimes a wrong one.
@@ -137,33 +102,143 @@ fn count(n: usize, delta: i8) -> usize {
     }
 }
 
-fn vrs(v: &[u8]) -> Vec<u32> {
-    v.iter().map(|&x| u32::from(x % VR_RANGE)).collect()
+/// fmi3DoStep from `t` for `h`, with out-pointer `null` (0 … 3) NULL, or none for any other.
+unsafe fn step_with_null(c: Handle, t: f64, h: f64, null: u8) -> Status {
+    let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+    // SAFETY: forwarded contract; the out-pointers are NULL or locals.
+    unsafe {
+        fmi3DoStep(
+            c,
+            t,
+            h,
+            true,
+            if null == 0 {
+                ptr::null_mut()
+            } else {
+                &mut event
+            },
+            if null == 1 {
+                ptr::null_mut()
+            } else {
+                &mut terminate
+            },
+            if null == 2 {
+                ptr::null_mut()
+            } else {
+                &mut early
+            },
+            if null == 3 {
+                ptr::null_mut()
+            } else {
+                &mut last
+            },
+        )
+    }
 }
 
-impl Harness {
-    /// A state handle: one of the harness's slots (NULL when empty or freed), or an address
-    /// no state ever had.
-    fn handle(&self, i: u8) -> fmi3FMUState {
-        match i % 6 {
-            4 => ptr::null_mut(),
-            5 => 0x5eed_0000usize as fmi3FMUState,
-            k => self.slots[usize::from(k)],
+struct Fmi3;
+
+impl Api for Fmi3 {
+    type Status = Status;
+    const OK: Status = Status::Ok;
+    const WARNING: Status = Status::Warning;
+    const DO_STEP: &'static str = "fmi3DoStep";
+    type Own = Own;
+
+    fn instantiate(which: usize, logging: bool) -> Handle {
+        let c = instantiate(which, logging, None);
+        assert!(
+            !c.is_null(),
+            "fmi3InstantiateCoSimulation refused model {which}"
+        );
+        c
+    }
+
+    fn check(status: Status, what: &str) {
+        check(status, what);
+    }
+
+    unsafe fn initialize(c: Handle) -> Vec<(&'static str, Status)> {
+        unsafe {
+            vec![
+                (
+                    "enter",
+                    fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+                ),
+                ("exit", fmi3ExitInitializationMode(c)),
+            ]
         }
     }
 
-    fn slot(&mut self, i: u8) -> Option<&mut fmi3FMUState> {
-        self.slots.get_mut(usize::from(i % 6))
+    unsafe fn free_instance(c: Handle) {
+        unsafe { fmi3FreeInstance(c) }
     }
 
-    // SAFETY (the whole function): `self.c` is live; arrays hold the number of elements
-    // passed with them, or are NULL with a number > 0 where that is what is tested;
-    // out-pointers point to locals or to the harness's slots.
-    unsafe fn run(&mut self, op: &Op) -> Status {
-        let c = self.c;
+    unsafe fn exit_initialization_mode(c: Handle) -> Status {
+        unsafe { fmi3ExitInitializationMode(c) }
+    }
+
+    unsafe fn terminate(c: Handle) -> Status {
+        unsafe { fmi3Terminate(c) }
+    }
+
+    unsafe fn reset(c: Handle) -> Status {
+        unsafe { fmi3Reset(c) }
+    }
+
+    unsafe fn do_step(c: Handle, t: f64, h: f64) -> Status {
+        unsafe { step_with_null(c, t, h, u8::MAX) }
+    }
+
+    unsafe fn set_debug_logging(
+        c: Handle,
+        on: bool,
+        n: usize,
+        categories: *const *const c_char,
+    ) -> Status {
+        unsafe { fmi3SetDebugLogging(c, on, n, categories) }
+    }
+
+    unsafe fn get_state(c: Handle, state: *mut Handle) -> Status {
+        unsafe { fmi3GetFMUState(c, state) }
+    }
+
+    unsafe fn set_state(c: Handle, state: Handle) -> Status {
+        unsafe { fmi3SetFMUState(c, state) }
+    }
+
+    unsafe fn free_state(c: Handle, state: *mut Handle) -> Status {
+        unsafe { fmi3FreeFMUState(c, state) }
+    }
+
+    unsafe fn serialized_size(c: Handle, state: Handle, size: *mut usize) -> Status {
+        unsafe { fmi3SerializedFMUStateSize(c, state, size) }
+    }
+
+    unsafe fn serialize(c: Handle, state: Handle, bytes: *mut u8, size: usize) -> Status {
+        unsafe { fmi3SerializeFMUState(c, state, bytes, size) }
+    }
+
+    unsafe fn deserialize(c: Handle, bytes: *const u8, size: usize, state: *mut Handle) -> Status {
+        unsafe { fmi3DeserializeFMUState(c, bytes, size, state) }
+    }
+
+    // SAFETY (the whole function): `h.c` is live; arrays hold the number of elements passed
+    // with them, or are NULL with a number > 0 where that is what is tested; out-pointers
+    // point to locals or are NULL where that is what is tested.
+    unsafe fn own(h: &mut Harness, op: &Own) -> Status {
+        let c = h.c;
         unsafe {
             match op {
-                Op::Enter(tolerance, start, stop) => {
+                Own::StepNull(offset, step, null) => {
+                    let t = h.now + offset.unwrap_or(0.0);
+                    let s = step_with_null(c, t, *step, null % 4);
+                    if matches!(s, Status::Ok | Status::Warning) {
+                        h.now = t + step;
+                    }
+                    s
+                }
+                Own::Enter(tolerance, start, stop) => {
                     let s = fmi3EnterInitializationMode(
                         c,
                         tolerance.is_some(),
@@ -173,85 +248,51 @@ impl Harness {
                         stop.unwrap_or(0.0),
                     );
                     if s == Status::Ok {
-                        self.now = *start;
+                        h.now = *start;
                     }
                     s
                 }
-                Op::Exit => fmi3ExitInitializationMode(c),
-                Op::EnterConfiguration => fmi3EnterConfigurationMode(c),
-                Op::ExitConfiguration => fmi3ExitConfigurationMode(c),
-                Op::Terminate => fmi3Terminate(c),
-                Op::Reset => {
-                    let s = fmi3Reset(c);
-                    if s == Status::Ok {
-                        self.now = 0.0;
-                    }
-                    s
-                }
-                Op::Step(offset, h, null) => {
-                    let t = self.now + offset.unwrap_or(0.0);
-                    let (mut event, mut terminate, mut early, mut last) =
-                        (false, false, false, 0.0);
-                    let n = null % 8;
-                    let s = fmi3DoStep(
-                        c,
-                        t,
-                        *h,
-                        true,
-                        if n == 4 { ptr::null_mut() } else { &mut event },
-                        if n == 5 {
-                            ptr::null_mut()
-                        } else {
-                            &mut terminate
-                        },
-                        if n == 6 { ptr::null_mut() } else { &mut early },
-                        if n == 7 { ptr::null_mut() } else { &mut last },
-                    );
-                    if matches!(s, Status::Ok | Status::Warning) {
-                        self.now = t + h;
-                    }
-                    s
-                }
-                Op::Steps(_) => unreachable!("expanded by the caller"),
-                Op::GetFloat64(v, d) => {
+                Own::EnterConfiguration => fmi3EnterConfigurationMode(c),
+                Own::ExitConfiguration => fmi3ExitConfigurationMode(c),
+                Own::GetFloat64(v, d) => {
                     let vr = vrs(v);
                     let mut out = vec![0.0; count(vr.len(), *d)];
                     fmi3GetFloat64(c, vr.as_ptr(), vr.len(), out.as_mut_ptr(), out.len())
                 }
-                Op::GetInt32(v, d) => {
+                Own::GetInt32(v, d) => {
                     let vr = vrs(v);
                     let mut out = vec![0; count(vr.len(), *d)];
                     fmi3GetInt32(c, vr.as_ptr(), vr.len(), out.as_mut_ptr(), out.len())
                 }
-                Op::GetBoolean(v, d) => {
+                Own::GetBoolean(v, d) => {
                     let vr = vrs(v);
                     let mut out = vec![false; count(vr.len(), *d)];
                     fmi3GetBoolean(c, vr.as_ptr(), vr.len(), out.as_mut_ptr(), out.len())
                 }
-                Op::GetString(v, d) => {
+                Own::GetString(v, d) => {
                     let vr = vrs(v);
                     let mut out = vec![ptr::null(); count(vr.len(), *d)];
                     fmi3GetString(c, vr.as_ptr(), vr.len(), out.as_mut_ptr(), out.len())
                 }
-                Op::SetFloat64(pairs, d) => {
+                Own::SetFloat64(pairs, d) => {
                     let vr: Vec<u32> = pairs.iter().map(|p| u32::from(p.0 % VR_RANGE)).collect();
                     let mut v: Vec<f64> = pairs.iter().map(|p| p.1).collect();
                     v.resize(count(v.len(), *d), 0.0);
                     fmi3SetFloat64(c, vr.as_ptr(), vr.len(), v.as_ptr(), v.len())
                 }
-                Op::SetInt32(pairs, d) => {
+                Own::SetInt32(pairs, d) => {
                     let vr: Vec<u32> = pairs.iter().map(|p| u32::from(p.0 % VR_RANGE)).collect();
                     let mut v: Vec<i32> = pairs.iter().map(|p| p.1).collect();
                     v.resize(count(v.len(), *d), 0);
                     fmi3SetInt32(c, vr.as_ptr(), vr.len(), v.as_ptr(), v.len())
                 }
-                Op::SetBoolean(pairs, d) => {
+                Own::SetBoolean(pairs, d) => {
                     let vr: Vec<u32> = pairs.iter().map(|p| u32::from(p.0 % VR_RANGE)).collect();
                     let mut v: Vec<bool> = pairs.iter().map(|p| p.1).collect();
                     v.resize(count(v.len(), *d), false);
                     fmi3SetBoolean(c, vr.as_ptr(), vr.len(), v.as_ptr(), v.len())
                 }
-                Op::SetString(pairs, d) => {
+                Own::SetString(pairs, d) => {
                     let vr: Vec<u32> = pairs.iter().map(|p| u32::from(p.0 % VR_RANGE)).collect();
                     let mut texts: Vec<Option<String>> =
                         pairs.iter().map(|p| p.1.clone()).collect();
@@ -259,7 +300,7 @@ impl Harness {
                     let (_owned, v) = cstrings(&texts);
                     fmi3SetString(c, vr.as_ptr(), vr.len(), v.as_ptr(), v.len())
                 }
-                Op::Dependencies(vr, n, null) => {
+                Own::Dependencies(vr, n, null) => {
                     let vr = u32::from(vr % VR_RANGE);
                     let mut number = 0usize;
                     let s = fmi3GetNumberOfVariableDependencies(
@@ -295,67 +336,7 @@ impl Harness {
                         n,
                     )
                 }
-                Op::GetState(i) => {
-                    let mut st = self.handle(*i);
-                    let s = fmi3GetFMUState(c, &mut st);
-                    if s == Status::Ok {
-                        if let Some(slot) = self.slot(*i) {
-                            *slot = st;
-                        }
-                    }
-                    s
-                }
-                Op::SetState(i) => fmi3SetFMUState(c, self.handle(*i)),
-                Op::FreeState(i) => {
-                    let mut st = self.handle(*i);
-                    let s = fmi3FreeFMUState(c, &mut st);
-                    if s == Status::Ok {
-                        if let Some(slot) = self.slot(*i) {
-                            *slot = st;
-                        }
-                    }
-                    s
-                }
-                Op::Serialize(i, wrong_size) => {
-                    let st = self.handle(*i);
-                    let mut n = 0;
-                    let s = fmi3SerializedFMUStateSize(c, st, &mut n);
-                    if s != Status::Ok {
-                        return s;
-                    }
-                    let n = n + usize::from(*wrong_size);
-                    let mut out = vec![0u8; n];
-                    let s = fmi3SerializeFMUState(c, st, out.as_mut_ptr(), n);
-                    if s == Status::Ok && self.pool.len() < 8 {
-                        self.pool.push(out);
-                    }
-                    s
-                }
-                Op::Deserialize(from, edits, into) => {
-                    let mut bytes = match self.pool.len() {
-                        0 => Vec::new(),
-                        n => self.pool[usize::from(*from) % n].clone(),
-                    };
-                    for &(at, value) in edits {
-                        if !bytes.is_empty() {
-                            let n = bytes.len();
-                            bytes[usize::from(at) % n] = value;
-                        }
-                    }
-                    let mut st = self.handle(*into);
-                    let s = fmi3DeserializeFMUState(c, bytes.as_ptr(), bytes.len(), &mut st);
-                    if s == Status::Ok {
-                        if let Some(slot) = self.slot(*into) {
-                            *slot = st;
-                        }
-                    }
-                    s
-                }
-                Op::Logging(on, cats) => {
-                    let (_owned, v) = cstrings(cats);
-                    fmi3SetDebugLogging(c, *on, v.len(), v.as_ptr())
-                }
-                Op::Unsupported(which, v) => {
+                Own::Unsupported(which, v) => {
                     let vr = vrs(v);
                     let n = vr.len();
                     let mut f = vec![0.0f64; n.max(1)];
@@ -402,7 +383,7 @@ impl Harness {
                         _ => fmi3CompletedIntegratorStep(c, true, &mut x, &mut y),
                     }
                 }
-                Op::NullArray(which) => {
+                Own::NullArray(which) => {
                     let vr = [0u32];
                     match which % 8 {
                         0 => fmi3GetFloat64(c, ptr::null(), 2, ptr::null_mut(), 2),
@@ -412,10 +393,10 @@ impl Harness {
                         4 => fmi3SetDebugLogging(c, true, 3, ptr::null()),
                         5 => fmi3DeserializeFMUState(c, ptr::null(), 9, ptr::null_mut()),
                         6 => fmi3GetFMUState(c, ptr::null_mut()),
-                        _ => fmi3SerializedFMUStateSize(c, self.handle(0), ptr::null_mut()),
+                        _ => fmi3SerializedFMUStateSize(c, h.handle(0), ptr::null_mut()),
                     }
                 }
-                Op::NullInstance(which) => {
+                Own::NullInstance(which) => {
                     let n = ptr::null_mut();
                     let vr = [0u32];
                     let mut out = [0.0];
@@ -431,15 +412,15 @@ impl Harness {
                     fmi3FreeInstance(n);
                     s
                 }
-                Op::OddInstantiation(which, token) => {
+                Own::OddInstantiation(which, token) => {
                     let token = token.as_ref().and_then(|t| CString::new(t.as_str()).ok());
                     let own =
-                        CString::new(rehab_fmu::models::REGISTRY[self.model % 2].guid()).unwrap();
+                        CString::new(rehab_fmu::models::REGISTRY[h.model % 2].guid()).unwrap();
                     let models = rehab_fmu::models::REGISTRY;
                     let vr = [0u32];
                     let other = match which % 6 {
                         // a token the input chose (none: its own, a second instance of the model)
-                        0 => instantiate(self.model, false, token.as_ref()),
+                        0 => instantiate(h.model, false, token.as_ref()),
                         1 => fmi3InstantiateCoSimulation(
                             ptr::null(),
                             own.as_ptr(),
@@ -526,59 +507,4 @@ impl Harness {
     }
 }
 
-fuzz_target!(|case: Case| {
-    let model = usize::from(case.model);
-    let c = instantiate(model, case.logging, None);
-    assert!(
-        !c.is_null(),
-        "fmi3InstantiateCoSimulation refused model {model}"
-    );
-    let mut h = Harness {
-        c,
-        model,
-        slots: [ptr::null_mut(); 4],
-        pool: Vec::new(),
-        now: 0.0,
-    };
-    let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
-    // SAFETY: `c` is live until fmi3FreeInstance at the end; out-pointers point to locals.
-    unsafe {
-        if case.initialized {
-            check(
-                fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
-                "enter",
-            );
-            check(fmi3ExitInitializationMode(c), "exit");
-        }
-        for op in case.ops.iter().take(64) {
-            if let Op::Steps(n) = op {
-                for _ in 0..(n % 64) {
-                    check(h.run(&Op::Step(None, 1e-3, 0)), "fmi3DoStep");
-                }
-            } else {
-                check(h.run(op), &format!("{op:?}"));
-            }
-        }
-        // the instance is still usable
-        assert_eq!(fmi3Reset(c), Status::Ok);
-        assert_eq!(
-            fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
-            Status::Ok
-        );
-        assert_eq!(fmi3ExitInitializationMode(c), Status::Ok);
-        check(
-            fmi3DoStep(
-                c,
-                0.0,
-                1e-3,
-                true,
-                &mut event,
-                &mut terminate,
-                &mut early,
-                &mut last,
-            ),
-            "fmi3DoStep after reset",
-        );
-        fmi3FreeInstance(c);
-    }
-});
+fuzz_target!(|case: Case<Own>| sequence::run::<Fmi3>(case));

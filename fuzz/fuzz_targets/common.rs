@@ -1,4 +1,4 @@
-//! What both fuzz targets share: the callbacks an importer passes, instantiation of either
+//! What the FMI 2.0 fuzz targets share: the callbacks an importer passes, instantiation of either
 //! model by its GUID, and the check every answer must pass.
 
 use fmi_export::functions::{fmi2FreeInstance, fmi2Instantiate};
