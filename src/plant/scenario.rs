@@ -265,7 +265,9 @@ impl Scenario {
 
     /// The behaviour in force at time t.
     pub fn behaviour_at(&self, t: f64) -> Behaviour {
-        let cycle = (t / self.period + 1e-9).floor() as i64 + 1;
+        // `as` saturates a time beyond i64's cycles; the + 1 must not overflow after it
+        // `as` saturates a time beyond i64's cycles; the + 1 must not overflow after it
+        let cycle = ((t / self.period + 1e-9).floor() as i64).saturating_add(1);
         let mut b = self.patient;
         for c in &self.cycles {
             if cycle >= c.from as i64 && cycle <= c.to as i64 {
@@ -335,6 +337,9 @@ mod tests {
         assert_eq!(s.behaviour_at(10.0).f_par, -3.0);
         assert_eq!(s.behaviour_at(15.0).k_h, 5.0);
         assert_eq!(s.behaviour_at(20.0).f_par, 0.0);
+        // a time beyond i64's cycles (a master's start time, fuzzed) is past every cycle
+        assert_eq!(s.behaviour_at(1e300).f_par, 0.0);
+        assert_eq!(s.behaviour_at(f64::MAX).k_h, 5.0);
         assert_eq!(s.push_at(20.9), (0.0, 0.0));
         assert!((s.push_at(21.25).1 - 20.0).abs() < 1e-9);
         assert_eq!(s.push_at(22.0).1, 40.0);
