@@ -16,8 +16,8 @@
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, SamplingMode};
 use fmi_import::fmi3::{Fmu3, FmuState3, Instance3};
-use fmi_import::master::{Master, Options};
 use fmi_import::{Fmu, FmuState, Instance, Library, Status};
+use rehab_cosim::master::{Master, Options};
 use rehab_fmu::controller::modes::Mode;
 use rehab_fmu::controller::params::Params;
 use rehab_fmu::controller::sample::Sample;
@@ -563,7 +563,7 @@ fn paper_lean(fmus: &Fmus, v: &Vrs) -> f64 {
     u[0]
 }
 
-/// The paper's 280 s as `fmu-build` runs it: fmi-import's master recording every column,
+/// The paper's 280 s as `fmu-build` runs it: rehab-cosim's master recording every column,
 /// with logEvents on, reading the controller's log after each step.
 fn paper_master(ctrl: &Fmu, leg: &Fmu) -> f64 {
     let options = Options {

@@ -4,6 +4,13 @@
 //! libcosim's fixed-step algorithm and a parallel container couple them: both step from the
 //! values of the communication point, so the leg applies over [t, t+h] the command the
 //! controller computed at t − h.
+//!
+//! It stays beside the FMU masters (rehab-cosim's) because it is the same loop without FMI:
+//! the tests that run hundreds of legs for minutes of simulated time (tests/any_leg.rs,
+//! tests/slow_loops.rs) run here at in-process speed, on legs whose every property the tests
+//! set, and with readings a test can tamper with between the leg and the controller
+//! ([`ClosedLoop::step_reading`]), which no FMU exposes. tests/fmu_cosim.rs holds the FMUs'
+//! run to this loop's digits.
 
 use crate::controller::params::{ParamError, Params};
 use crate::controller::sample::Sample;

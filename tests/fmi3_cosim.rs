@@ -1,5 +1,5 @@
 //! The paper run through the FMI 3.0 pair is the FMI 2.0 run, bit for bit: RehabController
-//! and Leg2Dof as FMI 3.0 FMUs, coupled by fmi-import's FMI 3.0 master (the same calls in the
+//! and Leg2Dof as FMI 3.0 FMUs, coupled by rehab-cosim's FMI 3.0 master (the same calls in the
 //! same order as its FMI 2.0 master: the plant's outputs onto the controller, the
 //! controller's step, the recorded columns, the command onto the plant, the plant's step),
 //! step for step next to the FMI 2.0 pair driven by that master, over the whole 280 s; every
@@ -12,10 +12,10 @@
 
 mod common;
 
-use fmi_import::fmi3::master::Master3;
 use fmi_import::fmi3::Fmu3;
-use fmi_import::master::{Master, Options};
 use fmi_import::{Fmu, Status};
+use rehab_cosim::master::{Master, Options};
+use rehab_cosim::master3::Master3;
 use rehab_fmu::report::{Row, COLUMNS};
 use std::io::BufRead;
 use std::path::Path;

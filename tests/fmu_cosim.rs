@@ -2,7 +2,7 @@
 
 mod common;
 
-use fmi_import::master::{Master, Options};
+use rehab_cosim::master::{Master, Options};
 use rehab_fmu::controller::params::Params;
 use rehab_fmu::plant::scenario::Scenario;
 use rehab_fmu::report::{Row, COLUMNS};

@@ -1,6 +1,6 @@
 //! The paper's 280 s on every platform this Linux machine can run (and 30 s of a trajectory
 //! table from the archive's resources on the FMI 2.0 ones), through the project's own
-//! importer: fmi-import's test master (`fmi-import/examples/couple.rs`) cross-built with the
+//! importer: the test master (`rehab-cosim/examples/couple.rs`, on fmi-import) cross-built with the
 //! pinned cargo-zigbuild for each platform, run there, loading that platform's binary from
 //! the packaged archives, and compared with the same run on x86_64 Linux:
 //!
@@ -340,7 +340,7 @@ fn the_paper_runs_on_every_platform_this_machine_runs_as_on_x86_64_linux() {
         "zigbuild",
         "--release",
         "-p",
-        "fmi-import",
+        "rehab-cosim",
         "--example",
         "couple",
     ];

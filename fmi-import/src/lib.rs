@@ -40,7 +40,6 @@ mod instance;
 mod library;
 mod loaded;
 mod logging;
-pub mod master;
 mod model_description;
 mod status;
 

@@ -2,8 +2,8 @@
 //! reports it.
 
 use crate::error::BuildError;
-use fmi_import::master::{Master, Options};
 use fmi_import::{Fmu, Status};
+use rehab_cosim::master::{Master, Options};
 use rehab_fmu::report::{CsvWriter, Row, Summary, COLUMNS};
 use std::io::Write;
 use std::path::Path;

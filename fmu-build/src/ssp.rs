@@ -22,8 +22,8 @@
 
 use crate::archive::{self, Entry};
 use crate::error::BuildError;
-use fmi_import::master::{CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER};
 use fmi_import::{ModelDescription, VarType};
+use rehab_cosim::contract::{CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER};
 use std::path::{Path, PathBuf};
 
 pub const SYSTEM: &str = "RehabSystem";

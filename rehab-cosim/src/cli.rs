@@ -48,7 +48,7 @@ fn number(flag: &str, v: &str) -> Result<f64, Failure> {
         .map_err(|e| Failure::input(format!("{flag} {v}: {e}")))
 }
 
-fn coupling(v: &str) -> Result<fmi_import::master::Coupling, Failure> {
+fn coupling(v: &str) -> Result<crate::master::Coupling, Failure> {
     let v = v.trim();
     COUPLINGS
         .iter()
@@ -152,7 +152,7 @@ pub fn main(args: impl IntoIterator<Item = String>) -> Result<(), Failure> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi_import::master::Coupling;
+    use crate::master::Coupling;
 
     fn args(s: &str) -> Vec<String> {
         s.split_whitespace().map(String::from).collect()

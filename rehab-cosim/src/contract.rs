@@ -2,8 +2,14 @@
 //! model descriptions before anything is loaded, so a wrong FMU, or the two swapped, is refused
 //! with every missing or mis-declared variable listed.
 
-use fmi_import::master::{CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER};
 use fmi_import::{Causality, ModelDescription, VarType};
+
+/// Plant outputs that feed controller inputs of the same name: the coupling's one list, for
+/// the masters, the SSP, the contract's check and the tests.
+pub const PLANT_TO_CONTROLLER: [&str; 6] = ["q1", "q2", "dq1", "dq2", "Fh_x", "Fh_y"];
+/// Controller outputs that feed plant inputs of the same name.
+pub const CONTROLLER_TO_PLANT: [&str; 6] =
+    ["tau1", "tau2", "q_des1", "q_des2", "dq_des1", "dq_des2"];
 
 /// Controller outputs the summary is computed from (besides `tau1`, `tau2`).
 pub const SUMMARY_OUTPUTS: [&str; 3] = ["mode", "cycle", "e_norm"];

@@ -7,7 +7,7 @@
 //! has a variable of that name, and is an error naming both if both do (`m1` is a parameter of
 //! the controller's reference model and of the leg).
 
-use fmi_import::master::Value;
+use crate::master::Value;
 use fmi_import::{Causality, ModelDescription, Variability};
 use std::path::Path;
 

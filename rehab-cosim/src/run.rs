@@ -1,10 +1,11 @@
 //! One co-simulation: unpack and check both FMUs, resolve the parameters, couple them with the
 //! importer's [`Master`] (Gauss–Seidel, or Jacobi) and gather the CSV and the summary.
 
+use crate::contract::PLANT_TO_CONTROLLER;
 use crate::contract::{self, SUPERVISOR_STOP};
+use crate::master::{Coupling, Master, Options};
 use crate::params::{self, Assignment};
 use crate::summary::{Report, Sample, Summary};
-use fmi_import::master::{Coupling, Master, Options, PLANT_TO_CONTROLLER};
 use fmi_import::{Causality, Fmu, Instance, ModelDescription, Status, VarType};
 use std::collections::BTreeMap;
 use std::io::Write;

@@ -1,8 +1,8 @@
 //! rehab-cosim against the importer's own Master loop: the same numbers, about the same speed,
 //! and no per-call trace logging left on (which once made a 280 s run four times slower).
 
-use fmi_import::master::{Master, Options};
 use fmi_import::Fmu;
+use rehab_cosim::master::{Master, Options};
 use std::process::Command;
 use std::time::{Duration, Instant};
 

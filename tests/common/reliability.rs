@@ -175,11 +175,9 @@ pub fn initialize(inst: &Instance) {
     );
 }
 
-/// What the controller reads each step: q1 q2 dq1 dq2 Fh_x Fh_y, as the leg reports them.
-pub const PLANT_TO_CONTROLLER: [&str; 6] = ["q1", "q2", "dq1", "dq2", "Fh_x", "Fh_y"];
-/// What the leg reads each step.
-pub const CONTROLLER_TO_PLANT: [&str; 6] =
-    ["tau1", "tau2", "q_des1", "q_des2", "dq_des1", "dq_des2"];
+/// What the controller reads each step (q1 q2 dq1 dq2 Fh_x Fh_y, as the leg reports them) and
+/// what the leg reads: the coupling's one list.
+pub use rehab_cosim::contract::{CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER};
 
 /// One communication step as the master saw it.
 #[derive(Debug, Clone, Copy)]

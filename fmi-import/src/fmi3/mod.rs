@@ -34,7 +34,6 @@ pub use fmi_sys::fmi3 as ffi;
 
 mod instance;
 mod library;
-pub mod master;
 mod model_description;
 
 pub use instance::{status3, DoStep, FmuState3, Instance3};

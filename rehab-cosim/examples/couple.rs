@@ -17,10 +17,10 @@
 //!   form that reads back to the same bits;
 //! - `end <steps> <warnings>`: the steps run and how many answered fmi2Warning/fmi3Warning.
 
-use fmi_import::fmi3::master::Master3;
 use fmi_import::fmi3::{Fmu3, VarType3};
-use fmi_import::master::{Master, Options};
 use fmi_import::{Causality, Error, Fmu, Status, VarType};
+use rehab_cosim::master::{Master, Options};
+use rehab_cosim::master3::Master3;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

@@ -5,13 +5,8 @@
 //! of the communication point, so the plant steps over [t, t+h] on the controller's outputs at
 //! t, those of its step over [t−h, t] (at the start time, those of initialization).
 
-use crate::{Error, Fmu, Instance, Library, ModelDescription, Status, VarType};
-
-/// Plant outputs that feed controller inputs of the same name.
-pub const PLANT_TO_CONTROLLER: [&str; 6] = ["q1", "q2", "dq1", "dq2", "Fh_x", "Fh_y"];
-/// Controller outputs that feed plant inputs of the same name.
-pub const CONTROLLER_TO_PLANT: [&str; 6] =
-    ["tau1", "tau2", "q_des1", "q_des2", "dq_des1", "dq_des2"];
+use crate::contract::{CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER};
+use fmi_import::{Error, Fmu, Instance, Library, ModelDescription, Status, VarType};
 
 /// A value to set on a parameter before initialization.
 #[derive(Debug, Clone, PartialEq)]

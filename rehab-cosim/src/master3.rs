@@ -3,9 +3,10 @@
 //! recorded columns, the command onto the plant, the plant's step), so that a pair of FMI 3.0
 //! FMUs runs as its FMI 2.0 twins do.
 
-use super::{Fmu3, Instance3, Library3, ModelDescription3, VarType3};
-use crate::master::{Options, CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER};
-use crate::{Error, Status};
+use crate::contract::{CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER};
+use crate::master::Options;
+use fmi_import::fmi3::{Fmu3, Instance3, Library3, ModelDescription3, VarType3};
+use fmi_import::{Error, Status};
 
 /// The recorded variables of one FMU by type, and the columns they go to.
 #[derive(Debug, Default)]
