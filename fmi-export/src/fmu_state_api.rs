@@ -1,23 +1,24 @@
 //! The FMI 2.0 FMU-state calls; bytes: `fmu_state_bytes.rs`; life cycle: `state_machine.rs`.
 //!
 //! fmi2GetFMUstate & co. for every model, built on `FmuModel::snapshot`/`restore` and the
-//! byte format of `fmu_state_bytes.rs`.
+//! byte format of `fmu_state_bytes.rs`, or, for a model that keeps in-memory copies
+//! (`FmuModel::save_copy`/`restore_copy`), on those: then a state is encoded only when the
+//! master serializes it (`fmu_state_bytes::Saved`).
 //!
 //! An `fmi2FMUstate` handed to the master is the address of a `SavedState` owned by the
 //! instance's table. The layer only compares it with the table's keys; it never reads
 //! through a pointer the master gives back.
 
 use super::describe::guid;
-use super::fmu_state_bytes::{self, LayerState, StateError};
+use super::fmu_state_bytes::{self, LayerState, Saved, StateError};
 use super::instance::Instance;
 use super::model::FmuModel;
 use super::state_machine::{Call, FmiState};
 use super::status::Status;
 use super::types::fmi2FMUstate;
 
-pub(crate) struct SavedState {
-    bytes: Vec<u8>,
-}
+/// A saved FMI 2.0 state of a model `M`.
+pub(crate) type SavedState<M> = Saved<M, FmiState>;
 
 fn key(state: fmi2FMUstate) -> usize {
     state as usize
@@ -80,19 +81,19 @@ impl<M: FmuModel> Instance<M> {
         true
     }
 
-    /// Stores `bytes` as a saved state: into `*slot` if it is one of ours (the standard lets
-    /// the FMU reuse it), as a new state if `*slot` is NULL.
-    fn store(&mut self, call: Call, slot: &mut fmi2FMUstate, bytes: Vec<u8>) -> Status {
+    /// Saves the instance into `*slot` if it is one of ours (the standard lets the FMU reuse
+    /// it, and its memory is), as a new state if `*slot` is NULL.
+    fn save_into(&mut self, call: Call, slot: &mut fmi2FMUstate) -> Status {
+        let layer = self.layer_state();
         if slot.is_null() {
-            let mut saved = Box::new(SavedState { bytes });
-            let handle = (&mut *saved as *mut SavedState).cast::<libc::c_void>();
-            self.saved.insert(key(handle), saved);
-            *slot = handle;
+            let mut saved = Box::new(SavedState::<M>::empty());
+            saved.save(guid::<M>, layer, &mut self.model);
+            self.keep(slot, saved);
             return Status::Ok;
         }
         match self.saved.get_mut(&key(*slot)) {
             Some(saved) => {
-                saved.bytes = bytes;
+                saved.save(guid::<M>, layer, &mut self.model);
                 Status::Ok
             }
             None => self.fail(
@@ -102,8 +103,18 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
+    /// Keeps `saved` in the table and hands its address to the master in `*slot`.
+    fn keep(&mut self, slot: &mut fmi2FMUstate, mut saved: Box<SavedState<M>>) {
+        let handle = (&mut *saved as *mut SavedState<M>).cast::<libc::c_void>();
+        self.saved.insert(key(handle), saved);
+        *slot = handle;
+    }
+
     fn saved_len(&mut self, call: Call, state: fmi2FMUstate) -> Option<usize> {
-        let len = self.saved.get(&key(state)).map(|s| s.bytes.len());
+        let len = self
+            .saved
+            .get_mut(&key(state))
+            .map(|s| s.bytes(guid::<M>).len());
         if len.is_none() {
             self.fail(call, StateError::UnknownHandle);
         }
@@ -120,9 +131,7 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         let Some(slot) = state else {
             return self.fail(call, "FMUstate is NULL");
         };
-        let bytes =
-            fmu_state_bytes::encode(guid::<M>(), &self.layer_state(), &self.model.snapshot());
-        self.store(call, slot, bytes)
+        self.save_into(call, slot)
     }
 
     fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Status {
@@ -130,18 +139,26 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         if !self.enter_fmu_state_call(call, false) {
             return Status::Error;
         }
-        let restored = match self.saved.get(&key(state)) {
+        let restored = match self.saved.get_mut(&key(state)) {
             None => Err(StateError::UnknownHandle),
-            Some(saved) => {
-                fmu_state_bytes::decode(guid::<M>(), &saved.bytes).and_then(|(layer, model)| {
-                    let restored = if before_initialization(layer.fmi_state) {
-                        self.model.restore_before_initialization(model)
-                    } else {
-                        self.model.restore(model)
-                    };
-                    restored.map(|()| layer).map_err(StateError::Model)
-                })
-            }
+            Some(saved) => match saved.copy_mut() {
+                // a state that never left the instance: nothing to decode or check
+                Some((layer, copy)) => self
+                    .model
+                    .restore_copy(copy, before_initialization(layer.fmi_state))
+                    .map(|()| layer)
+                    .map_err(StateError::Model),
+                None => fmu_state_bytes::decode(guid::<M>(), saved.bytes(guid::<M>)).and_then(
+                    |(layer, model)| {
+                        let restored = if before_initialization(layer.fmi_state) {
+                            self.model.restore_before_initialization(model)
+                        } else {
+                            self.model.restore(model)
+                        };
+                        restored.map(|()| layer).map_err(StateError::Model)
+                    },
+                ),
+            },
         };
         let layer = match restored {
             Ok(layer) => layer,
@@ -218,8 +235,8 @@ impl<M: FmuModel> FmuStates for Instance<M> {
                 ),
             );
         }
-        if let Some(saved) = self.saved.get(&key(state)) {
-            out.copy_from_slice(&saved.bytes);
+        if let Some(saved) = self.saved.get_mut(&key(state)) {
+            out.copy_from_slice(saved.bytes(guid::<M>));
         }
         Status::Ok
     }
@@ -245,6 +262,20 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         if let Err(message) = fmu_state_bytes::decode::<FmiState>(guid::<M>(), bytes) {
             return self.fail(call, message);
         }
-        self.store(call, slot, bytes.to_vec())
+        let saved = Box::new(SavedState::<M>::of_bytes(bytes.to_vec()));
+        if slot.is_null() {
+            self.keep(slot, saved);
+            return Status::Ok;
+        }
+        match self.saved.get_mut(&key(*slot)) {
+            Some(old) => {
+                **old = *saved;
+                Status::Ok
+            }
+            None => self.fail(
+                call,
+                "*FMUstate is neither NULL nor a state of this instance",
+            ),
+        }
     }
 }

@@ -20,7 +20,7 @@
 //! All numbers little-endian, so a state written on one machine reads on another.
 
 use super::hash::Fnv1a;
-use super::model::ModelError;
+use super::model::{FmuModel, ModelError};
 use std::fmt;
 
 const MAGIC: &[u8; 8] = b"RHBFMUST";
@@ -74,6 +74,67 @@ pub(crate) fn encode<S: StateCode>(guid: &str, layer: &LayerState<S>, model: &[u
     let sum = checksum(&out);
     out.extend_from_slice(&sum.to_le_bytes());
     out
+}
+
+/// A saved FMU state as an instance keeps it, at the address handed to the master. For a model
+/// that keeps copies ([`FmuModel::save_copy`]) GetFMUstate saves the model's copy and the
+/// layer's fields, and the bytes of the format are encoded from them only when the master
+/// first asks for them (SerializedFMUstateSize), then kept: a state that never leaves the
+/// instance is never encoded, checksummed or decoded. Otherwise, and for the states
+/// DeSerializeFMUstate makes, the state is its bytes.
+pub(crate) struct Saved<M, S> {
+    /// the model's copy and the layer's fields at GetFMUstate
+    copy: Option<(LayerState<S>, M)>,
+    /// the state's bytes; empty while a copy's are not encoded yet (a state's never are)
+    bytes: Vec<u8>,
+}
+
+impl<M: FmuModel, S: StateCode> Saved<M, S> {
+    /// A state of the bytes `bytes`, which `decode` accepted.
+    pub(crate) fn of_bytes(bytes: Vec<u8>) -> Self {
+        Saved { copy: None, bytes }
+    }
+
+    /// A state with nothing saved in it yet, for [`Saved::save`].
+    pub(crate) fn empty() -> Self {
+        Saved {
+            copy: None,
+            bytes: Vec::new(),
+        }
+    }
+
+    /// Saves `model` and `layer` (GetFMUstate) into `self`, reusing the memory of the model's
+    /// copy that `self` holds.
+    /// `identity` names the owner the format stores, asked for only if the bytes are written.
+    pub(crate) fn save<I: AsRef<str>>(
+        &mut self,
+        identity: impl FnOnce() -> I,
+        layer: LayerState<S>,
+        model: &mut M,
+    ) {
+        let mut copy = self.copy.take().map(|(_, m)| m);
+        // the bytes of what was saved before are stale either way
+        self.bytes = Vec::new();
+        match (model.save_copy(&mut copy), copy) {
+            (true, Some(m)) => self.copy = Some((layer, m)),
+            _ => self.bytes = encode(identity().as_ref(), &layer, &model.snapshot()),
+        }
+    }
+
+    /// The model's copy and the layer's fields, if the state holds a copy.
+    pub(crate) fn copy_mut(&mut self) -> Option<(LayerState<S>, &mut M)> {
+        self.copy.as_mut().map(|(layer, m)| (*layer, m))
+    }
+
+    /// The state's bytes: those it was made of, or a copy's, encoded now if they are not yet.
+    pub(crate) fn bytes<I: AsRef<str>>(&mut self, identity: impl FnOnce() -> I) -> &[u8] {
+        if self.bytes.is_empty() {
+            if let Some((layer, m)) = &self.copy {
+                self.bytes = encode(identity().as_ref(), layer, &m.snapshot());
+            }
+        }
+        &self.bytes
+    }
 }
 
 /// Why a saved or serialized FMU state is refused. The text (`Display`) is what the layer logs.

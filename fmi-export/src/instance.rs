@@ -72,7 +72,7 @@ pub(crate) struct Instance<M: FmuModel> {
     /// them here means a pointer is only ever looked up, never dereferenced: a stale or
     /// foreign pointer is refused instead of read, and fmi2FreeInstance frees what the
     /// master forgot.
-    pub(super) saved: HashMap<usize, Box<SavedState>>,
+    pub(super) saved: HashMap<usize, Box<SavedState<M>>>,
 }
 
 impl<M: FmuModel> Instance<M> {

@@ -147,4 +147,33 @@ pub trait FmuModel: Sized + Send + 'static {
     fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         self.restore(bytes)
     }
+
+    /// Copies everything `snapshot` would write into `copy`, reusing the memory `copy` already
+    /// holds, for an FMU state that stays in memory: GetFMUstate then costs a copy of the
+    /// model, not its encoding and checksum, and SetFMUstate ([`FmuModel::restore_copy`]) a
+    /// copy back. The bytes are only written if the master serializes the state. Returns
+    /// `false`, the default, for a model that keeps its states as `snapshot`'s bytes only.
+    /// `&mut self` so that a model may lend out its own buffers while it copies the rest; it
+    /// is as it was when this returns.
+    fn save_copy(&mut self, copy: &mut Option<Self>) -> bool {
+        let _ = copy;
+        false
+    }
+
+    /// Restores a copy [`FmuModel::save_copy`] made: exactly what `restore` (or, for a state
+    /// saved before initialization ended, `restore_before_initialization`) does with the bytes
+    /// `snapshot` writes of `copy`, which is what the default does; on `Err` the instance is
+    /// unchanged. `copy` is left as it was.
+    fn restore_copy(
+        &mut self,
+        copy: &mut Self,
+        before_initialization: bool,
+    ) -> Result<(), ModelError> {
+        let bytes = copy.snapshot();
+        if before_initialization {
+            self.restore_before_initialization(&bytes)
+        } else {
+            self.restore(&bytes)
+        }
+    }
 }

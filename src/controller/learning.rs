@@ -107,10 +107,26 @@ pub fn update(
 }
 
 /// K(t−T), D(t−T), τ_c(t−T) for every sample of one period.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Default, Serialize, Deserialize)]
 pub struct LearningBuffer {
     slots: Vec<Learned>,
     sample_time: f64,
+}
+
+// By hand for `clone_from`, which copies into the slots' own allocation: an FMU state saved
+// into or restored from an in-memory copy then allocates nothing (the derived one allocates).
+impl Clone for LearningBuffer {
+    fn clone(&self) -> Self {
+        LearningBuffer {
+            slots: self.slots.clone(),
+            sample_time: self.sample_time,
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.slots.clone_from(&source.slots);
+        self.sample_time = source.sample_time;
+    }
 }
 
 /// The slots of one task period of `period` at `sample_time`: one per sample.

@@ -232,6 +232,19 @@ impl MultiModeController {
         self.table = table;
     }
 
+    /// `self` becomes a copy of `source` (an FMU state saved or restored in memory), the
+    /// learning buffers copied into the memory `self` already holds rather than allocated
+    /// anew: they are 800 kB of the state. `source` lends its buffers out meanwhile and is as
+    /// it was when this returns.
+    pub fn copy_from(&mut self, source: &mut MultiModeController) {
+        let lent = std::mem::take(&mut source.buffer);
+        let mut buffer = std::mem::take(&mut self.buffer);
+        buffer.clone_from(&lent);
+        self.clone_from(source);
+        self.buffer = buffer;
+        source.buffer = lent;
+    }
+
     /// The learning memory's size: one slot of K(t−T), D(t−T), τ_c(t−T) per controller sample
     /// of the task period in force (sized at initialization).
     pub fn learning_slots(&self) -> usize {

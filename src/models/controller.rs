@@ -672,20 +672,7 @@ impl FmuModel for RehabController {
 
     fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let m = self.decode(bytes)?;
-        m.ctrl.validate().map_err(|e| {
-            ModelError::from(e).context("RehabController state holds invalid parameters")
-        })?;
-        let follows = m.ctrl.table().map_or("", |tr| tr.file());
-        if follows != m.trajectory {
-            return Err(ModelError::parameter(
-                "trajectory",
-                format_args!(
-                    "the RehabController state follows the trajectory `{follows}` but names \
-                     `{}`",
-                    m.trajectory
-                ),
-            ));
-        }
+        m.restorable()?;
         *self = m;
         Ok(())
     }
@@ -693,5 +680,69 @@ impl FmuModel for RehabController {
     fn restore_before_initialization(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         *self = self.decode(bytes)?;
         Ok(())
+    }
+
+    fn save_copy(&mut self, copy: &mut Option<Self>) -> bool {
+        match copy {
+            Some(c) => c.copy_state_from(self),
+            None => *copy = Some(self.clone()),
+        }
+        true
+    }
+
+    fn restore_copy(
+        &mut self,
+        copy: &mut Self,
+        before_initialization: bool,
+    ) -> Result<(), ModelError> {
+        if !before_initialization {
+            copy.restorable()?;
+        }
+        self.copy_state_from(copy);
+        Ok(())
+    }
+}
+
+impl RehabController {
+    /// Whether a state saved after initialization may be restored: the checks `restore` makes
+    /// of a decoded state.
+    fn restorable(&self) -> Result<(), ModelError> {
+        self.ctrl.validate().map_err(|e| {
+            ModelError::from(e).context("RehabController state holds invalid parameters")
+        })?;
+        let follows = self.ctrl.table().map_or("", |tr| tr.file());
+        if follows != self.trajectory {
+            return Err(ModelError::parameter(
+                "trajectory",
+                format_args!(
+                    "the RehabController state follows the trajectory `{follows}` but names \
+                     `{}`",
+                    self.trajectory
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `self` becomes what decoding a snapshot of `source` gives ([`RehabController::decode`]):
+    /// every serialized field copied, the learning buffers into the memory `self` holds, the
+    /// fields a state skips as a decoded state has them (this instance's resources folder, no
+    /// table read, no events). `source` is as it was when this returns.
+    fn copy_state_from(&mut self, source: &mut RehabController) {
+        // Naming every field: one added to the struct must be placed here too.
+        let RehabController {
+            ctrl,
+            input,
+            out,
+            trajectory,
+            resources: _,
+            read: _,
+        } = source;
+        self.ctrl.copy_from(ctrl);
+        self.input = *input;
+        self.out = *out;
+        self.out.events = Default::default();
+        self.trajectory.clone_from(trajectory);
+        self.read = None;
     }
 }

@@ -1,7 +1,8 @@
 //! The FMI 3.0 FMU-state calls; bytes: `../fmu_state_bytes.rs`; life cycle: `state_machine.rs`.
 //!
 //! fmi3GetFMUState & co., on `FmuModel::snapshot`/`restore` and the versioned byte format of
-//! `fmu_state_bytes.rs`, the one FMI 2.0 uses. The FMI version is part of the identity the
+//! `fmu_state_bytes.rs`, the one FMI 2.0 uses, or on a model's in-memory copies
+//! (`FmuModel::save_copy`/`restore_copy`) as there: a copy is encoded only when serialized. The FMI version is part of the identity the
 //! format stores in place of the GUID (`FMI 3.0 {…}`), so an FMI 2.0 state is refused by an
 //! FMI 3.0 instance by name, and an FMI 3.0 state by an FMI 2.0 instance as a state of another
 //! model.
@@ -15,6 +16,7 @@ use super::fmi3FMUState;
 use super::instance::{Instance, Saved};
 use super::state_machine::{Call, State};
 use crate::describe::guid;
+use crate::fmu_state_bytes::Saved as SavedState;
 use crate::fmu_state_bytes::{self, LayerState, StateCode};
 use crate::model::FmuModel;
 use crate::status::Status;
@@ -91,17 +93,23 @@ impl<M: FmuModel> Instance<M> {
         true
     }
 
-    fn store(&mut self, call: Call, slot: &mut fmi3FMUState, bytes: Vec<u8>) -> Status {
+    /// Saves the instance into `*slot` if it is one of ours (its memory is reused), as a new
+    /// state if `*slot` is NULL.
+    fn save_into(
+        &mut self,
+        call: Call,
+        slot: &mut fmi3FMUState,
+        layer: LayerState<State>,
+    ) -> Status {
         if slot.is_null() {
-            let mut saved = Box::new(Saved(bytes));
-            let handle = (&mut *saved as *mut Saved).cast::<libc::c_void>();
-            self.saved.insert(key(handle), saved);
-            *slot = handle;
+            let mut saved = Box::new(SavedState::empty());
+            saved.save(identity::<M>, layer, &mut self.model);
+            self.keep(slot, saved);
             return Status::Ok;
         }
         match self.saved.get_mut(&key(*slot)) {
             Some(saved) => {
-                saved.0 = bytes;
+                saved.save(identity::<M>, layer, &mut self.model);
                 Status::Ok
             }
             None => self.fail(
@@ -109,6 +117,13 @@ impl<M: FmuModel> Instance<M> {
                 "*FMUState is neither NULL nor a state of this instance",
             ),
         }
+    }
+
+    /// Keeps `saved` in the table and hands its address to the master in `*slot`.
+    fn keep(&mut self, slot: &mut fmi3FMUState, mut saved: Box<Saved<M>>) {
+        let handle = (&mut *saved as *mut Saved<M>).cast::<libc::c_void>();
+        self.saved.insert(key(handle), saved);
+        *slot = handle;
     }
 
     pub(crate) fn get_fmu_state(&mut self, state: Option<&mut fmi3FMUState>) -> Status {
@@ -126,8 +141,7 @@ impl<M: FmuModel> Instance<M> {
             stop_time: self.stop_time,
             step_size: self.step_size,
         };
-        let bytes = fmu_state_bytes::encode(&identity::<M>(), &layer, &self.model.snapshot());
-        self.store(call, slot, bytes)
+        self.save_into(call, slot, layer)
     }
 
     pub(crate) fn set_fmu_state(&mut self, state: fmi3FMUState) -> Status {
@@ -135,16 +149,24 @@ impl<M: FmuModel> Instance<M> {
         if !self.enter_fmu_state_call(call, false) {
             return Status::Error;
         }
-        let restored = match self.saved.get(&key(state)) {
+        let restored = match self.saved.get_mut(&key(state)) {
             None => Err("FMUState is not a state of this instance (or was freed)".to_string()),
-            Some(saved) => decode::<M>(&saved.0).and_then(|(layer, model)| {
-                let restored = if before_initialization(layer.fmi_state) {
-                    self.model.restore_before_initialization(model)
-                } else {
-                    self.model.restore(model)
-                };
-                restored.map(|()| layer).map_err(|e| e.to_string())
-            }),
+            Some(saved) => match saved.copy_mut() {
+                // a state that never left the instance: nothing to decode or check
+                Some((layer, copy)) => self
+                    .model
+                    .restore_copy(copy, before_initialization(layer.fmi_state))
+                    .map(|()| layer)
+                    .map_err(|e| e.to_string()),
+                None => decode::<M>(saved.bytes(identity::<M>)).and_then(|(layer, model)| {
+                    let restored = if before_initialization(layer.fmi_state) {
+                        self.model.restore_before_initialization(model)
+                    } else {
+                        self.model.restore(model)
+                    };
+                    restored.map(|()| layer).map_err(|e| e.to_string())
+                }),
+            },
         };
         let layer = match restored {
             Ok(layer) => layer,
@@ -183,7 +205,10 @@ impl<M: FmuModel> Instance<M> {
     }
 
     fn saved_len(&mut self, call: Call, state: fmi3FMUState) -> Option<usize> {
-        let len = self.saved.get(&key(state)).map(|s| s.0.len());
+        let len = self
+            .saved
+            .get_mut(&key(state))
+            .map(|s| s.bytes(identity::<M>).len());
         if len.is_none() {
             self.fail(
                 call,
@@ -236,8 +261,8 @@ impl<M: FmuModel> Instance<M> {
                 ),
             );
         }
-        if let Some(saved) = self.saved.get(&key(state)) {
-            out.copy_from_slice(&saved.0);
+        if let Some(saved) = self.saved.get_mut(&key(state)) {
+            out.copy_from_slice(saved.bytes(identity::<M>));
         }
         Status::Ok
     }
@@ -260,6 +285,20 @@ impl<M: FmuModel> Instance<M> {
         if let Err(message) = decode::<M>(bytes) {
             return self.fail(call, message);
         }
-        self.store(call, slot, bytes.to_vec())
+        let saved = Box::new(SavedState::of_bytes(bytes.to_vec()));
+        if slot.is_null() {
+            self.keep(slot, saved);
+            return Status::Ok;
+        }
+        match self.saved.get_mut(&key(*slot)) {
+            Some(old) => {
+                **old = *saved;
+                Status::Ok
+            }
+            None => self.fail(
+                call,
+                "*FMUState is neither NULL nor a state of this instance",
+            ),
+        }
     }
 }

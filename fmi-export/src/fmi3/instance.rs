@@ -19,8 +19,9 @@ use std::ffi::{CStr, CString};
 use std::fmt::Display;
 use std::path::PathBuf;
 
-/// A saved FMU state: the bytes of `fmu_state_bytes.rs`, at the address handed to the master.
-pub(crate) struct Saved(pub(crate) Vec<u8>);
+/// A saved FMI 3.0 state of a model `M` (`fmu_state_bytes::Saved`), at the address handed to
+/// the master.
+pub(crate) type Saved<M> = crate::fmu_state_bytes::Saved<M, State>;
 
 /// The out-arguments of fmi3DoStep.
 pub(crate) struct StepOut<'a> {
@@ -87,7 +88,7 @@ pub(crate) struct Instance<M: FmuModel> {
     pub(super) strings: Vec<CString>,
     /// Saved FMU states by the address handed out, as in the FMI 2.0 layer: a pointer from the
     /// master is only ever looked up, never dereferenced.
-    pub(super) saved: HashMap<usize, Box<Saved>>,
+    pub(super) saved: HashMap<usize, Box<Saved<M>>>,
 }
 
 impl<M: FmuModel> Instance<M> {
