@@ -29,12 +29,21 @@ pub(crate) struct Logger {
     enabled: [bool; LogCategory::ALL.len()],
 }
 
-fn index(category: LogCategory) -> usize {
-    LogCategory::ALL
-        .iter()
-        .position(|c| *c == category)
-        .unwrap_or(LogCategory::ALL.len() - 1)
+/// Where `category` sits in `LogCategory::ALL`; a `const fn`, so that the index of a category
+/// known at compile time (every call trace asks for `logAll`'s) costs nothing per call.
+const fn index(category: LogCategory) -> usize {
+    let mut i = 0;
+    while i < LogCategory::ALL.len() {
+        if LogCategory::ALL[i] as u8 == category as u8 {
+            return i;
+        }
+        i += 1;
+    }
+    LogCategory::ALL.len() - 1
 }
+
+/// `logAll`'s flag, which every call's trace reads.
+const ALL: usize = index(LogCategory::All);
 
 fn category_cstr(category: LogCategory) -> &'static CStr {
     match category {
@@ -66,7 +75,7 @@ impl Logger {
             category,
             LogCategory::StatusError | LogCategory::StatusFatal
         ) || self.enabled[index(category)]
-            || self.enabled[index(LogCategory::All)]
+            || self.enabled[ALL]
     }
 
     /// SetDebugLogging, of either version: `categories` empty means all of them. All names are
@@ -119,8 +128,9 @@ impl Logger {
     }
 
     /// A call trace under `logAll`; formatted only when someone listens.
+    #[inline]
     pub(crate) fn trace<D: fmt::Display>(&self, message: impl FnOnce() -> D) {
-        if self.enabled[index(LogCategory::All)] {
+        if self.enabled[ALL] {
             self.emit(Status::Ok, LogCategory::All, format_args!("{}", message()));
         }
     }

@@ -104,7 +104,17 @@ impl<M: FmuModel> Instance<M> {
     /// causality/variability tables).
     #[inline]
     fn may_set(&self, var: &Variable<M>, vr: u32) -> Result<(), String> {
-        let ok = var.variability != Variability::Constant
+        if self.may_set_ok(var) {
+            Ok(())
+        } else {
+            Err(self.refusal(var, vr))
+        }
+    }
+
+    /// [`Instance::may_set`]'s rule.
+    #[inline]
+    fn may_set_ok(&self, var: &Variable<M>) -> bool {
+        var.variability != Variability::Constant
             && match self.state {
                 FmiState::Instantiated | FmiState::InitializationMode => var.has_start(),
                 _ => {
@@ -112,12 +122,7 @@ impl<M: FmuModel> Instance<M> {
                         || (var.causality == Causality::Parameter
                             && var.variability == Variability::Tunable)
                 }
-            };
-        if ok {
-            Ok(())
-        } else {
-            Err(self.refusal(var, vr))
-        }
+            }
     }
 
     #[cold]
@@ -143,6 +148,44 @@ impl<M: FmuModel> Instance<M> {
                 var.causality.xml_name()
             ),
         }
+    }
+}
+
+impl<M: FmuModel> Instance<M> {
+    /// fmi2SetReal, the call a master makes every step: the checks and writes of
+    /// `set_values` with the value type known, so that neither walk matches it per value.
+    /// `None`, with nothing written, for a call that `set_values` makes itself: one it refuses
+    /// (it names the reason) and one that sets a tunable parameter after initialization
+    /// (with its undo).
+    #[inline]
+    fn set_reals(&mut self, vr: &[u32], v: &[f64]) -> Option<Status> {
+        let table = M::VARIABLES;
+        for (&r, &x) in vr.iter().zip(v) {
+            let var = table.get(r as usize)?;
+            // check_value's rule for a Real, and may_set's
+            let ok = matches!(var.access, Access::Real(_, Some(_)))
+                && (x.is_finite() || var.causality == Causality::Input)
+                && self.may_set_ok(var)
+                && !(var.causality == Causality::Parameter
+                    && var.variability == Variability::Tunable
+                    && self.state == FmiState::StepComplete);
+            if !ok {
+                return None;
+            }
+        }
+        let model = &mut self.model;
+        for (&r, &x) in vr.iter().zip(v) {
+            if let Access::Real(_, Some(set)) = table[r as usize].access {
+                set(model, x);
+            }
+        }
+        if matches!(
+            self.state,
+            FmiState::Instantiated | FmiState::InitializationMode
+        ) {
+            self.model.refresh_outputs();
+        }
+        Some(Status::Ok)
     }
 }
 
@@ -229,6 +272,11 @@ impl<M: FmuModel> Values for Instance<M> {
         };
         if vr.is_empty() {
             return Status::Ok;
+        }
+        if let SetValues::Real(v) = values {
+            if let Some(status) = self.set_reals(vr, v) {
+                return status;
+            }
         }
         // As in `get_values`: check every row, then walk the call again to write, so that no
         // list of rows or writes is allocated per call.

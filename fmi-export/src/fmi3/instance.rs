@@ -118,12 +118,20 @@ impl<M: FmuModel> Instance<M> {
         })
     }
 
-    /// The state check every call starts with.
+    /// The state check every call starts with: inlined into every call, the refusal kept out
+    /// of line (it is the rare path).
+    #[inline]
     pub(super) fn enter(&mut self, call: Call) -> bool {
         self.log.trace(|| call.name());
         if call.allowed_in(self.state) {
             return true;
         }
+        self.refuse(call)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refuse(&mut self, call: Call) -> bool {
         let message = format!(
             "illegal call sequence: {} in state {}",
             call.name(),

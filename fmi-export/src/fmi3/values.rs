@@ -252,6 +252,54 @@ impl<M: FmuModel> Instance<M> {
         Status::Ok
     }
 
+    /// [`Instance::may_set`]'s rule, for the fast path of [`Instance::set_float64s`].
+    #[inline]
+    fn may_set_ok(&self, var: &Variable<M>) -> bool {
+        var.variability != Variability::Constant
+            && match self.state {
+                State::Instantiated | State::InitializationMode => var.has_start(),
+                State::ConfigurationMode => false,
+                _ => {
+                    var.causality == Causality::Input
+                        || (var.causality == Causality::Parameter
+                            && var.variability == Variability::Tunable)
+                }
+            }
+    }
+
+    /// fmi3SetFloat64, the call a master makes every step: the checks and writes of
+    /// `set_values` with the value type known, so that neither walk matches it per value.
+    /// `None`, with nothing written, for a call that `set_values` makes itself: one it refuses
+    /// (it names the reason: `time` is among the refused) and one that sets a tunable
+    /// parameter after initialization (with its undo).
+    #[inline]
+    fn set_float64s(&mut self, vr: &[u32], v: &[f64]) -> Option<Status> {
+        let table = M::VARIABLES;
+        for (&r, &x) in vr.iter().zip(v) {
+            let var = table.get(r as usize)?;
+            // check_value's rule for a Real, and may_set's
+            let ok = matches!(var.access, Access::Real(_, Some(_)))
+                && (x.is_finite() || var.causality == Causality::Input)
+                && self.may_set_ok(var)
+                && !(var.causality == Causality::Parameter
+                    && var.variability == Variability::Tunable
+                    && self.state == State::StepMode);
+            if !ok {
+                return None;
+            }
+        }
+        let model = &mut self.model;
+        for (&r, &x) in vr.iter().zip(v) {
+            if let Access::Real(_, Some(set)) = table[r as usize].access {
+                set(model, x);
+            }
+        }
+        if matches!(self.state, State::Instantiated | State::InitializationMode) {
+            self.model.refresh_outputs();
+        }
+        Some(Status::Ok)
+    }
+
     /// Whether the current state lets the master set `var`.
     fn may_set(&self, var: &Variable<M>, vr: u32) -> Result<(), String> {
         if var.variability == Variability::Constant {
@@ -306,6 +354,11 @@ impl<M: FmuModel> Instance<M> {
         };
         if vr.is_empty() {
             return Status::Ok;
+        }
+        if let Set::Float64(v) = values {
+            if let Some(status) = self.set_float64s(vr, v) {
+                return status;
+            }
         }
         let var_type = values.var_type();
         let values = match values {
