@@ -59,7 +59,34 @@ pub struct Posture {
     pub c12: f64,
 }
 
+/// The sines and cosines of the links' absolute angles q1 and q1 + q2: all the Jacobian needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Links {
+    pub s1: f64,
+    pub c1: f64,
+    pub s12: f64,
+    pub c12: f64,
+}
+
+impl Links {
+    pub fn new(q: &Vector2<f64>) -> Links {
+        let (s1, c1) = libm::sincos(q[0]);
+        let (s12, c12) = libm::sincos(q[0] + q[1]);
+        Links { s1, c1, s12, c12 }
+    }
+}
+
 impl Posture {
+    /// The links' part of the posture.
+    pub fn links(&self) -> Links {
+        Links {
+            s1: self.s1,
+            c1: self.c1,
+            s12: self.s12,
+            c12: self.c12,
+        }
+    }
+
     pub fn new(q: &Vector2<f64>) -> Posture {
         let (s1, c1) = libm::sincos(q[0]);
         let (s2, c2) = libm::sincos(q[1]);
@@ -122,11 +149,17 @@ impl Robot {
 
     /// J(q) = ∂(x, y)/∂q, so that ẋ = J q̇ and τ_h = Jᵀ F_h (Eq 2).
     pub fn jacobian(&self, q: &Vector2<f64>) -> Matrix2<f64> {
-        self.jacobian_at(&Posture::new(q))
+        // sin and cos of q2 alone are not needed: two sincos, not three
+        self.jacobian_of(&Links::new(q))
     }
 
     /// J at a posture whose sines and cosines are known.
     pub fn jacobian_at(&self, a: &Posture) -> Matrix2<f64> {
+        self.jacobian_of(&a.links())
+    }
+
+    /// J from the sines and cosines of the links' angles.
+    pub fn jacobian_of(&self, a: &Links) -> Matrix2<f64> {
         let (s1, c1, s12, c12) = (a.s1, a.c1, a.s12, a.c12);
         Matrix2::new(
             -self.l1 * s1 - self.l2 * s12,

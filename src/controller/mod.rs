@@ -28,7 +28,7 @@ pub mod sample;
 pub mod stop;
 pub mod supervisor;
 
-use crate::dynamics::{max_eigenvalue, min_eigenvalue, Posture};
+use crate::dynamics::{sym_eigenvalues, Posture};
 use crate::trajectory::table::{Limits, TableTrajectory};
 use crate::trajectory::Desired;
 use adaptation::{Regressor, Theta};
@@ -128,6 +128,44 @@ pub struct MultiModeController {
     observer: Observer,
     /// watches the loop for an oscillation that grows, and cuts the gains (adapt only)
     monitor: Monitor,
+    /// the last sample's gains, reused while what they follow from is unchanged
+    #[serde(skip)]
+    gains_memo: GainsMemo,
+}
+
+/// The gains of the last sample and what `loop_gains::gains` computed them from: h, the
+/// monitor's delay, the start's caution and the parameters (any change of which, through
+/// [`MultiModeController::params_mut`], forgets them). Most samples ask for the same gains
+/// again, and the answer costs several `pow` and divisions. Not part of a state (a decoded
+/// controller computes them afresh), and not part of a controller's value: any two compare
+/// equal.
+#[derive(Debug, Clone, Copy, Default)]
+struct GainsMemo(Option<([u64; 4], Gains)>);
+
+impl PartialEq for GainsMemo {
+    fn eq(&self, _: &GainsMemo) -> bool {
+        true
+    }
+}
+
+impl GainsMemo {
+    /// `loop_gains::gains(h, p, seen, start)`, computed only if its arguments changed.
+    fn gains(&mut self, h: f64, p: &Params, seen: f64, start: loop_gains::Start) -> Gains {
+        let key = [
+            h.to_bits(),
+            seen.to_bits(),
+            start.delay.to_bits(),
+            start.weight.to_bits(),
+        ];
+        match self.0 {
+            Some((k, g)) if k == key => g,
+            _ => {
+                let g = loop_gains::gains(h, p, seen, start);
+                self.0 = Some((key, g));
+                g
+            }
+        }
+    }
 }
 
 /// Tolerance for deciding that t has reached a cycle boundary: far below any sample time,
@@ -177,6 +215,7 @@ impl MultiModeController {
             at_bound: 0,
             observer: Observer::default(),
             monitor: Monitor::default(),
+            gains_memo: GainsMemo::default(),
             rates: Rates::new(0.0, &params, 1.0),
             l_last: params.l0,
             buffer: LearningBuffer::default(),
@@ -305,6 +344,7 @@ impl MultiModeController {
     /// Tunable parameters (the interface contract: a, b, c, d, the r-bounds, L0) may change between steps;
     /// the caller validates.
     pub fn params_mut(&mut self) -> &mut Params {
+        self.gains_memo = GainsMemo::default();
         &mut self.params
     }
 
@@ -357,7 +397,9 @@ impl MultiModeController {
             self.monitor.first_answer(age, h, &input.dq);
         }
         let start = self.monitor.start(age, h, &self.params);
-        let gains = loop_gains::gains(h, &self.params, self.monitor.seen(), start);
+        let gains = self
+            .gains_memo
+            .gains(h, &self.params, self.monitor.seen(), start);
         if self.rates.scale() != gains.learn {
             self.rates = Rates::new(self.gamma, &self.params, gains.learn);
         }
@@ -506,6 +548,8 @@ impl MultiModeController {
             }
         }
         self.advance(h, mode, &tau, &tau_h, &x.fh, &d);
+        // both from one hypot
+        let (lambda_min_l, lambda_max_l) = sym_eigenvalues(&law.l);
 
         Command {
             tau,
@@ -520,8 +564,8 @@ impl MultiModeController {
             eta: self.eta,
             gamma: self.gamma,
             e_norm,
-            lambda_min_l: min_eigenvalue(&law.l),
-            lambda_max_l: max_eigenvalue(&law.l),
+            lambda_min_l,
+            lambda_max_l,
             k_norm: law.learned.k.norm(),
             d_norm: law.learned.d.norm(),
             tau_c_norm: law.tau_c.norm(),
@@ -587,6 +631,11 @@ impl MultiModeController {
             p.adaptation.scaled(scale)
         };
         let mask = adaptation::update(&mut self.theta, y, s, h, &gains, &nominal);
+        if mask & !self.at_bound == 0 {
+            // no parameter arrived at a bound this sample: nothing to log
+            self.at_bound = mask;
+            return;
+        }
         let mut logged = mask;
         for i in 0..adaptation::N {
             if mask & !self.at_bound & (1 << i) == 0 {

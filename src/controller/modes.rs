@@ -122,8 +122,13 @@ impl AlphaSmoother {
         } else {
             1.0
         };
-        self.value =
-            self.start_value + (self.target - self.start_value) * libm::sin(x * FRAC_PI_2).powi(2);
+        // At the end of the move sin²(π/2) is exactly 1 in floating point: no need to ask libm.
+        let moved = if x >= 1.0 {
+            1.0
+        } else {
+            libm::sin(x * FRAC_PI_2).powi(2)
+        };
+        self.value = self.start_value + (self.target - self.start_value) * moved;
         self.value
     }
 }

@@ -639,9 +639,10 @@ impl FmuModel for RehabController {
                 self.ctrl.cycle()
             ));
         }
-        let cmd = self.ctrl.step(t, h, &self.input);
+        // Straight into the outputs: the command is 480 bytes, not worth a second copy.
+        self.out = self.ctrl.step(t, h, &self.input);
         let mut outcome = StepOutcome::Ok;
-        for e in cmd.events.iter() {
+        for e in self.out.events.iter() {
             // The supervisor's stops, and gains lowered for a loop slower than declared: what
             // a master must not miss.
             let warns = matches!(
@@ -662,7 +663,6 @@ impl FmuModel for RehabController {
                 log.log(LogCategory::Events, format_args!("{e}"));
             }
         }
-        self.out = cmd;
         outcome
     }
 
