@@ -262,7 +262,15 @@ pub fn update(
     let mut at_bound = 0u16;
     for i in 0..N {
         let grad = y.rows[0][i] * s[0] + y.rows[1][i] * s[1];
-        let v = (th[i] + h * gain[i] * grad).clamp(lo[i], hi[i]);
+        // f64::clamp without its assertion that lo ≤ hi (every bound pair is, by
+        // construction and Params::validate): the same value, NaN included
+        let mut v = th[i] + h * gain[i] * grad;
+        if v < lo[i] {
+            v = lo[i];
+        }
+        if v > hi[i] {
+            v = hi[i];
+        }
         if v <= lo[i] || v >= hi[i] {
             at_bound |= 1 << i;
         }
