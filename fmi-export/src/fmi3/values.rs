@@ -165,10 +165,21 @@ fn unknown(len: usize, vr: u32) -> String {
 impl<M: FmuModel> Instance<M> {
     /// The common checks of a getter or setter: state, NULL arrays, and one value per value
     /// reference (every variable of this FMU is a scalar).
+    /// Inlined into every get and set, the refusals kept out of line.
+    #[inline]
     fn enter_values(&mut self, call: Call, vr: Option<&[u32]>, n_values: Option<usize>) -> bool {
         if !self.enter(call) {
             return false;
         }
+        match (vr, n_values) {
+            (Some(vr), Some(n)) if n == vr.len() => true,
+            _ => self.refuse_values(call, vr, n_values),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refuse_values(&mut self, call: Call, vr: Option<&[u32]>, n_values: Option<usize>) -> bool {
         let Some(vr) = vr else {
             self.fail(call, "valueReferences[] is NULL but nValueReferences > 0");
             return false;
