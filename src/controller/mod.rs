@@ -86,6 +86,40 @@ pub struct Command {
     pub events: Events,
 }
 
+impl Command {
+    /// A command for [`MultiModeController::step_into`] to overwrite: every field is written
+    /// by a step.
+    fn blank() -> Command {
+        let zero = Vector2::zeros();
+        Command {
+            tau: zero,
+            q_des: zero,
+            dq_des: zero,
+            alpha: 0.0,
+            beta: 0.0,
+            mode: Mode::SafetyStop,
+            cycle: 0,
+            r_par: 0.0,
+            r_ort: 0.0,
+            eta: 0.0,
+            gamma: 0.0,
+            e_norm: 0.0,
+            lambda_min_l: 0.0,
+            lambda_max_l: 0.0,
+            k_norm: 0.0,
+            d_norm: 0.0,
+            tau_c_norm: 0.0,
+            dq_h: zero,
+            dq_ref: zero,
+            tau_h: zero,
+            tau_c: zero,
+            fault: None,
+            loop_delay: 0.0,
+            events: Events::default(),
+        }
+    }
+}
+
 /// The controller's learned and running state. Everything the next step depends on is here,
 /// so a snapshot of this struct is a complete FMU state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -390,7 +424,16 @@ impl MultiModeController {
     /// commit what the law must already see (the last trusted sample, the observer's sample,
     /// the cycles' evaluations, and a resume's re-anchored phase and cleared q̇_h).
     pub fn step(&mut self, t: f64, h: f64, input: &Sample) -> Command {
-        let mut events = Events::default();
+        let mut out = Command::blank();
+        self.step_into(t, h, input, &mut out);
+        out
+    }
+
+    /// [`MultiModeController::step`], the command written into `out` (the FMU's outputs), so
+    /// that its 480 bytes are not built in one place and copied to another.
+    pub fn step_into(&mut self, t: f64, h: f64, input: &Sample, out: &mut Command) {
+        out.events = Events::default();
+        let events = &mut out.events;
         let age = t - self.t0;
         if self.params.adapt {
             // before the gains of this sample: the leg's first answer dates the loop's delay
@@ -421,7 +464,7 @@ impl MultiModeController {
         // the posture's sines and cosines, once for the whole sample
         let pose = Posture::new(&x.q);
         self.observe(&sup, &pose, &gains);
-        self.advance_cycles(t, gains.l_max, &mut events);
+        self.advance_cycles(t, gains.l_max, events);
 
         let mut latch = Latch::of(&self.stop);
         let d = self.reference(t, input.resume, &sup, &mut latch);
@@ -533,7 +576,7 @@ impl MultiModeController {
                 Mode::PatientDominant => false,
             };
             if runs && sup.posture_trusted && !saturated && h > 0.0 && h.is_finite() {
-                self.adapt(t, h, y, s, gains.adapt, &mut events);
+                self.adapt(t, h, y, s, gains.adapt, events);
             }
         }
         // The loop's watch: only a trusted posture says how the leg answers the law, and in
@@ -551,32 +594,30 @@ impl MultiModeController {
         // both from one hypot
         let (lambda_min_l, lambda_max_l) = sym_eigenvalues(&law.l);
 
-        Command {
-            tau,
-            q_des: d.q,
-            dq_des: d.dq,
-            alpha: f.alpha,
-            beta: f.beta,
-            mode,
-            cycle: self.cycle,
-            r_par: self.r_par,
-            r_ort: self.r_ort,
-            eta: self.eta,
-            gamma: self.gamma,
-            e_norm,
-            lambda_min_l,
-            lambda_max_l,
-            k_norm: law.learned.k.norm(),
-            d_norm: law.learned.d.norm(),
-            tau_c_norm: law.tau_c.norm(),
-            dq_h: self.dq_h,
-            dq_ref: law.dq_ref,
-            tau_h,
-            tau_c: law.tau_c,
-            fault: latch.fault,
-            loop_delay: loop_gains::loop_delay(h, &self.params, self.monitor.seen()),
-            events,
-        }
+        // Field by field: the events are already in place.
+        out.tau = tau;
+        out.q_des = d.q;
+        out.dq_des = d.dq;
+        out.alpha = f.alpha;
+        out.beta = f.beta;
+        out.mode = mode;
+        out.cycle = self.cycle;
+        out.r_par = self.r_par;
+        out.r_ort = self.r_ort;
+        out.eta = self.eta;
+        out.gamma = self.gamma;
+        out.e_norm = e_norm;
+        out.lambda_min_l = lambda_min_l;
+        out.lambda_max_l = lambda_max_l;
+        out.k_norm = law.learned.k.norm();
+        out.d_norm = law.learned.d.norm();
+        out.tau_c_norm = law.tau_c.norm();
+        out.dq_h = self.dq_h;
+        out.dq_ref = law.dq_ref;
+        out.tau_h = tau_h;
+        out.tau_c = law.tau_c;
+        out.fault = latch.fault;
+        out.loop_delay = loop_gains::loop_delay(h, &self.params, self.monitor.seen());
     }
 
     /// The momentum observer takes the sample (adapt only); an untrusted posture restarts it.

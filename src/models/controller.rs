@@ -639,8 +639,8 @@ impl FmuModel for RehabController {
                 self.ctrl.cycle()
             ));
         }
-        // Straight into the outputs: the command is 480 bytes, not worth a second copy.
-        self.out = self.ctrl.step(t, h, &self.input);
+        // Straight into the outputs: the command is 480 bytes, not worth a copy.
+        self.ctrl.step_into(t, h, &self.input, &mut self.out);
         let mut outcome = StepOutcome::Ok;
         for e in self.out.events.iter() {
             // The supervisor's stops, and gains lowered for a loop slower than declared: what
