@@ -2,9 +2,10 @@
 
     python3 -m venv .venv && .venv/bin/pip install fmpy==0.3.32
     cargo run --release -p fmu-build -- --no-cosim
-    .venv/bin/python benches/fmu_state_fmpy.py [--seconds 12] [--repeat 300]
+    .venv/bin/python benches/fmu_state_fmpy.py [--seconds 12] [--repeat 300] [--fmus target/fmu]
 
-Both archives of target/fmu/ (FMI 2.0) and target/fmu/fmi3/ (FMI 3.0): the controller and the
+Both archives of target/fmu/ (FMI 2.0) and target/fmu/fmi3/ (FMI 3.0), or of another --fmus
+folder: the controller and the
 leg are coupled Gauss-Seidel at 1 ms for --seconds of the paper run (by default into the second
 task cycle, with the learning buffers filled by the first), then, on that state, --repeat times
 each of:
@@ -13,7 +14,8 @@ each of:
 - get, set, free alone (set and free on states taken before the timing);
 - get into the same state again (the standard lets the FMU reuse it);
 - serialize: SerializedFMUstateSize + SerializeFMUstate into a new buffer (fmpy's
-  serializeFMUstate); deserialize: DeSerializeFMUstate into a new state (freed untimed).
+  serializeFMUstate), of one state again and again; get + serialize + free: of a new state
+  each time; deserialize: DeSerializeFMUstate into a new state (freed untimed).
 
 Each figure is the median over the repeats with the 25-75 % quartiles, in milliseconds, from
 time.perf_counter around fmpy's call: the cost of the ctypes call is in it, as it is for a
@@ -77,8 +79,8 @@ def timed(repeat, setup, call, teardown=lambda x: None):
     return quartiles(out)
 
 
-def run(version, seconds, repeat):
-    folder = ROOT / "target" / "fmu" / ("" if version == 2 else "fmi3")
+def run(version, seconds, repeat, fmus):
+    folder = fmus / ("" if version == 2 else "fmi3")
     ctrl, cvr = load(folder / "RehabController.fmu", version, "controller")
     leg, lvr = load(folder / "Leg2Dof.fmu", version, "leg")
     leg_out = [lvr[n] for n in LEG_TO_CONTROLLER]
@@ -124,8 +126,14 @@ def run(version, seconds, repeat):
 
         c._fmu_state_ref = byref(held)
         rows.append(("get into the same state", timed(repeat, none, again)))
+    def get_serialize_free(_):
+        s = get()
+        serialize(s)
+        free(s)
+
     rows += [
         ("serialize", timed(repeat, none, lambda _: serialize(held))),
+        ("get + serialize + free", timed(repeat, none, get_serialize_free)),
         ("deserialize", timed(repeat, none, lambda _: deserialize(bytes_), free)),
     ]
     free(held)
@@ -142,9 +150,10 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=12.0)
     parser.add_argument("--repeat", type=int, default=300)
+    parser.add_argument("--fmus", type=Path, default=ROOT / "target" / "fmu")
     args = parser.parse_args()
     for version in (2, 3):
-        run(version, args.seconds, args.repeat)
+        run(version, args.seconds, args.repeat, args.fmus)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,10 @@
 //! ```
 //!
 //! All numbers little-endian, so a state written on one machine reads on another.
+//!
+//! A model that keeps in-memory copies (`FmuModel::save_copy`) has its GetFMUstate states
+//! encoded in this format only when the master serializes them ([`Saved`]); the bytes are the
+//! same as if they had been encoded at GetFMUstate.
 
 use super::hash::Fnv1a;
 use super::model::{FmuModel, ModelError};
