@@ -28,7 +28,7 @@ pub mod sample;
 pub mod stop;
 pub mod supervisor;
 
-use crate::dynamics::{max_eigenvalue, min_eigenvalue, Posture};
+use crate::dynamics::{sym_eigenvalues, Posture};
 use crate::trajectory::table::{Limits, TableTrajectory};
 use crate::trajectory::Desired;
 use adaptation::{Regressor, Theta};
@@ -86,6 +86,40 @@ pub struct Command {
     pub events: Events,
 }
 
+impl Command {
+    /// A command for [`MultiModeController::step_into`] to overwrite: every field is written
+    /// by a step.
+    fn blank() -> Command {
+        let zero = Vector2::zeros();
+        Command {
+            tau: zero,
+            q_des: zero,
+            dq_des: zero,
+            alpha: 0.0,
+            beta: 0.0,
+            mode: Mode::SafetyStop,
+            cycle: 0,
+            r_par: 0.0,
+            r_ort: 0.0,
+            eta: 0.0,
+            gamma: 0.0,
+            e_norm: 0.0,
+            lambda_min_l: 0.0,
+            lambda_max_l: 0.0,
+            k_norm: 0.0,
+            d_norm: 0.0,
+            tau_c_norm: 0.0,
+            dq_h: zero,
+            dq_ref: zero,
+            tau_h: zero,
+            tau_c: zero,
+            fault: None,
+            loop_delay: 0.0,
+            events: Events::default(),
+        }
+    }
+}
+
 /// The controller's learned and running state. Everything the next step depends on is here,
 /// so a snapshot of this struct is a complete FMU state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -131,6 +165,44 @@ pub struct MultiModeController {
     /// the robot has moved since the run began: until then the run is in the stop it starts
     /// in, whose estimate is the nominal robot's, never yet checked against this leg (law.rs)
     moved: bool,
+    /// the last sample's gains, reused while what they follow from is unchanged
+    #[serde(skip)]
+    gains_memo: GainsMemo,
+}
+
+/// The gains of the last sample and what `loop_gains::gains` computed them from: h, the
+/// monitor's delay, the start's caution and the parameters (any change of which, through
+/// [`MultiModeController::params_mut`], forgets them). Most samples ask for the same gains
+/// again, and the answer costs several `pow` and divisions. Not part of a state (a decoded
+/// controller computes them afresh), and not part of a controller's value: any two compare
+/// equal.
+#[derive(Debug, Clone, Copy, Default)]
+struct GainsMemo(Option<([u64; 4], Gains)>);
+
+impl PartialEq for GainsMemo {
+    fn eq(&self, _: &GainsMemo) -> bool {
+        true
+    }
+}
+
+impl GainsMemo {
+    /// `loop_gains::gains(h, p, seen, start)`, computed only if its arguments changed.
+    fn gains(&mut self, h: f64, p: &Params, seen: f64, start: loop_gains::Start) -> Gains {
+        let key = [
+            h.to_bits(),
+            seen.to_bits(),
+            start.delay.to_bits(),
+            start.weight.to_bits(),
+        ];
+        match self.0 {
+            Some((k, g)) if k == key => g,
+            _ => {
+                let g = loop_gains::gains(h, p, seen, start);
+                self.0 = Some((key, g));
+                g
+            }
+        }
+    }
 }
 
 /// Tolerance for deciding that t has reached a cycle boundary: far below any sample time,
@@ -181,6 +253,7 @@ impl MultiModeController {
             observer: Observer::default(),
             monitor: Monitor::default(),
             moved: false,
+            gains_memo: GainsMemo::default(),
             rates: Rates::new(0.0, &params, 1.0),
             l_last: params.l0,
             buffer: LearningBuffer::default(),
@@ -234,6 +307,19 @@ impl MultiModeController {
     /// before its initialization; `initialize` checks it.
     pub fn set_table(&mut self, table: Option<Arc<TableTrajectory>>) {
         self.table = table;
+    }
+
+    /// `self` becomes a copy of `source` (an FMU state saved or restored in memory), the
+    /// learning buffers copied into the memory `self` already holds rather than allocated
+    /// anew: they are 800 kB of the state. `source` lends its buffers out meanwhile and is as
+    /// it was when this returns.
+    pub fn copy_from(&mut self, source: &mut MultiModeController) {
+        let lent = std::mem::take(&mut source.buffer);
+        let mut buffer = std::mem::take(&mut self.buffer);
+        buffer.clone_from(&lent);
+        self.clone_from(source);
+        self.buffer = buffer;
+        source.buffer = lent;
     }
 
     /// The learning memory's size: one slot of K(t−T), D(t−T), τ_c(t−T) per controller sample
@@ -296,6 +382,7 @@ impl MultiModeController {
     /// Tunable parameters (the interface contract: a, b, c, d, the r-bounds, L0) may change between steps;
     /// the caller validates.
     pub fn params_mut(&mut self) -> &mut Params {
+        self.gains_memo = GainsMemo::default();
         &mut self.params
     }
 
@@ -341,14 +428,25 @@ impl MultiModeController {
     /// commit what the law must already see (the last trusted sample, the observer's sample,
     /// the cycles' evaluations, and a resume's re-anchored phase and cleared q̇_h).
     pub fn step(&mut self, t: f64, h: f64, input: &Sample) -> Command {
-        let mut events = Events::default();
+        let mut out = Command::blank();
+        self.step_into(t, h, input, &mut out);
+        out
+    }
+
+    /// [`MultiModeController::step`], the command written into `out` (the FMU's outputs), so
+    /// that its 480 bytes are not built in one place and copied to another.
+    pub fn step_into(&mut self, t: f64, h: f64, input: &Sample, out: &mut Command) {
+        out.events = Events::default();
+        let events = &mut out.events;
         let age = t - self.t0;
         if self.params.adapt {
             // before the gains of this sample: the leg's first answer dates the loop's delay
             self.monitor.first_answer(age, h, &input.dq);
         }
         let start = self.monitor.start(age, h, &self.params);
-        let gains = loop_gains::gains(h, &self.params, self.monitor.seen(), start);
+        let gains = self
+            .gains_memo
+            .gains(h, &self.params, self.monitor.seen(), start);
         if self.rates.scale() != gains.learn {
             self.rates = Rates::new(self.gamma, &self.params, gains.learn);
         }
@@ -370,7 +468,7 @@ impl MultiModeController {
         // the posture's sines and cosines, once for the whole sample
         let pose = Posture::new(&x.q);
         self.observe(&sup, &pose, &gains);
-        self.advance_cycles(t, gains.l_max, &mut events);
+        self.advance_cycles(t, gains.l_max, events);
 
         let mut latch = Latch::of(&self.stop);
         let d = self.reference(t, input.resume, &sup, &mut latch);
@@ -483,7 +581,7 @@ impl MultiModeController {
                 Mode::PatientDominant => false,
             };
             if runs && sup.posture_trusted && !saturated && h > 0.0 && h.is_finite() {
-                self.adapt(t, h, y, s, gains.adapt, &mut events);
+                self.adapt(t, h, y, s, gains.adapt, events);
             }
         }
         // The loop's watch: only a trusted posture says how the leg answers the law, and in
@@ -498,33 +596,33 @@ impl MultiModeController {
             }
         }
         self.advance(h, mode, &tau, &tau_h, &x.fh, &d);
+        // both from one hypot
+        let (lambda_min_l, lambda_max_l) = sym_eigenvalues(&law.l);
 
-        Command {
-            tau,
-            q_des: d.q,
-            dq_des: d.dq,
-            alpha: f.alpha,
-            beta: f.beta,
-            mode,
-            cycle: self.cycle,
-            r_par: self.r_par,
-            r_ort: self.r_ort,
-            eta: self.eta,
-            gamma: self.gamma,
-            e_norm,
-            lambda_min_l: min_eigenvalue(&law.l),
-            lambda_max_l: max_eigenvalue(&law.l),
-            k_norm: law.learned.k.norm(),
-            d_norm: law.learned.d.norm(),
-            tau_c_norm: law.tau_c.norm(),
-            dq_h: self.dq_h,
-            dq_ref: law.dq_ref,
-            tau_h,
-            tau_c: law.tau_c,
-            fault: latch.fault,
-            loop_delay: loop_gains::loop_delay(h, &self.params, self.monitor.seen()),
-            events,
-        }
+        // Field by field: the events are already in place.
+        out.tau = tau;
+        out.q_des = d.q;
+        out.dq_des = d.dq;
+        out.alpha = f.alpha;
+        out.beta = f.beta;
+        out.mode = mode;
+        out.cycle = self.cycle;
+        out.r_par = self.r_par;
+        out.r_ort = self.r_ort;
+        out.eta = self.eta;
+        out.gamma = self.gamma;
+        out.e_norm = e_norm;
+        out.lambda_min_l = lambda_min_l;
+        out.lambda_max_l = lambda_max_l;
+        out.k_norm = law.learned.k.norm();
+        out.d_norm = law.learned.d.norm();
+        out.tau_c_norm = law.tau_c.norm();
+        out.dq_h = self.dq_h;
+        out.dq_ref = law.dq_ref;
+        out.tau_h = tau_h;
+        out.tau_c = law.tau_c;
+        out.fault = latch.fault;
+        out.loop_delay = loop_gains::loop_delay(h, &self.params, self.monitor.seen());
     }
 
     /// The momentum observer takes the sample (adapt only); an untrusted posture restarts it.
@@ -579,6 +677,11 @@ impl MultiModeController {
             p.adaptation.scaled(scale)
         };
         let mask = adaptation::update(&mut self.theta, y, s, h, &gains, &nominal);
+        if mask & !self.at_bound == 0 {
+            // no parameter arrived at a bound this sample: nothing to log
+            self.at_bound = mask;
+            return;
+        }
         let mut logged = mask;
         for i in 0..adaptation::N {
             if mask & !self.at_bound & (1 << i) == 0 {
