@@ -264,15 +264,32 @@ pub fn supervise(
     p: &Params,
 ) -> Supervised {
     let mut fault = check_inputs(input, p);
+    let Some(found) = &mut fault else {
+        // The common case, said directly, without the general path's checks that cannot
+        // fire (it gives the same, bit for bit): every input finite and within its limit, so
+        // the sanitised sample is the input, the posture is trusted, no speed exceeds dq_max
+        // (no overspeed, whatever `agree` says, and nothing for the clamp of `brake_from` to
+        // change) and the force is kept.
+        return Supervised {
+            x: *input,
+            fault: None,
+            posture_trusted: true,
+            brake_from: input.dq,
+            overspeed: false,
+            before: Before {
+                t,
+                x: *input,
+                believed: true,
+            },
+        };
+    };
     // An angle or a speed beyond its limit is believed when the readings agree with those of
     // a sample that was believed itself: the leg really is there, or really moves that fast
     // (docs/paper-flaws.md). A chain of belief starts only from a sample without a fault, so
     // an angle stuck beyond its limit after a glitch is never believed, however still the
     // leg then is.
     let agree = before.is_some_and(|b| b.believed && agree(&(b.t, b.x), t, input));
-    if let Some(f) = &mut fault {
-        f.believe(agree);
-    }
+    found.believe(agree);
     let overspeed = agree && input.dq.iter().any(|v| v.abs() > p.dq_max);
     let posture_trusted = fault.is_none_or(|f| !f.posture_untrusted());
     let mut x = sanitize(input, last_trusted);
