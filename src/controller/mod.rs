@@ -427,6 +427,9 @@ impl MultiModeController {
     /// the sample, so only the transition commits the new one; the stages before the law
     /// commit what the law must already see (the last trusted sample, the observer's sample,
     /// the cycles' evaluations, and a resume's re-anchored phase and cleared q̇_h).
+    // Inlined, so that the 480-byte command is built where the caller keeps it instead of
+    // being built here and copied out.
+    #[inline]
     pub fn step(&mut self, t: f64, h: f64, input: &Sample) -> Command {
         let mut out = Command::blank();
         self.step_into(t, h, input, &mut out);
