@@ -264,16 +264,11 @@ pub fn update(
         let grad = y.rows[0][i] * s[0] + y.rows[1][i] * s[1];
         // f64::clamp without its assertion that lo ≤ hi (every bound pair is, by
         // construction and Params::validate): the same value, NaN included
-        let mut v = th[i] + h * gain[i] * grad;
-        if v < lo[i] {
-            v = lo[i];
-        }
-        if v > hi[i] {
-            v = hi[i];
-        }
-        if v <= lo[i] || v >= hi[i] {
-            at_bound |= 1 << i;
-        }
+        // (selects and a non-short-circuit `|`, which compile without branches)
+        let v = th[i] + h * gain[i] * grad;
+        let v = if v < lo[i] { lo[i] } else { v };
+        let v = if v > hi[i] { hi[i] } else { v };
+        at_bound |= u16::from((v <= lo[i]) | (v >= hi[i])) << i;
         next[i] = v;
     }
     // The box alone can combine inertias into an M that is not positive definite; such a
