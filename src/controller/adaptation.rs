@@ -215,6 +215,15 @@ impl AdaptParams {
         }
     }
 
+    /// Γ of every parameter, in θ order.
+    fn gains(&self) -> Theta {
+        let mut gain = [0.0; N];
+        for i in 0..N {
+            gain[i] = self.gain(PARAMETERS[i].0);
+        }
+        gain
+    }
+
     /// Γ, and the lower and upper bounds, of every parameter, in θ order.
     fn table(&self, nominal: &Theta) -> (Theta, Theta, Theta) {
         let (mut gain, mut lo, mut hi) = ([0.0; N], [0.0; N], [0.0; N]);
@@ -247,6 +256,28 @@ fn inertia_is_physical(th: &Theta, nominal: &Theta) -> bool {
     th[0] > 2.0 * th[1].abs() && det > 0.1 * det_nominal
 }
 
+/// The nominal estimate and the bounds of the projection around it: what [`update`] needs
+/// beside Γ, and fixed while the parameters are, so that a controller can keep them rather
+/// than compute them every sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    pub nominal: Theta,
+    pub lo: Theta,
+    pub hi: Theta,
+}
+
+impl Bounds {
+    /// The bounds of `p` around the nominal estimate `nominal`.
+    pub fn around(p: &AdaptParams, nominal: &Theta) -> Bounds {
+        let (_, lo, hi) = p.table(nominal);
+        Bounds {
+            nominal: *nominal,
+            lo,
+            hi,
+        }
+    }
+}
+
 /// One sample of θ̂̇ = Γ·Yᵀ·s over h, projected onto the bounds. Returns the bitmask of the
 /// parameters that sit on a bound afterwards.
 pub fn update(
@@ -257,7 +288,21 @@ pub fn update(
     p: &AdaptParams,
     nominal: &Theta,
 ) -> u16 {
-    let (gain, lo, hi) = p.table(nominal);
+    update_within(th, y, s, h, p, &Bounds::around(p, nominal))
+}
+
+/// [`update`] with the bounds known: `b` must be `Bounds::around(p, nominal)` (Γ may be
+/// scaled, for `AdaptParams::scaled` leaves the bounds as they are).
+pub fn update_within(
+    th: &mut Theta,
+    y: &Regressor,
+    s: &Vector2<f64>,
+    h: f64,
+    p: &AdaptParams,
+    b: &Bounds,
+) -> u16 {
+    let (gain, lo, hi) = (p.gains(), &b.lo, &b.hi);
+    let nominal = &b.nominal;
     let mut next = *th;
     let mut at_bound = 0u16;
     for i in 0..N {

@@ -168,6 +168,31 @@ pub struct MultiModeController {
     /// the last sample's gains, reused while what they follow from is unchanged
     #[serde(skip)]
     gains_memo: GainsMemo,
+    /// the estimate's nominal values and bounds, kept while the parameters hold
+    #[serde(skip)]
+    bounds_memo: BoundsMemo,
+}
+
+/// The nominal estimate and the projection's bounds of the parameters (adaptation.rs),
+/// computed at the first sample that needs them and forgotten, like [`GainsMemo`], by any
+/// change of the parameters through [`MultiModeController::params_mut`]. Not part of a
+/// state, nor of a controller's value: any two compare equal.
+#[derive(Debug, Clone, Copy, Default)]
+struct BoundsMemo(Option<adaptation::Bounds>);
+
+impl PartialEq for BoundsMemo {
+    fn eq(&self, _: &BoundsMemo) -> bool {
+        true
+    }
+}
+
+impl BoundsMemo {
+    /// The bounds of `p`, computed only if not known.
+    fn bounds(&mut self, p: &Params) -> &adaptation::Bounds {
+        self.0.get_or_insert_with(|| {
+            adaptation::Bounds::around(&p.adaptation, &adaptation::parameters(&p.robot))
+        })
+    }
 }
 
 /// The gains of the last sample and what `loop_gains::gains` computed them from: h, the
@@ -254,6 +279,7 @@ impl MultiModeController {
             monitor: Monitor::default(),
             moved: false,
             gains_memo: GainsMemo::default(),
+            bounds_memo: BoundsMemo::default(),
             rates: Rates::new(0.0, &params, 1.0),
             l_last: params.l0,
             buffer: LearningBuffer::default(),
@@ -383,6 +409,7 @@ impl MultiModeController {
     /// the caller validates.
     pub fn params_mut(&mut self) -> &mut Params {
         self.gains_memo = GainsMemo::default();
+        self.bounds_memo = BoundsMemo::default();
         &mut self.params
     }
 
@@ -673,13 +700,13 @@ impl MultiModeController {
         events: &mut Events,
     ) {
         let p = &self.params;
-        let nominal = adaptation::parameters(&p.robot);
+        let bounds = self.bounds_memo.bounds(p);
         let gains = if scale == 1.0 {
             p.adaptation
         } else {
             p.adaptation.scaled(scale)
         };
-        let mask = adaptation::update(&mut self.theta, y, s, h, &gains, &nominal);
+        let mask = adaptation::update_within(&mut self.theta, y, s, h, &gains, bounds);
         if mask & !self.at_bound == 0 {
             // no parameter arrived at a bound this sample: nothing to log
             self.at_bound = mask;
@@ -690,7 +717,7 @@ impl MultiModeController {
             if mask & !self.at_bound & (1 << i) == 0 {
                 continue;
             }
-            let (lo, hi) = p.adaptation.bounds(i, &nominal);
+            let (lo, hi) = (bounds.lo[i], bounds.hi[i]);
             let kind = EventKind::EstimateAtBound {
                 index: i,
                 value: self.theta[i],
