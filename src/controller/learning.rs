@@ -168,7 +168,9 @@ impl LearningBuffer {
         if self.slots.is_empty() {
             return None;
         }
-        let i = (phase / self.sample_time + 1e-6).floor().max(0.0) as usize;
+        // `as usize` truncates toward zero and saturates (NaN and anything below 1 to 0),
+        // which is floor(·).max(0) as usize for every value, without floor's library call
+        let i = (phase / self.sample_time + 1e-6) as usize;
         Some(i.min(self.slots.len() - 1))
     }
 
@@ -190,6 +192,34 @@ impl LearningBuffer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The slot of a phase is floor(phase/t_s + 1e-6), at least 0, within the buffer: at the
+    /// edges and beyond them, and for phases that are not numbers.
+    #[test]
+    fn slot_is_the_floor_of_the_phase() {
+        let b = LearningBuffer::new(10.0, 1e-3);
+        let last = b.slots.len() - 1;
+        for (phase, slot) in [
+            (0.0, 0),
+            (-0.0, 0),
+            (-0.5e-3, 0),
+            (-5.0, 0),
+            (0.999e-3, 0),
+            (1e-3, 1),
+            (2.5e-3, 2),
+            (9.999, 9999),
+            (10.0, last),
+            (1e300, last),
+            (f64::INFINITY, last),
+            (f64::NEG_INFINITY, 0),
+            (f64::NAN, 0),
+        ] {
+            let v = phase / 1e-3 + 1e-6;
+            let by_floor = (v.floor().max(0.0) as usize).min(last);
+            assert_eq!(b.index(phase), Some(by_floor), "phase {phase}");
+            assert_eq!(b.index(phase), Some(slot), "phase {phase}");
+        }
+    }
 
     #[test]
     fn gamma_stays_inside_its_range() {
