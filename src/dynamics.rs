@@ -204,7 +204,13 @@ pub fn sym_eigenvalues(a: &Matrix2<f64>) -> (f64, f64) {
     let m = 0.5 * (a[(0, 0)] + a[(1, 1)]);
     let off = 0.5 * (a[(0, 1)] + a[(1, 0)]);
     let half_diff = 0.5 * (a[(0, 0)] - a[(1, 1)]);
-    let r = libm::hypot(half_diff, off);
+    // hypot(x, ±0) is |x|, bit for bit (NaN and infinities included): a diagonal matrix,
+    // which every gain L of the controller is by default, needs no call
+    let r = if off == 0.0 {
+        half_diff.abs()
+    } else {
+        libm::hypot(half_diff, off)
+    };
     (m - r, m + r)
 }
 
@@ -221,6 +227,24 @@ pub fn max_eigenvalue(a: &Matrix2<f64>) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A diagonal matrix's eigenvalues without hypot are those with it, bit for bit.
+    #[test]
+    fn diagonal_eigenvalues_as_hypot_gives_them() {
+        let values = [0.0, -0.0, 4.0, -3.5, 1e-310, 1e300, f64::INFINITY, f64::NAN];
+        for a in values {
+            for d in values {
+                for off in [0.0, -0.0] {
+                    let m = Matrix2::new(a, off, off, d);
+                    let (lo, hi) = sym_eigenvalues(&m);
+                    let c = 0.5 * (a + d);
+                    let r = libm::hypot(0.5 * (a - d), 0.5 * (off + off));
+                    assert_eq!(lo.to_bits(), (c - r).to_bits(), "{a} {d} {off}");
+                    assert_eq!(hi.to_bits(), (c + r).to_bits(), "{a} {d} {off}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn mass_matrix_matches_eq55_by_hand() {
