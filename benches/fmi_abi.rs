@@ -14,6 +14,9 @@
 //! inputs of the stretch are recorded; each timed chunk restores the state (untimed) and
 //! replays the recorded inputs, so every timed step is a real step in that mode.
 
+mod common;
+
+use common::fresh;
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, SamplingMode};
 use fmi_import::fmi3::{Fmu3, FmuState3, Instance3};
 use fmi_import::{Fmu, FmuState, Instance, Library, Status};
@@ -28,7 +31,6 @@ use rehab_fmu::plant::scenario::Scenario;
 use rehab_fmu::report::{Row, COLUMNS};
 use rehab_fmu::sim::{simulate, ClosedLoop};
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 const H: f64 = 1e-3;
@@ -45,72 +47,15 @@ const WINDOWS: [(&str, Mode, u64, usize); 3] = [
     ("patient_dominant", Mode::PatientDominant, 120_000, 4000),
 ];
 
-/// Where cargo builds: `CARGO_TARGET_DIR` when the caller set one (relative to the package,
-/// which is where cargo runs benchmarks), else the package's `target/`.
-fn target_dir() -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"))
-}
-
-/// The newest modification time of the files under `dir`.
-fn newest(dir: &Path) -> std::time::SystemTime {
-    let mut t = std::time::SystemTime::UNIX_EPOCH;
-    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-        let path = entry.path();
-        let m = if path.is_dir() {
-            newest(&path)
-        } else {
-            entry
-                .metadata()
-                .and_then(|m| m.modified())
-                .unwrap_or(std::time::SystemTime::UNIX_EPOCH)
-        };
-        t = t.max(m);
-    }
-    t
-}
-
-/// `path`, refusing an archive older than the sources the in-process figures are built
-/// from (fmu-build packs the library it builds for the glibc baseline, not the one `cargo
-/// bench` builds): timing yesterday's code would be worse than no figure.
-fn fresh(path: PathBuf) -> PathBuf {
-    assert!(
-        path.is_file(),
-        "{} is missing: run `cargo run --release -p fmu-build -- --no-cosim` first",
-        path.display()
-    );
-    let packed = std::fs::metadata(&path).and_then(|m| m.modified());
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let sources = ["src", "fmi-export/src", "fmi-sys/src"]
-        .iter()
-        .map(|d| newest(&root.join(d)))
-        .max()
-        .unwrap_or(std::time::SystemTime::UNIX_EPOCH);
-    if let Ok(packed) = packed {
-        assert!(
-            packed >= sources,
-            "{} is older than its sources: run `cargo run --release -p fmu-build -- --no-cosim` again",
-            path.display()
-        );
-    }
-    path
-}
-
 /// The packaged FMI 2.0 FMU, fresh.
 fn packaged(name: &str) -> Fmu {
-    let path = fresh(target_dir().join("fmu").join(format!("{name}.fmu")));
+    let path = fresh(format!("fmu/{name}.fmu"));
     Fmu::unpack(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// The packaged FMI 3.0 FMU, fresh.
 fn packaged_fmi3(name: &str) -> Fmu3 {
-    let path = fresh(
-        target_dir()
-            .join("fmu")
-            .join("fmi3")
-            .join(format!("{name}.fmu")),
-    );
+    let path = fresh(format!("fmu/fmi3/{name}.fmu"));
     Fmu3::unpack(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 

@@ -27,6 +27,9 @@
 //!
 //! Without valgrind it says so and exits successfully.
 
+mod common;
+
+use common::fresh;
 use fmi_import::fmi3::{Fmu3, Library3};
 use fmi_import::{Fmu, Library, Status};
 use rehab_fmu::controller::params::Params;
@@ -35,64 +38,13 @@ use rehab_fmu::controller::MultiModeController;
 use rehab_fmu::plant::scenario::Scenario;
 use rehab_fmu::sim::ClosedLoop;
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 const H: f64 = 1e-3;
 const INPUTS: [&str; 6] = ["q1", "q2", "dq1", "dq2", "Fh_x", "Fh_y"];
 const OUTPUTS: [&str; 6] = ["tau1", "tau2", "q_des1", "q_des2", "dq_des1", "dq_des2"];
 const VARIANTS: [&str; 3] = ["fmi2", "fmi3", "in_process"];
-
-/// Where cargo builds: `CARGO_TARGET_DIR` when the caller set one, else the package's
-/// `target/`.
-fn target_dir() -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"))
-}
-
-/// The newest modification time of the files under `dir`.
-fn newest(dir: &Path) -> std::time::SystemTime {
-    let mut t = std::time::SystemTime::UNIX_EPOCH;
-    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-        let path = entry.path();
-        let m = if path.is_dir() {
-            newest(&path)
-        } else {
-            entry
-                .metadata()
-                .and_then(|m| m.modified())
-                .unwrap_or(std::time::SystemTime::UNIX_EPOCH)
-        };
-        t = t.max(m);
-    }
-    t
-}
-
-/// `path`, refusing an archive older than the sources it is built from: counting
-/// yesterday's library would be worse than no figure.
-fn fresh(path: PathBuf) -> PathBuf {
-    assert!(
-        path.is_file(),
-        "{} is missing: run `cargo run --release -p fmu-build -- --no-cosim` first",
-        path.display()
-    );
-    let packed = std::fs::metadata(&path)
-        .and_then(|m| m.modified())
-        .expect("the archive's modification time");
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let sources = ["src", "fmi-export/src", "fmi-sys/src"]
-        .iter()
-        .map(|d| newest(&root.join(d)))
-        .max()
-        .unwrap_or(std::time::SystemTime::UNIX_EPOCH);
-    assert!(
-        packed >= sources,
-        "{} is older than its sources: run `cargo run --release -p fmu-build -- --no-cosim` again",
-        path.display()
-    );
-    path
-}
 
 #[inline(always)]
 fn ok(s: Status) {
@@ -120,7 +72,7 @@ fn record(n: usize) -> (Vec<[f64; 6]>, f64) {
 /// The controller through FMI 2.0: the packaged library, or (`rlib`) the same functions
 /// linked into this program, whose symbols callgrind_annotate can name.
 fn drive_fmi2(rlib: bool, inputs: &[[f64; 6]], u: &mut [f64; 6]) {
-    let fmu = Fmu::unpack(fresh(target_dir().join("fmu/RehabController.fmu"))).unwrap();
+    let fmu = Fmu::unpack(fresh("fmu/RehabController.fmu")).unwrap();
     let md = fmu.model_description();
     let vr = |n: &str| md.vr(n).unwrap_or_else(|| panic!("no variable {n}")).0;
     let (vin, vout) = (INPUTS.map(vr), OUTPUTS.map(vr));
@@ -147,7 +99,7 @@ fn drive_fmi2(rlib: bool, inputs: &[[f64; 6]], u: &mut [f64; 6]) {
 
 /// [`drive_fmi2`] through FMI 3.0.
 fn drive_fmi3(rlib: bool, inputs: &[[f64; 6]], u: &mut [f64; 6]) {
-    let fmu = Fmu3::unpack(fresh(target_dir().join("fmu/fmi3/RehabController.fmu"))).unwrap();
+    let fmu = Fmu3::unpack(fresh("fmu/fmi3/RehabController.fmu")).unwrap();
     let md = fmu.model_description();
     let vr = |n: &str| md.vr(n).unwrap_or_else(|| panic!("no variable {n}")).0;
     let (vin, vout) = (INPUTS.map(vr), OUTPUTS.map(vr));
@@ -275,8 +227,8 @@ fn main() {
         return;
     };
     // Refuse a stale archive before spending minutes under valgrind.
-    fresh(target_dir().join("fmu/RehabController.fmu"));
-    fresh(target_dir().join("fmu/fmi3/RehabController.fmu"));
+    fresh("fmu/RehabController.fmu");
+    fresh("fmu/fmi3/RehabController.fmu");
 
     let variants: String = arg(&args, "--variants").unwrap_or_else(|| VARIANTS.join(","));
     let total = from + n2;
