@@ -14,8 +14,8 @@ mod common;
 
 use fmi_import::fmi3::Fmu3;
 use fmi_import::{Fmu, Status};
+use rehab_cosim::master::Master3;
 use rehab_cosim::master::{Master, Options};
-use rehab_cosim::master3::Master3;
 use rehab_fmu::report::{Row, COLUMNS};
 use std::io::BufRead;
 use std::path::Path;

@@ -26,10 +26,14 @@
 //! convenient. For deliberately invalid calls, [`Instance::functions`] and
 //! [`Instance::component`] give the raw function table and component.
 //!
+//! [`CoSimFmu`] and [`CoSimInstance`] are the one face both versions wear for a master of
+//! fixed steps, so that a master is written once for FMI 2.0 and FMI 3.0.
+//!
 //! Every message the FMU logs is recorded per instance
 //! ([`Instance::log_lines`]); setting the environment variable named by
 //! [`ECHO_ENV_VAR`] also echoes them to stderr.
 
+mod cosim;
 mod dynlib;
 mod error;
 pub mod fmi3;
@@ -43,6 +47,7 @@ mod logging;
 mod model_description;
 mod status;
 
+pub use cosim::{Calls, CoSimFmu, CoSimInstance, Kind};
 pub use error::Error;
 pub use fmu::{Fmu, LIBRARY_EXTENSION, PLATFORM};
 pub use instance::{FmuState, Instance};

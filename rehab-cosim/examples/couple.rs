@@ -2,8 +2,8 @@
 //! controller FMU and a leg FMU that follow the rehab-fmu contract, of either FMI version (read
 //! from their descriptions), coupled Gauss–Seidel over their default experiment with this
 //! crate's masters, each loading its binary for the platform this program was built for.
-//! `--set` sets a parameter of the controller before initialization (FMI 2.0 only: the FMI 3.0
-//! master runs the defaults).
+//! `--set` sets a parameter of the controller before initialization. One master drives both
+//! versions.
 //!
 //! A test master: it is cross-built for another platform and run there (under wine or qemu,
 //! see the workspace's `tests/platform_runs.rs`), and what it writes to OUT is compared with
@@ -17,10 +17,9 @@
 //!   form that reads back to the same bits;
 //! - `end <steps> <warnings>`: the steps run and how many answered fmi2Warning/fmi3Warning.
 
-use fmi_import::fmi3::{Fmu3, VarType3};
-use fmi_import::{Causality, Error, Fmu, Status, VarType};
+use fmi_import::fmi3::Fmu3;
+use fmi_import::{CoSimFmu, Error, Fmu, Status};
 use rehab_cosim::master::{Master, Options};
-use rehab_cosim::master3::Master3;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -94,7 +93,7 @@ fn fmi_version(fmu: &Path) -> Result<String, String> {
     Ok(rest[..rest.find('"').unwrap_or(0)].to_string())
 }
 
-/// What a run records, whichever master drove it.
+/// What a run records, of either FMI version.
 struct Record {
     columns: Vec<String>,
     text: String,
@@ -167,44 +166,24 @@ fn options(start: Option<f64>, stop: Option<f64>, step: Option<f64>, cut: Option
     }
 }
 
-/// What the run needs of either version's master.
-trait Coupled {
-    fn done(&self) -> bool;
-    fn step(&mut self, row: &mut [f64]) -> Result<Status, Error>;
-    fn terminate(&self) -> Result<(), Error>;
-}
-
-impl Coupled for Master {
-    fn done(&self) -> bool {
-        Master::done(self)
-    }
-    fn step(&mut self, row: &mut [f64]) -> Result<Status, Error> {
-        Master::step(self, row)
-    }
-    fn terminate(&self) -> Result<(), Error> {
-        Master::terminate(self)
-    }
-}
-
-impl Coupled for Master3 {
-    fn done(&self) -> bool {
-        Master3::done(self)
-    }
-    fn step(&mut self, row: &mut [f64]) -> Result<Status, Error> {
-        Master3::step(self, row)
-    }
-    fn terminate(&self) -> Result<(), Error> {
-        Master3::terminate(self)
-    }
-}
-
-/// Run `master` to its stop time, recording `columns` (see [`Record`]).
-fn record_run(
-    master: &mut impl Coupled,
+/// Runs the pair of one FMI version (`version`, "2.0" or "3.0") over the controller's
+/// default experiment, recording every numeric output of both FMUs (see [`Record`]).
+fn run<F: CoSimFmu>(
+    a: &Args,
     version: &str,
-    columns: Vec<String>,
-    every: u64,
+    unpack: fn(&Path) -> Result<F, Error>,
 ) -> Result<String, String> {
+    let c = unpack(&a.controller).map_err(|e| e.to_string())?;
+    let p = unpack(&a.leg).map_err(|e| e.to_string())?;
+    let mut columns: Vec<String> = c.numeric_outputs().into_iter().map(String::from).collect();
+    columns.extend(p.numeric_outputs().into_iter().map(String::from));
+    let exp = c.default_experiment().unwrap_or_default();
+    let opts = Options {
+        controller_params: a.sets.clone(),
+        ..options(exp.start_time, exp.stop_time, exp.step_size, a.stop)
+    };
+    let names: Vec<&str> = columns.iter().map(String::as_str).collect();
+    let mut master = Master::new(&c, &p, opts, &names).map_err(|e| e.to_string())?;
     let mut row = vec![0.0; columns.len()];
     let mut record = Record::new(fmi_import::fmi3::PLATFORM3, version, columns)?;
     let mut k = 0;
@@ -212,66 +191,19 @@ fn record_run(
         let status = master
             .step(&mut row)
             .map_err(|e| format!("step {k}: {e}"))?;
-        record.step(k, &row, status, every);
+        record.step(k, &row, status, a.every);
         k += 1;
     }
     master.terminate().map_err(|e| e.to_string())?;
     Ok(record.finish(k))
 }
 
-fn run_fmi2(a: &Args) -> Result<String, String> {
-    let c = Fmu::unpack(&a.controller).map_err(|e| e.to_string())?;
-    let p = Fmu::unpack(&a.leg).map_err(|e| e.to_string())?;
-    let outputs = |f: &Fmu| -> Vec<String> {
-        f.model_description()
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Output && v.var_type != VarType::String)
-            .map(|v| v.name.clone())
-            .collect()
-    };
-    let mut columns = outputs(&c);
-    columns.extend(outputs(&p));
-    let exp = c.model_description().default_experiment.unwrap_or_default();
-    let opts = Options {
-        controller_params: a.sets.clone(),
-        ..options(exp.start_time, exp.stop_time, exp.step_size, a.stop)
-    };
-    let names: Vec<&str> = columns.iter().map(String::as_str).collect();
-    let mut master = Master::new(&c, &p, opts, &names).map_err(|e| e.to_string())?;
-    record_run(&mut master, "2.0", columns, a.every)
-}
-
-fn run_fmi3(a: &Args) -> Result<String, String> {
-    let c = Fmu3::unpack(&a.controller).map_err(|e| e.to_string())?;
-    let p = Fmu3::unpack(&a.leg).map_err(|e| e.to_string())?;
-    let outputs = |f: &Fmu3| -> Vec<String> {
-        f.model_description()
-            .variables
-            .iter()
-            .filter(|v| v.causality == "output" && v.var_type != VarType3::String)
-            .map(|v| v.name.clone())
-            .collect()
-    };
-    let mut columns = outputs(&c);
-    columns.extend(outputs(&p));
-    // The FMI 3.0 pair runs the FMI 2.0 pair's experiment: 0–280 s at 1 ms.
-    // (Master3 refuses parameters, with its reason, if `--set` gave any)
-    let opts = Options {
-        controller_params: a.sets.clone(),
-        ..options(None, None, None, a.stop)
-    };
-    let names: Vec<&str> = columns.iter().map(String::as_str).collect();
-    let mut master = Master3::new(&c, &p, opts, &names).map_err(|e| e.to_string())?;
-    record_run(&mut master, "3.0", columns, a.every)
-}
-
 fn main() -> ExitCode {
     let run = || -> Result<(), String> {
         let a = args()?;
         let text = match fmi_version(&a.controller)?.as_str() {
-            "2.0" => run_fmi2(&a)?,
-            v if v.starts_with("3.") => run_fmi3(&a)?,
+            "2.0" => run(&a, "2.0", |path| Fmu::unpack(path))?,
+            v if v.starts_with("3.") => run(&a, "3.0", |path| Fmu3::unpack(path))?,
             v => return Err(format!("fmiVersion {v}: neither 2.0 nor 3.x")),
         };
         std::fs::write(&a.out, text).map_err(|e| format!("{}: {e}", a.out.display()))

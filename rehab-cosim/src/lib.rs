@@ -6,14 +6,13 @@
 //! The library is the binary's engine, public so tests and other tools can drive a run
 //! without a process: [`cli::parse`] reads the arguments, [`run::run`] co-simulates. It is
 //! also the one place where the two FMUs are coupled by the contract's names: the names
-//! ([`contract`]) and the masters of both FMI versions ([`master`], [`master3`]), which
+//! ([`contract`]) and one master for both FMI versions ([`master`]), which
 //! fmu-build, the workspace's tests and its benchmarks drive too; fmi-import, under them,
 //! knows no name of this product.
 
 pub mod cli;
 pub mod contract;
 pub mod master;
-pub mod master3;
 pub mod params;
 pub mod run;
 pub mod summary;

@@ -4,9 +4,13 @@
 //! the plant and steps the plant. Jacobi ([`Coupling::Jacobi`]): both FMUs step on the values
 //! of the communication point, so the plant steps over [t, t+h] on the controller's outputs at
 //! t, those of its step over [t−h, t] (at the start time, those of initialization).
+//!
+//! One master for both FMI versions: it drives the importer's version-neutral face
+//! ([`CoSimFmu`], [`CoSimInstance`]), so a pair of FMI 3.0 FMUs ([`Master3`]) makes the same
+//! calls in the same order as its FMI 2.0 twins ([`Master`]).
 
 use crate::contract::{CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER};
-use fmi_import::{Error, Fmu, Instance, Library, ModelDescription, Status, VarType};
+use fmi_import::{CoSimFmu, CoSimInstance, Error, Kind, Status, VarType};
 
 /// A value to set on a parameter before initialization.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,20 +22,30 @@ pub enum Value {
 }
 
 impl Value {
-    /// Parse `text` as the type the variable declares.
+    /// Parse `text` as the type the FMI 2.0 variable declares.
     pub fn parse(var_type: VarType, text: &str) -> Result<Value, String> {
-        let bad = |e: &dyn std::fmt::Display| format!("`{text}` is not a valid {var_type:?}: {e}");
-        Ok(match var_type {
-            VarType::Real => Value::Real(text.trim().parse().map_err(|e| bad(&e))?),
-            VarType::Integer | VarType::Enumeration => {
-                Value::Integer(text.trim().parse().map_err(|e| bad(&e))?)
-            }
-            VarType::Boolean => match text.trim() {
+        let kind = match var_type {
+            VarType::Real => Kind::Float64,
+            VarType::Integer | VarType::Enumeration => Kind::Int32,
+            VarType::Boolean => Kind::Boolean,
+            VarType::String => Kind::String,
+        };
+        Value::parse_kind(kind, &format!("{var_type:?}"), text)
+    }
+
+    /// Parse `text` as a value of `kind`; `type_name` is the declared type, for the message.
+    fn parse_kind(kind: Kind, type_name: &str, text: &str) -> Result<Value, String> {
+        let bad = |e: &dyn std::fmt::Display| format!("`{text}` is not a valid {type_name}: {e}");
+        Ok(match kind {
+            Kind::Float64 => Value::Real(text.trim().parse().map_err(|e| bad(&e))?),
+            Kind::Int32 => Value::Integer(text.trim().parse().map_err(|e| bad(&e))?),
+            Kind::Boolean => match text.trim() {
                 "true" | "1" => Value::Boolean(true),
                 "false" | "0" => Value::Boolean(false),
                 _ => return Err(bad(&"expected true/false")),
             },
-            VarType::String => Value::String(text.to_string()),
+            Kind::String => Value::String(text.to_string()),
+            Kind::Other => return Err(format!("a {type_name} parameter cannot be set here")),
         })
     }
 }
@@ -59,25 +73,55 @@ struct Group {
 }
 
 impl Group {
-    fn add(&mut self, column: usize, vr: u32, var_type: VarType) {
-        match var_type {
-            VarType::Real => {
+    fn add(&mut self, column: usize, name: &str, vr: u32, kind: Kind) -> Result<(), Error> {
+        match kind {
+            Kind::Float64 => {
                 self.real_vr.push(vr);
                 self.real_at.push(column);
                 self.real.push(0.0);
             }
-            VarType::Integer | VarType::Enumeration => {
+            Kind::Int32 => {
                 self.int_vr.push(vr);
                 self.int_at.push(column);
                 self.int.push(0);
             }
-            VarType::Boolean => {
+            Kind::Boolean => {
                 self.bool_vr.push(vr);
                 self.bool_at.push(column);
                 self.boolean.push(false);
             }
-            VarType::String => {}
+            // A String column stays 0: a row holds numbers.
+            Kind::String => {}
+            Kind::Other => {
+                return Err(Error::Coupling(format!(
+                    "column {column} ({name}): a variable of this type is not recorded"
+                )))
+            }
         }
+        Ok(())
+    }
+
+    /// Reads the group's variables of `inst` into their columns of `row`.
+    fn record<I: CoSimInstance>(&mut self, inst: &I, row: &mut [f64]) -> Result<(), Error> {
+        ok(
+            inst.get_f64(&self.real_vr, &mut self.real),
+            I::CALLS.get_f64,
+        )?;
+        ok(inst.get_i32(&self.int_vr, &mut self.int), I::CALLS.get_i32)?;
+        ok(
+            inst.get_bool(&self.bool_vr, &mut self.boolean),
+            I::CALLS.get_bool,
+        )?;
+        for (&i, &v) in self.real_at.iter().zip(&self.real) {
+            row[i] = v;
+        }
+        for (&i, &v) in self.int_at.iter().zip(&self.int) {
+            row[i] = v as f64;
+        }
+        for (&i, &v) in self.bool_at.iter().zip(&self.boolean) {
+            row[i] = v as i32 as f64;
+        }
+        Ok(())
     }
 }
 
@@ -133,12 +177,13 @@ fn ok(status: Status, function: &'static str) -> Result<(), Error> {
     status.check(function).map(|_| ())
 }
 
-/// The two instances, coupled.
-pub struct Master {
-    // Instances before libraries and unpacked archives: they are freed first.
-    pub controller: Instance,
-    pub plant: Instance,
-    _libraries: (Library, Library),
+/// The two instances of one FMI version, coupled: [`Master`] for FMI 2.0 (the default),
+/// [`Master3`] for FMI 3.0.
+pub struct Master<I: CoSimInstance = fmi_import::Instance> {
+    // Instances before libraries: they are freed first.
+    pub controller: I,
+    pub plant: I,
+    _libraries: (I::Library, I::Library),
     plant_to_controller: Links,
     controller_to_plant: Links,
     groups: [Group; 2],
@@ -149,42 +194,47 @@ pub struct Master {
     k: u64,
 }
 
-fn real_vr(md: &ModelDescription, name: &str, who: &str) -> Result<u32, Error> {
-    match md.vr(name) {
-        Some((vr, VarType::Real)) => Ok(vr),
-        Some((_, t)) => Err(Error::Coupling(format!(
-            "{who}: variable {name} is {t:?}, the contract needs Real"
+/// The master of a pair of FMI 3.0 FMUs.
+pub type Master3 = Master<fmi_import::fmi3::Instance3>;
+
+fn real_vr(fmu: &impl CoSimFmu, name: &str, who: &str) -> Result<u32, Error> {
+    match fmu.lookup(name) {
+        Some((vr, Kind::Float64)) => Ok(vr),
+        Some(_) => Err(Error::Coupling(format!(
+            "{who}: variable {name} is {}, the contract needs Real (Float64)",
+            fmu.type_name(name).unwrap_or_default()
         ))),
         None => Err(Error::Coupling(format!(
             "{who} ({}) has no variable {name} the contract needs",
-            md.model_name
+            fmu.model_name()
         ))),
     }
 }
 
-fn set_params(
-    inst: &Instance,
-    md: &ModelDescription,
+fn set_params<F: CoSimFmu>(
+    inst: &F::Instance,
+    fmu: &F,
     params: &[(String, String)],
 ) -> Result<(), Error> {
+    let model = fmu.model_name();
     for (name, text) in params {
-        let var = md
-            .variable(name)
-            .ok_or_else(|| Error::Coupling(format!("{} has no variable {name}", md.model_name)))?;
-        let vr = [var.value_reference];
-        let value = Value::parse(var.var_type, text)
-            .map_err(|e| Error::Coupling(format!("{}.{name}: {e}", md.model_name)))?;
+        let (vr, kind) = fmu
+            .lookup(name)
+            .ok_or_else(|| Error::Coupling(format!("{model} has no variable {name}")))?;
+        let type_name = fmu.type_name(name).unwrap_or_default();
+        let vr = [vr];
+        let value = Value::parse_kind(kind, &type_name, text)
+            .map_err(|e| Error::Coupling(format!("{model}.{name}: {e}")))?;
         let status = match value {
-            Value::Real(v) => inst.set_real(&vr, &[v]),
-            Value::Integer(v) => inst.set_integer(&vr, &[v]),
-            Value::Boolean(v) => inst.set_boolean(&vr, &[v]),
-            Value::String(v) => inst.set_string(&vr, &[v.as_str()])?,
+            Value::Real(v) => inst.set_f64(&vr, &[v]),
+            Value::Integer(v) => inst.set_i32(&vr, &[v]),
+            Value::Boolean(v) => inst.set_bool(&vr, &[v]),
+            Value::String(v) => inst.set_str(&vr, &[v.as_str()])?,
         };
         if !status.is_success() {
             let log: Vec<String> = inst.take_log().into_iter().map(|l| l.message).collect();
             return Err(Error::Coupling(format!(
-                "{}.{name} = {text} refused ({status:?}): {}",
-                md.model_name,
+                "{model}.{name} = {text} refused ({status:?}): {}",
                 log.join("; ")
             )));
         }
@@ -192,7 +242,7 @@ fn set_params(
     Ok(())
 }
 
-fn init_failure(inst: &Instance, what: &str, status: Status) -> Error {
+fn init_failure(inst: &impl CoSimInstance, what: &str, status: Status) -> Error {
     let log: Vec<String> = inst.take_log().into_iter().map(|l| l.message).collect();
     Error::Coupling(format!(
         "{}: {what} answered {status:?}: {}",
@@ -201,26 +251,35 @@ fn init_failure(inst: &Instance, what: &str, status: Status) -> Error {
     ))
 }
 
-impl Master {
-    /// Load, instantiate, parameterise and initialise both FMUs. `columns` names the variables
-    /// [`Master::step`] records (from either FMU; the controller's first).
-    pub fn new(
-        controller: &Fmu,
-        plant: &Fmu,
+/// The links of `names` from the FMU `from` (`who_from`) to the FMU `to` (`who_to`).
+fn links(
+    names: &[&str],
+    (from, who_from): (&impl CoSimFmu, &str),
+    (to, who_to): (&impl CoSimFmu, &str),
+) -> Result<Links, Error> {
+    let mut links = Links {
+        from: Vec::new(),
+        to: Vec::new(),
+    };
+    for name in names {
+        links.from.push(real_vr(from, name, who_from)?);
+        links.to.push(real_vr(to, name, who_to)?);
+    }
+    Ok(links)
+}
+
+impl<I: CoSimInstance> Master<I> {
+    /// Load, instantiate, parameterise and initialise both FMUs (of one version: [`fmi_import::Fmu`] or
+    /// [`fmi_import::fmi3::Fmu3`]). `columns` names the variables [`Master::step`] records (from either FMU;
+    /// the controller's first).
+    pub fn new<F: CoSimFmu<Instance = I>>(
+        controller: &F,
+        plant: &F,
         options: Options,
         columns: &[&str],
-    ) -> Result<Master, Error> {
-        let cmd = controller.model_description();
-        let pmd = plant.model_description();
-        let clib = controller.load()?;
-        let plib = plant.load()?;
-        let c = clib.instantiate(
-            "controller",
-            &cmd.guid,
-            Some(&controller.resource_uri()),
-            true,
-        )?;
-        let p = plib.instantiate("plant", &pmd.guid, Some(&plant.resource_uri()), true)?;
+    ) -> Result<Master<I>, Error> {
+        let (clib, c) = controller.instantiate("controller")?;
+        let (plib, p) = plant.instantiate("plant")?;
         let cats: &[&str] = if options.log_all {
             &[]
         } else {
@@ -231,12 +290,13 @@ impl Master {
                 "logStatusFatal",
             ]
         };
+        let set_debug_logging = I::CALLS.set_debug_logging;
         if !options.log_all {
-            // Instantiated with loggingOn, every category is on, and fmi2SetDebugLogging with a
+            // Instantiated with loggingOn, every category is on, and SetDebugLogging with a
             // list only switches the listed ones: switch all off first, so that only those
             // log (logAll traces every call, which costs more than the step itself).
-            ok(c.set_debug_logging(false, &[])?, "fmi2SetDebugLogging")?;
-            ok(p.set_debug_logging(false, &[])?, "fmi2SetDebugLogging")?;
+            ok(c.set_debug_logging(false, &[])?, set_debug_logging)?;
+            ok(p.set_debug_logging(false, &[])?, set_debug_logging)?;
             // ... and forget the call traces logged before, which nobody asked for.
             for inst in [&c, &p] {
                 if let Ok(mut lines) = inst.log_handle().lock() {
@@ -244,52 +304,30 @@ impl Master {
                 }
             }
         }
-        ok(c.set_debug_logging(true, cats)?, "fmi2SetDebugLogging")?;
-        ok(p.set_debug_logging(true, cats)?, "fmi2SetDebugLogging")?;
+        ok(c.set_debug_logging(true, cats)?, set_debug_logging)?;
+        ok(p.set_debug_logging(true, cats)?, set_debug_logging)?;
 
-        let mut plant_to_controller = Links {
-            from: Vec::new(),
-            to: Vec::new(),
-        };
-        for name in PLANT_TO_CONTROLLER {
-            plant_to_controller.from.push(real_vr(pmd, name, "plant")?);
-            plant_to_controller
-                .to
-                .push(real_vr(cmd, name, "controller")?);
-        }
-        let mut controller_to_plant = Links {
-            from: Vec::new(),
-            to: Vec::new(),
-        };
-        for name in CONTROLLER_TO_PLANT {
-            controller_to_plant
-                .from
-                .push(real_vr(cmd, name, "controller")?);
-            controller_to_plant.to.push(real_vr(pmd, name, "plant")?);
-        }
+        let (cside, pside) = ((controller, "controller"), (plant, "plant"));
+        let plant_to_controller = links(&PLANT_TO_CONTROLLER, pside, cside)?;
+        let controller_to_plant = links(&CONTROLLER_TO_PLANT, cside, pside)?;
         let mut groups = [Group::default(), Group::default()];
         for (column, name) in columns.iter().enumerate() {
-            let (side, md) = if cmd.variable(name).is_some() {
-                (Side::Controller, cmd)
-            } else {
-                (Side::Plant, pmd)
+            let (side, found) = match controller.lookup(name) {
+                Some(found) => (Side::Controller, Some(found)),
+                None => (Side::Plant, plant.lookup(name)),
             };
-            let (vr, var_type) = md
-                .vr(name)
+            let (vr, kind) = found
                 .ok_or_else(|| Error::Coupling(format!("neither FMU has a variable {name}")))?;
-            groups[side as usize].add(column, vr, var_type);
+            groups[side as usize].add(column, name, vr, kind)?;
         }
 
-        set_params(&c, cmd, &options.controller_params)?;
-        set_params(&p, pmd, &options.plant_params)?;
-        for (inst, _) in [(&c, cmd), (&p, pmd)] {
-            let s = inst.setup_experiment(None, options.start, Some(options.stop));
-            if !s.is_success() {
-                return Err(init_failure(inst, "fmi2SetupExperiment", s));
-            }
-            let s = inst.enter_initialization_mode();
-            if !s.is_success() {
-                return Err(init_failure(inst, "fmi2EnterInitializationMode", s));
+        set_params(&c, controller, &options.controller_params)?;
+        set_params(&p, plant, &options.plant_params)?;
+        for inst in [&c, &p] {
+            if let Err((what, s)) =
+                inst.enter_initialization_mode(options.start, Some(options.stop))
+            {
+                return Err(init_failure(inst, what, s));
             }
         }
         if options.coupling == Coupling::Jacobi {
@@ -298,15 +336,15 @@ impl Master {
             // initialization mode does (libcosim).
             let mut buf = vec![0.0; plant_to_controller.from.len()];
             ok(
-                p.get_real(&plant_to_controller.from, &mut buf),
-                "fmi2GetReal",
+                p.get_f64(&plant_to_controller.from, &mut buf),
+                I::CALLS.get_f64,
             )?;
-            ok(c.set_real(&plant_to_controller.to, &buf), "fmi2SetReal")?;
+            ok(c.set_f64(&plant_to_controller.to, &buf), I::CALLS.set_f64)?;
         }
         for inst in [&c, &p] {
             let s = inst.exit_initialization_mode();
             if !s.is_success() {
-                return Err(init_failure(inst, "fmi2ExitInitializationMode", s));
+                return Err(init_failure(inst, I::CALLS.exit_initialization_mode, s));
             }
         }
         Ok(Master {
@@ -316,7 +354,7 @@ impl Master {
             plant_to_controller,
             controller_to_plant,
             groups,
-            buf_in: vec![0.0; 6],
+            buf_in: vec![0.0; PLANT_TO_CONTROLLER.len().max(CONTROLLER_TO_PLANT.len())],
             held: vec![0.0; CONTROLLER_TO_PLANT.len()],
             options,
             k: 0,
@@ -338,13 +376,14 @@ impl Master {
         } else {
             (&self.plant, &self.controller, &self.plant_to_controller)
         };
-        ok(src.get_real(&links.from, &mut self.buf_in), "fmi2GetReal")?;
-        ok(dst.set_real(&links.to, &self.buf_in), "fmi2SetReal")
+        let buf = &mut self.buf_in[..links.from.len()];
+        ok(src.get_f64(&links.from, buf), I::CALLS.get_f64)?;
+        ok(dst.set_f64(&links.to, buf), I::CALLS.set_f64)
     }
 
     /// One communication step. `row` receives the recorded columns: the plant's outputs at t
     /// and the controller's outputs after its step over [t, t+h] (under Jacobi the plant
-    /// applies those over the next step). Returns the controller's step status (fmi2Warning
+    /// applies those over the next step). Returns the controller's step status (a Warning
     /// when its supervisor stopped the robot).
     pub fn step(&mut self, row: &mut [f64]) -> Result<Status, Error> {
         let t = self.time();
@@ -353,30 +392,30 @@ impl Master {
         if jacobi {
             let from = &self.controller_to_plant.from;
             ok(
-                self.controller.get_real(from, &mut self.held),
-                "fmi2GetReal",
+                self.controller.get_f64(from, &mut self.held),
+                I::CALLS.get_f64,
             )?;
         }
         self.transfer(false)?;
-        let cs = self.controller.do_step(t, h, true);
+        let cs = self.controller.do_step(t, h)?;
         if !cs.is_success() {
             return Err(Error::Status {
-                function: "fmi2DoStep (controller)",
+                function: step_call::<I>(Side::Controller),
                 status: cs,
             });
         }
-        self.record(Side::Controller, row)?;
-        self.record(Side::Plant, row)?;
+        self.groups[Side::Controller as usize].record(&self.controller, row)?;
+        self.groups[Side::Plant as usize].record(&self.plant, row)?;
         if jacobi {
             let to = &self.controller_to_plant.to;
-            ok(self.plant.set_real(to, &self.held), "fmi2SetReal")?;
+            ok(self.plant.set_f64(to, &self.held), I::CALLS.set_f64)?;
         } else {
             self.transfer(true)?;
         }
-        let ps = self.plant.do_step(t, h, true);
+        let ps = self.plant.do_step(t, h)?;
         if !ps.is_success() {
             return Err(Error::Status {
-                function: "fmi2DoStep (plant)",
+                function: step_call::<I>(Side::Plant),
                 status: ps,
             });
         }
@@ -384,33 +423,19 @@ impl Master {
         Ok(cs)
     }
 
-    fn record(&mut self, side: Side, row: &mut [f64]) -> Result<(), Error> {
-        let inst = match side {
-            Side::Controller => &self.controller,
-            Side::Plant => &self.plant,
-        };
-        let g = &mut self.groups[side as usize];
-        ok(inst.get_real(&g.real_vr, &mut g.real), "fmi2GetReal")?;
-        ok(inst.get_integer(&g.int_vr, &mut g.int), "fmi2GetInteger")?;
-        ok(
-            inst.get_boolean(&g.bool_vr, &mut g.boolean),
-            "fmi2GetBoolean",
-        )?;
-        for (&i, &v) in g.real_at.iter().zip(&g.real) {
-            row[i] = v;
-        }
-        for (&i, &v) in g.int_at.iter().zip(&g.int) {
-            row[i] = v as f64;
-        }
-        for (&i, &v) in g.bool_at.iter().zip(&g.boolean) {
-            row[i] = v as i32 as f64;
-        }
-        Ok(())
-    }
-
     /// Terminate both instances.
     pub fn terminate(&self) -> Result<(), Error> {
-        ok(self.controller.terminate(), "fmi2Terminate")?;
-        ok(self.plant.terminate(), "fmi2Terminate")
+        ok(self.controller.terminate(), I::CALLS.terminate)?;
+        ok(self.plant.terminate(), I::CALLS.terminate)
+    }
+}
+
+/// "fmi2DoStep (controller)" and its kin, as static text for [`Error::Status`].
+fn step_call<I: CoSimInstance>(side: Side) -> &'static str {
+    match (I::CALLS.do_step.starts_with("fmi3"), side) {
+        (false, Side::Controller) => "fmi2DoStep (controller)",
+        (false, Side::Plant) => "fmi2DoStep (plant)",
+        (true, Side::Controller) => "fmi3DoStep (controller)",
+        (true, Side::Plant) => "fmi3DoStep (plant)",
     }
 }
