@@ -1,6 +1,7 @@
-//! The paper run through the FMI 3.0 pair is the FMI 2.0 run, bit for bit: RehabController
-//! and Leg2Dof as FMI 3.0 FMUs, coupled by rehab-cosim's FMI 3.0 master (the same calls in the
-//! same order as its FMI 2.0 master: the plant's outputs onto the controller, the
+//! The paper run through the FMI 3.0 pair is the FMI 2.0 run, bit for bit (and so is a slow
+//! Jacobi loop with parameters set, at the end of this file): RehabController
+//! and Leg2Dof as FMI 3.0 FMUs, coupled by rehab-cosim's one master (the same calls in the
+//! same order through either version: the plant's outputs onto the controller, the
 //! controller's step, the recorded columns, the command onto the plant, the plant's step),
 //! step for step next to the FMI 2.0 pair driven by that master, over the whole 280 s; every
 //! column of every row compared with `f64::to_bits`, and the controller's event lines too.
@@ -13,9 +14,8 @@
 mod common;
 
 use fmi_import::fmi3::Fmu3;
-use fmi_import::{Fmu, Status};
-use rehab_cosim::master::Master3;
-use rehab_cosim::master::{Master, Options};
+use fmi_import::{CoSimFmu, CoSimInstance, Fmu, Status};
+use rehab_cosim::master::{Coupling, Master, Master3, Options};
 use rehab_fmu::report::{Row, COLUMNS};
 use std::io::BufRead;
 use std::path::Path;
@@ -59,20 +59,26 @@ fn paper_csv() -> Option<impl Iterator<Item = Vec<u64>>> {
     }))
 }
 
-#[test]
-fn the_fmi3_pair_runs_the_paper_bit_for_bit_as_the_fmi2_pair() {
-    let c2 = common::fmu("RehabController");
-    let p2 = common::fmu("Leg2Dof");
-    let c3 = Fmu3::unpack(common::packaged::packaged_fmi3("RehabController")).unwrap();
-    let p3 = Fmu3::unpack(common::packaged::packaged_fmi3("Leg2Dof")).unwrap();
-    let options = options(&c2);
-    assert_eq!(options.stop, 280.0, "the paper's whole run");
-    let mut m2 = Master::new(&c2, &p2, options.clone(), recorded()).unwrap();
-    let mut m3 = Master3::new(&c3, &p3, options.clone(), recorded()).unwrap();
-    let mut csv = paper_csv();
+/// What a lockstep run of the two pairs saw.
+#[derive(Default)]
+struct Seen {
+    steps: u64,
+    warnings: u64,
+    events: u64,
+    csv_rows: u64,
+    modes: [bool; 3],
+}
+
+/// Steps the FMI 2.0 pair `m2` and the FMI 3.0 pair `m3` side by side to the end, requiring
+/// every column of every row, every step status and every controller event to be the same;
+/// `csv` rows, when given, must match the FMI 3.0 rows they date.
+fn lockstep(
+    m2: &mut Master,
+    m3: &mut Master3,
+    mut csv: Option<impl Iterator<Item = Vec<u64>>>,
+) -> Seen {
     let (mut row2, mut row3): (Row, Row) = ([0.0; 32], [0.0; 32]);
-    let (mut steps, mut warnings, mut events, mut csv_rows) = (0u64, 0u64, 0u64, 0u64);
-    let mut modes = [false; 3];
+    let mut seen = Seen::default();
     let mut pending_csv = csv.as_mut().and_then(Iterator::next);
     while !m2.done() {
         let t = m2.time();
@@ -81,7 +87,7 @@ fn the_fmi3_pair_runs_the_paper_bit_for_bit_as_the_fmi2_pair() {
         let s3 = m3.step(&mut row3[1..]).unwrap();
         (row2[0], row3[0]) = (t, t);
         assert_eq!(s2, s3, "t = {t}: the controller's step status");
-        warnings += u64::from(s3 == Status::Warning);
+        seen.warnings += u64::from(s3 == Status::Warning);
         for (i, name) in COLUMNS.iter().enumerate() {
             assert_eq!(
                 row2[i].to_bits(),
@@ -91,47 +97,112 @@ fn the_fmi3_pair_runs_the_paper_bit_for_bit_as_the_fmi2_pair() {
                 row3[i]
             );
         }
-        let events2: Vec<String> = m2
-            .controller
-            .take_log()
-            .into_iter()
-            .filter(|l| l.category == "logEvents")
-            .map(|l| l.message)
-            .collect();
-        let events3: Vec<String> = m3
-            .controller
-            .take_log()
-            .into_iter()
-            .filter(|l| l.category == "logEvents")
-            .map(|l| l.message)
-            .collect();
+        let events2 = event_lines(m2.controller.take_log());
+        let events3 = event_lines(m3.controller.take_log());
         assert_eq!(events2, events3, "t = {t}: the controller's events");
-        events += events3.len() as u64;
+        seen.events += events3.len() as u64;
         m3.plant.take_log();
         m2.plant.take_log();
-        modes[row3[9] as usize] = true;
+        seen.modes[row3[9] as usize] = true;
         if let Some(expected) = pending_csv.as_ref() {
             if expected[0] == t.to_bits() {
                 let got: Vec<u64> = row3.iter().map(|v| v.to_bits()).collect();
                 assert_eq!(*expected, got, "t = {t}: paper.csv's row");
-                csv_rows += 1;
+                seen.csv_rows += 1;
                 pending_csv = csv.as_mut().and_then(Iterator::next);
             }
         }
-        steps += 1;
+        seen.steps += 1;
     }
-    assert_eq!(steps, 280_000);
-    assert_eq!(modes, [true; 3], "the run goes through every mode");
-    assert!(events >= 6, "mode switches are events: {events}");
     if csv.is_some() {
         assert!(
             pending_csv.is_none(),
             "paper.csv has rows the run did not reach"
         );
-        assert!(csv_rows > 0);
-        eprintln!("{csv_rows} rows of paper.csv compared");
     }
-    eprintln!("{steps} steps, {events} controller events, {warnings} warnings: identical");
     m2.terminate().unwrap();
     m3.terminate().unwrap();
+    seen
+}
+
+/// The messages of the `logEvents` lines of a record.
+fn event_lines(lines: Vec<fmi_import::LogLine>) -> Vec<String> {
+    let events = lines.into_iter().filter(|l| l.category == "logEvents");
+    events.map(|l| l.message).collect()
+}
+
+/// The four archives: the FMI 2.0 controller and leg, then the FMI 3.0 ones.
+fn archives() -> (Fmu, Fmu, Fmu3, Fmu3) {
+    let fmi3 = |name| Fmu3::unpack(common::packaged::packaged_fmi3(name)).unwrap();
+    (
+        common::fmu("RehabController"),
+        common::fmu("Leg2Dof"),
+        fmi3("RehabController"),
+        fmi3("Leg2Dof"),
+    )
+}
+
+#[test]
+fn the_fmi3_pair_runs_the_paper_bit_for_bit_as_the_fmi2_pair() {
+    let (c2, p2, c3, p3) = archives();
+    let options = options(&c2);
+    assert_eq!(options.stop, 280.0, "the paper's whole run");
+    let mut m2 = Master::new(&c2, &p2, options.clone(), recorded()).unwrap();
+    let mut m3 = Master3::new(&c3, &p3, options.clone(), recorded()).unwrap();
+    let csv = paper_csv();
+    let compared_csv = csv.is_some();
+    let seen = lockstep(&mut m2, &mut m3, csv);
+    assert_eq!(seen.steps, 280_000);
+    assert_eq!(seen.modes, [true; 3], "the run goes through every mode");
+    assert!(
+        seen.events >= 6,
+        "mode switches are events: {}",
+        seen.events
+    );
+    if compared_csv {
+        assert!(seen.csv_rows > 0);
+        eprintln!("{} rows of paper.csv compared", seen.csv_rows);
+    }
+    eprintln!(
+        "{} steps, {} controller events, {} warnings: identical",
+        seen.steps, seen.events, seen.warnings
+    );
+}
+
+/// The one master drives both versions alike at a slow loop too: Jacobi at 20 ms, a leg 20 %
+/// heavier than the model with one step of sensor delay, and another safety threshold on the
+/// controller, all set as parameters before initialization through either version's calls.
+#[test]
+fn a_slow_jacobi_loop_with_parameters_is_the_same_through_fmi3_as_through_fmi2() {
+    let (c2, p2, c3, p3) = archives();
+    let set = |pairs: &[(&str, &str)]| -> Vec<(String, String)> {
+        let owned = pairs.iter().map(|(n, v)| (n.to_string(), v.to_string()));
+        owned.collect()
+    };
+    let options = Options {
+        stop: 30.0,
+        step: 0.02,
+        coupling: Coupling::Jacobi,
+        controller_params: set(&[("a", "0.3")]),
+        plant_params: set(&[("m1", "9.6"), ("m2", "9.6"), ("delay_steps", "1")]),
+        ..options(&c2)
+    };
+    let mut m2 = Master::new(&c2, &p2, options.clone(), recorded()).unwrap();
+    let mut m3 = Master3::new(&c3, &p3, options, recorded()).unwrap();
+    // The parameters reached both versions' instances.
+    assert_eq!(parameter(&m2.plant, &p2, "m1"), 9.6);
+    assert_eq!(parameter(&m3.plant, &p3, "m1"), 9.6);
+    assert_eq!(parameter(&m3.controller, &c3, "a"), 0.3);
+    let seen = lockstep(&mut m2, &mut m3, None::<std::iter::Empty<Vec<u64>>>);
+    assert_eq!(seen.steps, 1_500);
+    assert!(seen.modes[0], "the run starts in its stop");
+    assert!(seen.modes[1], "and leaves it for the robot's lead");
+}
+
+/// The Float64 value of the variable called `name`, through either version's face.
+fn parameter<F: CoSimFmu>(inst: &F::Instance, fmu: &F, name: &str) -> f64 {
+    let (vr, _) = fmu.lookup(name).expect("the FMU has the variable");
+    let mut value = [f64::NAN];
+    assert!(inst.get_f64(&[vr], &mut value).is_success());
+    value[0]
 }
