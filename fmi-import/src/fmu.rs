@@ -8,7 +8,7 @@ use std::sync::Arc;
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use crate::error::io_error;
-use crate::loaded::Loaded;
+use crate::loaded::{FunctionTable, Loaded, SharedLibrary};
 use crate::{Error, Library, ModelDescription};
 
 /// This build's row of the platforms the FMUs ship for (fmi-sys's one list of them).
@@ -71,36 +71,41 @@ impl Drop for TempDir {
     }
 }
 
-/// An FMU unpacked into a fresh temporary directory, removed when the
-/// `Fmu` and every [`Library`] and [`crate::Instance`] loaded from it are gone.
+/// An FMU unpacked into a fresh temporary directory, removed when it and every library and
+/// instance loaded from it are gone: the core of both versions' archives ([`Fmu`] for
+/// FMI 2.0, [`crate::fmi3::Fmu3`] for FMI 3.0, each this over its version's description),
+/// which add their version's resources and loading.
 ///
 /// Each unpack is a separate copy of the binary, which the dynamic loader maps
 /// separately: two unpacks of one FMU do not share its global variables,
 /// whereas two [`Library`]s loaded from the same file do.
 #[derive(Debug)]
-pub struct Fmu {
+pub struct Unpacked<D> {
     dir: Arc<TempDir>,
-    model_description: ModelDescription,
+    model_description: D,
     binary: PathBuf,
 }
 
-impl Fmu {
-    /// Unzips `path`, parses its `modelDescription.xml` and works out where
-    /// its binary for this platform should be.
+impl<D> Unpacked<D> {
+    /// Unzips `path`, parses its `modelDescription.xml` with `parse` and works out where its
+    /// binary for this platform should be: `binaries/<folder>/<modelIdentifier>.<ext>`.
     ///
-    /// Entries whose names are absolute or contain `..` are refused rather
-    /// than skipped: such an archive is broken or hostile. A missing binary is
-    /// only reported by [`Fmu::load`], so a source-only FMU can still be
-    /// inspected.
-    pub fn unpack(path: impl AsRef<Path>) -> Result<Fmu, Error> {
-        let path = path.as_ref();
+    /// Entries whose names are absolute or contain `..` are refused rather than skipped:
+    /// such an archive is broken or hostile. A missing binary is only reported when it is
+    /// loaded, so a source-only FMU can still be inspected.
+    pub(crate) fn unpack_with(
+        path: &Path,
+        parse: fn(&str) -> Result<D, Error>,
+        folder: &str,
+        model_identifier: fn(&D) -> &str,
+    ) -> Result<Unpacked<D>, Error> {
         let (dir, xml) = unpack_archive(path)?;
-        let model_description = ModelDescription::parse(&xml)?;
-        let binary = dir.path.join("binaries").join(PLATFORM).join(format!(
+        let model_description = parse(&xml)?;
+        let binary = dir.path.join("binaries").join(folder).join(format!(
             "{}.{LIBRARY_EXTENSION}",
-            model_description.model_identifier
+            model_identifier(&model_description)
         ));
-        Ok(Fmu {
+        Ok(Unpacked {
             dir: Arc::new(dir),
             model_description,
             binary,
@@ -108,7 +113,7 @@ impl Fmu {
     }
 
     /// The parsed `modelDescription.xml`.
-    pub fn model_description(&self) -> &ModelDescription {
+    pub fn model_description(&self) -> &D {
         &self.model_description
     }
 
@@ -117,15 +122,35 @@ impl Fmu {
         &self.dir.path
     }
 
-    /// `binaries/<platform>/<modelIdentifier>.<ext>` inside [`Fmu::dir`]; it
-    /// may not exist.
+    /// `binaries/<platform>/<modelIdentifier>.<ext>` inside [`Unpacked::dir`]; it may not
+    /// exist.
     pub fn binary_path(&self) -> &Path {
         &self.binary
     }
 
+    /// Loads the binary with one version's table. The library keeps the unpacked files
+    /// alive, so the resources stay readable even if the archive is dropped first.
+    pub(crate) fn load_table<F: FunctionTable>(&self) -> Result<SharedLibrary<F>, Error> {
+        Loaded::unpacked(&self.binary, &self.dir).map(SharedLibrary::new)
+    }
+}
+
+/// An FMI 2.0 FMU, unpacked.
+pub type Fmu = Unpacked<ModelDescription>;
+
+impl Fmu {
+    /// Unzips `path`, parses its FMI 2.0 `modelDescription.xml` and works out where its
+    /// binary for this platform should be (under `binaries/`[`PLATFORM`]); see
+    /// [`Unpacked`] for what is refused.
+    pub fn unpack(path: impl AsRef<Path>) -> Result<Fmu, Error> {
+        Unpacked::unpack_with(path.as_ref(), ModelDescription::parse, PLATFORM, |md| {
+            md.model_identifier.as_str()
+        })
+    }
+
     /// The `resources` directory inside [`Fmu::dir`]; it may not exist.
     pub fn resources_dir(&self) -> PathBuf {
-        self.dir.path.join("resources")
+        self.dir().join("resources")
     }
 
     /// The `file://` URI of [`Fmu::resources_dir`], as `fmi2Instantiate`
@@ -137,7 +162,7 @@ impl Fmu {
     /// Loads the binary. The library keeps the unpacked files alive, so the
     /// resources stay readable even if this `Fmu` is dropped first.
     pub fn load(&self) -> Result<Library, Error> {
-        Loaded::unpacked(&self.binary, &self.dir).map(Library::new)
+        self.load_table()
     }
 }
 

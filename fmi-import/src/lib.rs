@@ -49,9 +49,10 @@ mod status;
 
 pub use cosim::{Calls, CoSimFmu, CoSimInstance, Kind};
 pub use error::Error;
-pub use fmu::{Fmu, LIBRARY_EXTENSION, PLATFORM};
+pub use fmu::{Fmu, Unpacked, LIBRARY_EXTENSION, PLATFORM};
 pub use instance::{FmuState, Instance};
 pub use library::Library;
+pub use loaded::{FunctionTable, SharedLibrary};
 pub use logging::{LogLine, LogSink, ECHO_ENV_VAR};
 pub use model_description::{
     Causality, DefaultExperiment, Initial, ModelDescription, ScalarVariable, VarType, Variability,

@@ -1,7 +1,7 @@
-//! A shared library loaded with one FMI version's function table resolved: the core that both
-//! faces ([`crate::Library`], [`crate::fmi3::Library3`]) wrap, so that opening, refusing a
-//! library that lacks functions, driving this process's own table and the one close on drop
-//! are written once.
+//! A shared library loaded with one FMI version's function table resolved: the core of both
+//! faces ([`crate::Library`], [`crate::fmi3::Library3`], each a [`SharedLibrary`] of its
+//! version's table), so that opening, refusing a library that lacks functions, driving this
+//! process's own table, sharing the handle and the one close on drop are written once.
 
 use std::ffi::{c_void, CStr};
 use std::path::{Path, PathBuf};
@@ -11,8 +11,9 @@ use crate::dynlib;
 use crate::fmu::TempDir;
 use crate::Error;
 
-/// One version's function table, as [`Loaded`] resolves it.
-pub(crate) trait FunctionTable: Sized {
+/// One FMI version's function table, as a [`SharedLibrary`] resolves it: implemented for
+/// the FMI 2.0 and the FMI 3.0 tables of `fmi-sys`.
+pub trait FunctionTable: Sized {
     /// The version's `Functions::resolve`.
     ///
     /// # Safety
@@ -121,6 +122,70 @@ impl<F> Loaded<F> {
 
     pub(crate) fn functions(&self) -> &F {
         &self.functions
+    }
+}
+
+/// A loaded FMU binary with one FMI version's functions resolved: [`crate::Library`] (FMI 2.0)
+/// and [`crate::fmi3::Library3`] (FMI 3.0) are this over their version's table, and each adds
+/// its version's calls.
+///
+/// Cloning is cheap and shares the one `dlopen` handle; the library is closed when the last
+/// clone and the last instance made from it are gone.
+///
+/// Loading runs the library's initialisers, and every later call trusts it to implement its
+/// version's C API as specified: only load FMUs you trust.
+#[derive(Debug)]
+pub struct SharedLibrary<F> {
+    inner: Arc<Loaded<F>>,
+}
+
+impl<F> Clone for SharedLibrary<F> {
+    fn clone(&self) -> Self {
+        SharedLibrary {
+            inner: Arc::clone(&self.inner),
+        }
+    }
+}
+
+impl<F: FunctionTable> SharedLibrary<F> {
+    /// Loads a shared library directly (no FMU archive) and resolves every function of the
+    /// version by name; a library missing any of them is refused with the version's error
+    /// ([`Error::MissingSymbols`], [`Error::MissingFmi3Symbols`]) listing all that are missing.
+    pub fn open(path: impl AsRef<Path>) -> Result<SharedLibrary<F>, Error> {
+        Loaded::open(path.as_ref(), None).map(SharedLibrary::new)
+    }
+
+    /// The FMI functions of this very process, driven like a loaded library: the same
+    /// wrappers, logger and records, with nothing to `dlopen`. For an exporter testing its
+    /// own functions in-process (for example the tables `fmi_export::export_fmi2!` and
+    /// `export_fmi3!` build), where a test must see the process's own allocations or cannot
+    /// load a packaged binary.
+    ///
+    /// # Safety
+    ///
+    /// Every pointer in `functions` must be a function of this process with the signature of
+    /// its field, and must implement the version's C API as a loaded library is assumed to.
+    pub unsafe fn in_process(functions: F) -> SharedLibrary<F> {
+        SharedLibrary::new(Loaded::in_process(functions))
+    }
+}
+
+impl<F> SharedLibrary<F> {
+    pub(crate) fn new(loaded: Loaded<F>) -> SharedLibrary<F> {
+        SharedLibrary {
+            inner: Arc::new(loaded),
+        }
+    }
+
+    /// The file that was loaded.
+    pub fn path(&self) -> &Path {
+        self.inner.path()
+    }
+
+    /// The raw function table, for calls the safe API does not offer (deliberately wrong
+    /// arguments, NULL pointers, …).
+    pub fn functions(&self) -> &F {
+        self.inner.functions()
     }
 }
 
