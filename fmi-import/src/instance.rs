@@ -10,6 +10,7 @@ use std::ptr;
 use std::sync::{Arc, Mutex};
 
 use crate::ffi::{self, fmi2Boolean, fmi2Component, fmi2FMUstate, Functions};
+use crate::fmu_state::{self, FmuStateCalls, State};
 use crate::loaded::c_str_to_string;
 use crate::{Error, Library, LogLine, LogSink, Status, StatusKind};
 
@@ -514,128 +515,84 @@ impl Instance {
     /// `fmi2GetFMUstate` into a new state. The state is returned only if the
     /// call succeeded and produced one.
     pub fn get_fmu_state(&self) -> (Status, Option<FmuState<'_>>) {
-        let mut state: fmi2FMUstate = ptr::null_mut();
-        // SAFETY: a NULL *state asks the FMU to allocate a new one.
-        let status = Status::from_raw(unsafe {
-            (self.functions().get_fmu_state)(self.component, &mut state)
-        });
-        (status, self.adopt(status, state))
+        fmu_state::get(self)
     }
 
     /// `fmi2GetFMUstate` overwriting an existing state, as FMI 2.0 allows.
     ///
     /// # Panics
     ///
-    /// If `state` belongs to another instance.
+    /// If `state` belongs to another instance (so for every call on a state).
     pub fn update_fmu_state(&self, state: &mut FmuState<'_>) -> Status {
-        self.assert_owns(state);
-        let mut raw = state.state;
-        // SAFETY: raw is a live state of this instance, which the FMU may
-        // overwrite in place or replace.
-        let status =
-            Status::from_raw(unsafe { (self.functions().get_fmu_state)(self.component, &mut raw) });
-        if !raw.is_null() {
-            state.state = raw;
-        }
-        status
+        fmu_state::update(self, state)
     }
 
     /// `fmi2SetFMUstate`.
-    ///
-    /// # Panics
-    ///
-    /// If `state` belongs to another instance.
     pub fn set_fmu_state(&self, state: &FmuState<'_>) -> Status {
-        self.assert_owns(state);
-        // SAFETY: the state is live and belongs to this instance.
-        Status::from_raw(unsafe { (self.functions().set_fmu_state)(self.component, state.state) })
+        fmu_state::set(self, state)
     }
 
     /// `fmi2FreeFMUstate`, reporting its status (dropping the state frees it
     /// too, silently).
-    ///
-    /// # Panics
-    ///
-    /// If `state` belongs to another instance.
     pub fn free_fmu_state(&self, state: FmuState<'_>) -> Status {
-        self.assert_owns(&state);
-        state.free()
+        fmu_state::free(self, state)
     }
 
     /// `fmi2SerializedFMUstateSize`.
-    ///
-    /// # Panics
-    ///
-    /// If `state` belongs to another instance.
     pub fn serialized_fmu_state_size(&self, state: &FmuState<'_>) -> (Status, usize) {
-        self.assert_owns(state);
-        let mut size = 0;
-        // SAFETY: the state is live and belongs to this instance; size is a
-        // valid place for the answer.
-        let status = unsafe {
-            (self.functions().serialized_fmu_state_size)(self.component, state.state, &mut size)
-        };
-        (Status::from_raw(status), size)
+        fmu_state::size(self, state)
     }
 
     /// `fmi2SerializedFMUstateSize` then `fmi2SerializeFMUstate`. The status
-    /// is the size query's if that failed, else the serialisation's.
-    ///
-    /// # Panics
-    ///
-    /// If `state` belongs to another instance.
+    /// is the size query's if that failed, else the serialisation's; the bytes
+    /// are empty unless both succeed.
     pub fn serialize_fmu_state(&self, state: &FmuState<'_>) -> (Status, Vec<u8>) {
-        let (status, size) = self.serialized_fmu_state_size(state);
-        if !status.is_success() {
-            return (status, Vec::new());
-        }
-        let mut bytes = vec![0u8; size];
-        // SAFETY: bytes has exactly `size` writable bytes; the state is live
-        // and belongs to this instance.
-        let status = Status::from_raw(unsafe {
-            (self.functions().serialize_fmu_state)(
-                self.component,
-                state.state,
-                bytes.as_mut_ptr().cast(),
-                size,
-            )
-        });
-        (status, bytes)
+        fmu_state::serialize(self, state)
     }
 
     /// `fmi2DeSerializeFMUstate` into a new state.
     pub fn deserialize_fmu_state(&self, bytes: &[u8]) -> (Status, Option<FmuState<'_>>) {
-        let mut state: fmi2FMUstate = ptr::null_mut();
-        // SAFETY: bytes is readable for its length; a NULL *state asks the
-        // FMU to allocate a new one.
-        let status = Status::from_raw(unsafe {
-            (self.functions().deserialize_fmu_state)(
-                self.component,
-                bytes.as_ptr().cast(),
-                bytes.len(),
-                &mut state,
-            )
-        });
-        (status, self.adopt(status, state))
+        fmu_state::deserialize(self, bytes)
     }
+}
 
-    /// Takes ownership of a state the FMU produced. After a failed call the
-    /// pointer is not trusted enough to free, so it is left alone.
-    fn adopt(&self, status: Status, state: fmi2FMUstate) -> Option<FmuState<'_>> {
-        (status.is_success() && !state.is_null()).then_some(FmuState {
-            instance: self,
-            state,
+impl FmuStateCalls for Instance {
+    fn instance_name(&self) -> &str {
+        &self.name
+    }
+    unsafe fn raw_get(&self, state: &mut fmi2FMUstate) -> Status {
+        // SAFETY: forwarded contract; the component is live.
+        Status::from_raw(unsafe { (self.functions().get_fmu_state)(self.component, state) })
+    }
+    unsafe fn raw_set(&self, state: fmi2FMUstate) -> Status {
+        // SAFETY: forwarded contract; the component is live.
+        Status::from_raw(unsafe { (self.functions().set_fmu_state)(self.component, state) })
+    }
+    unsafe fn raw_free(&self, state: &mut fmi2FMUstate) -> Status {
+        // SAFETY: forwarded contract; the component is live.
+        Status::from_raw(unsafe { (self.functions().free_fmu_state)(self.component, state) })
+    }
+    unsafe fn raw_size(&self, state: fmi2FMUstate, size: &mut usize) -> Status {
+        // SAFETY: forwarded contract; size is valid for the answer.
+        let f = self.functions().serialized_fmu_state_size;
+        Status::from_raw(unsafe { f(self.component, state, size) })
+    }
+    unsafe fn raw_serialize(&self, state: fmi2FMUstate, bytes: &mut [u8]) -> Status {
+        let f = self.functions().serialize_fmu_state;
+        // SAFETY: forwarded contract; bytes has exactly its length of writable bytes.
+        Status::from_raw(unsafe {
+            f(
+                self.component,
+                state,
+                bytes.as_mut_ptr().cast(),
+                bytes.len(),
+            )
         })
     }
-
-    #[track_caller]
-    fn assert_owns(&self, state: &FmuState<'_>) {
-        assert!(
-            ptr::eq(state.instance, self),
-            "FMU state of instance {:?} used with instance {:?}",
-            state.instance.name,
-            self.name
-        );
+    unsafe fn raw_deserialize(&self, bytes: &[u8], state: &mut fmi2FMUstate) -> Status {
+        let f = self.functions().deserialize_fmu_state;
+        // SAFETY: forwarded contract; bytes is readable for its length.
+        Status::from_raw(unsafe { f(self.component, bytes.as_ptr().cast(), bytes.len(), state) })
     }
 }
 
@@ -650,44 +607,4 @@ impl Drop for Instance {
 
 /// An `fmi2FMUstate` owned by the importer, freed with `fmi2FreeFMUstate` on
 /// drop. It borrows its instance, so it can neither outlive it nor cross threads.
-#[derive(Debug)]
-pub struct FmuState<'a> {
-    instance: &'a Instance,
-    state: fmi2FMUstate,
-}
-
-impl FmuState<'_> {
-    /// The raw pointer, still owned by this value.
-    pub fn as_raw(&self) -> fmi2FMUstate {
-        self.state
-    }
-
-    /// Gives up ownership: the caller must free the pointer (or leak it).
-    pub fn into_raw(self) -> fmi2FMUstate {
-        let state = self.state;
-        std::mem::forget(self);
-        state
-    }
-
-    /// `fmi2FreeFMUstate`, reporting its status.
-    pub fn free(mut self) -> Status {
-        let status = self.free_now();
-        std::mem::forget(self);
-        status
-    }
-
-    fn free_now(&mut self) -> Status {
-        // SAFETY: the state is live, belongs to this instance (which outlives
-        // self) and is freed only here, once.
-        Status::from_raw(unsafe {
-            (self.instance.functions().free_fmu_state)(self.instance.component, &mut self.state)
-        })
-    }
-}
-
-impl Drop for FmuState<'_> {
-    fn drop(&mut self) {
-        // Drop cannot report; callers who care use `free`.
-        let _ = self.free_now();
-    }
-}
+pub type FmuState<'a> = State<'a, Instance>;

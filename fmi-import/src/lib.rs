@@ -40,6 +40,7 @@ pub mod fmi3;
 /// The FMI 2.0 C types and signatures, shared with the exporter.
 pub use fmi_sys::fmi2 as ffi;
 mod fmu;
+mod fmu_state;
 mod instance;
 mod library;
 mod loaded;
@@ -50,6 +51,7 @@ mod status;
 pub use cosim::{Calls, CoSimFmu, CoSimInstance, Kind};
 pub use error::Error;
 pub use fmu::{Fmu, Unpacked, LIBRARY_EXTENSION, PLATFORM};
+pub use fmu_state::{FmuStateCalls, State};
 pub use instance::{FmuState, Instance};
 pub use library::Library;
 pub use loaded::{FunctionTable, SharedLibrary};

@@ -15,6 +15,7 @@ use super::ffi::{
     fmi3String, Functions,
 };
 use super::Library3;
+use crate::fmu_state::{self, FmuStateCalls, State};
 use crate::loaded::c_str_to_string;
 use crate::{Error, LogLine, Status, ECHO_ENV_VAR};
 
@@ -446,95 +447,70 @@ impl Instance3 {
 
     /// `fmi3GetFMUState` into a new state, owned by the returned handle.
     pub fn get_fmu_state(&self) -> (Status, Option<FmuState3<'_>>) {
-        let mut state: fmi3FMUState = ptr::null_mut();
-        // SAFETY: a pointer to a NULL local asks for a new state.
-        let status =
-            status3(unsafe { (self.functions().get_fmu_state)(self.instance, &mut state) });
-        (status, self.adopt(status, state))
+        fmu_state::get(self)
     }
 
     /// `fmi3GetFMUState` into an existing state (the FMU overwrites it).
+    ///
+    /// # Panics
+    ///
+    /// If `state` belongs to another instance (so for every call on a state).
     pub fn update_fmu_state(&self, state: &mut FmuState3<'_>) -> Status {
-        self.assert_owns(state);
-        // SAFETY: the state is live and this instance's.
-        let status =
-            status3(unsafe { (self.functions().get_fmu_state)(self.instance, &mut state.raw) });
-        if state.raw.is_null() {
-            state.freed = true;
-        }
-        status
+        fmu_state::update(self, state)
     }
 
     /// `fmi3SetFMUState`.
     pub fn set_fmu_state(&self, state: &FmuState3<'_>) -> Status {
-        self.assert_owns(state);
-        // SAFETY: the state is live and this instance's.
-        status3(unsafe { (self.functions().set_fmu_state)(self.instance, state.raw) })
+        fmu_state::set(self, state)
     }
 
     /// `fmi3FreeFMUState`, with its status (dropping the state frees it too, silently).
     pub fn free_fmu_state(&self, state: FmuState3<'_>) -> Status {
-        self.assert_owns(&state);
-        state.free()
+        fmu_state::free(self, state)
     }
 
     /// `fmi3SerializedFMUStateSize` then `fmi3SerializeFMUState`; the bytes are empty unless
     /// both succeed.
     pub fn serialize_fmu_state(&self, state: &FmuState3<'_>) -> (Status, Vec<u8>) {
-        self.assert_owns(state);
-        let mut size = 0usize;
-        // SAFETY: the state is live and this instance's; size is a local.
-        let status = status3(unsafe {
-            (self.functions().serialized_fmu_state_size)(self.instance, state.raw, &mut size)
-        });
-        if !status.is_success() {
-            return (status, Vec::new());
-        }
-        let mut bytes = vec![0u8; size];
-        // SAFETY: bytes has exactly size bytes.
-        let status = status3(unsafe {
-            (self.functions().serialize_fmu_state)(
-                self.instance,
-                state.raw,
-                bytes.as_mut_ptr(),
-                size,
-            )
-        });
-        if !status.is_success() {
-            bytes.clear();
-        }
-        (status, bytes)
+        fmu_state::serialize(self, state)
     }
 
     /// `fmi3DeserializeFMUState` into a new state.
     pub fn deserialize_fmu_state(&self, bytes: &[u8]) -> (Status, Option<FmuState3<'_>>) {
-        let mut state: fmi3FMUState = ptr::null_mut();
-        // SAFETY: bytes.len() readable bytes; a NULL local asks for a new state.
-        let status = status3(unsafe {
-            (self.functions().deserialize_fmu_state)(
-                self.instance,
-                bytes.as_ptr(),
-                bytes.len(),
-                &mut state,
-            )
-        });
-        (status, self.adopt(status, state))
+        fmu_state::deserialize(self, bytes)
     }
+}
 
-    fn adopt(&self, status: Status, raw: fmi3FMUState) -> Option<FmuState3<'_>> {
-        (status.is_success() && !raw.is_null()).then_some(FmuState3 {
-            instance: self,
-            raw,
-            freed: false,
-        })
+impl FmuStateCalls for Instance3 {
+    fn instance_name(&self) -> &str {
+        &self.name
     }
-
-    #[track_caller]
-    fn assert_owns(&self, state: &FmuState3<'_>) {
-        assert!(
-            ptr::eq(state.instance, self),
-            "an FMU state belongs to the instance that made it"
-        );
+    unsafe fn raw_get(&self, state: &mut fmi3FMUState) -> Status {
+        // SAFETY: forwarded contract; the instance is live.
+        status3(unsafe { (self.functions().get_fmu_state)(self.instance, state) })
+    }
+    unsafe fn raw_set(&self, state: fmi3FMUState) -> Status {
+        // SAFETY: forwarded contract; the instance is live.
+        status3(unsafe { (self.functions().set_fmu_state)(self.instance, state) })
+    }
+    unsafe fn raw_free(&self, state: &mut fmi3FMUState) -> Status {
+        // SAFETY: forwarded contract; the instance is live.
+        status3(unsafe { (self.functions().free_fmu_state)(self.instance, state) })
+    }
+    unsafe fn raw_size(&self, state: fmi3FMUState, size: &mut usize) -> Status {
+        let f = self.functions().serialized_fmu_state_size;
+        // SAFETY: forwarded contract; size is a valid place for the answer.
+        status3(unsafe { f(self.instance, state, size) })
+    }
+    unsafe fn raw_serialize(&self, state: fmi3FMUState, bytes: &mut [u8]) -> Status {
+        let f = self.functions().serialize_fmu_state;
+        // SAFETY: forwarded contract; bytes has exactly its length of writable bytes.
+        status3(unsafe { f(self.instance, state, bytes.as_mut_ptr(), bytes.len()) })
+    }
+    unsafe fn raw_deserialize(&self, bytes: &[u8], state: &mut fmi3FMUState) -> Status {
+        let f = self.functions().deserialize_fmu_state;
+        // SAFETY: forwarded contract; bytes is readable for its length.
+        status3(unsafe { f(self.instance, bytes.as_ptr(), bytes.len(), state) })
     }
 }
 
@@ -546,41 +522,7 @@ impl Drop for Instance3 {
 }
 
 /// An FMU state of one [`Instance3`], freed with `fmi3FreeFMUState` on drop.
-#[derive(Debug)]
-pub struct FmuState3<'a> {
-    instance: &'a Instance3,
-    raw: fmi3FMUState,
-    freed: bool,
-}
-
-impl FmuState3<'_> {
-    /// The raw `fmi3FMUState`.
-    pub fn as_raw(&self) -> fmi3FMUState {
-        self.raw
-    }
-
-    /// `fmi3FreeFMUState`, with its status.
-    pub fn free(mut self) -> Status {
-        self.free_now()
-    }
-
-    fn free_now(&mut self) -> Status {
-        if self.freed {
-            return Status::Ok;
-        }
-        self.freed = true;
-        // SAFETY: the state is live and its instance too (borrowed by self).
-        status3(unsafe {
-            (self.instance.functions().free_fmu_state)(self.instance.instance, &mut self.raw)
-        })
-    }
-}
-
-impl Drop for FmuState3<'_> {
-    fn drop(&mut self) {
-        let _ = self.free_now();
-    }
-}
+pub type FmuState3<'a> = State<'a, Instance3>;
 
 /// A path as the FMU's C code reads it: its bytes on Unix, UTF-8 on Windows (FMI 3.0's
 /// `resourcePath` is a UTF-8 string).
