@@ -1,8 +1,9 @@
 //! documentation/index.html of an FMU: the model's own prose plus a variable table generated
 //! from the same table as modelDescription.xml, so the two always agree.
 
-use super::describe::{format_real, guid, start_values};
+use super::guid::guid;
 use super::model::FmuModel;
+use super::xml::{format_real, start_values};
 
 pub(crate) fn escape_html(text: &str) -> String {
     let mut out = String::with_capacity(text.len());

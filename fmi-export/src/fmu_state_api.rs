@@ -9,8 +9,8 @@
 //! instance's table. The layer only compares it with the table's keys; it never reads
 //! through a pointer the master gives back.
 
-use super::describe::guid;
 use super::fmu_state_bytes::{self, LayerState, Saved, StateError};
+use super::guid::guid;
 use super::instance::Instance;
 use super::model::FmuModel;
 use super::state_machine::{Call, FmiState};

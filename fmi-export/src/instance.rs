@@ -5,8 +5,8 @@
 //! `state_machine.rs` for what is still allowed there), and no refused call changes a value, the
 //! time or the model: each call checks everything before it writes anything.
 
-use super::describe::guid;
 use super::fmu_state_api::{FmuStates, SavedState};
+use super::guid::guid;
 use super::log::Logger;
 use super::model::{FmuModel, ModelError, StepOutcome};
 use super::state_machine::{Call, FmiState};

@@ -28,6 +28,7 @@ pub mod fmi3;
 mod fmu_state_api;
 mod fmu_state_bytes;
 pub mod functions;
+mod guid;
 mod hash;
 mod instance;
 mod instantiate;
@@ -37,12 +38,14 @@ mod png;
 mod registry;
 mod state_machine;
 pub mod status;
+mod table_check;
 pub mod terminals;
 mod time;
 pub mod types;
 mod uri;
 mod values;
 pub mod variables;
+mod xml;
 
 #[cfg(test)]
 mod tests;

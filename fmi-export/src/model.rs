@@ -2,7 +2,7 @@
 //! life-cycle hooks. Everything FMI-specific (states, pointers, value-reference checks, the
 //! logger) stays in the layer; a model only does its own work.
 
-use super::describe::Guid;
+use super::guid::Guid;
 use super::variables::{LogCategory, Unit, Variable};
 use std::fmt;
 use std::path::Path;

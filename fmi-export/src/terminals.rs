@@ -7,10 +7,10 @@
 //! each terminal where the XML puts it, in its colour, wired to the block's centre. The PNG bytes
 //! depend on nothing but the table and the groups, so rebuilding gives the same archive.
 
-use super::describe::format_real;
 use super::model::FmuModel;
 use super::png;
 use super::variables::Causality;
+use super::xml::format_real;
 
 /// A terminal: variables a tool should connect together, matched by name (`plug`).
 #[derive(Debug, Clone, Copy)]

@@ -1,5 +1,5 @@
 //! modelDescription.xml for FMI 3.0, from the same `M::INFO` and `M::VARIABLES` as the FMI 2.0
-//! one (`crate::describe`), with the same checks, start values, units and log categories.
+//! one (`crate::describe`), with the same checks (`crate::table_check`) and writer (`crate::xml`), start values, units and log categories.
 //!
 //! What differs: every variable is an element named by its type (`<Float64>`, `<Int32>`,
 //! `<Boolean>`, `<String>` whose start is a `<Start value=…/>` child); the GUID is the
@@ -8,12 +8,14 @@
 //! its FMI 2.0 value reference; `ModelStructure` names variables by value reference.
 
 use super::values::{time_vr, type_name, TIME_DESCRIPTION, TIME_NAME};
-use crate::describe::{
-    check_variables, flag, format_real, guid, is_initial_unknown, start_values,
-    write_units_categories_experiment, DescribeError, Xml,
-};
+use crate::guid::guid;
 use crate::model::FmuModel;
+use crate::table_check::check_variables;
 use crate::variables::{Causality, VarType, Variable};
+use crate::xml::{
+    flag, format_real, is_initial_unknown, start_values, write_units_categories_experiment,
+    DescribeError, Xml,
+};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 

@@ -15,9 +15,9 @@
 use super::fmi3FMUState;
 use super::instance::{Instance, Saved};
 use super::state_machine::{Call, State};
-use crate::describe::guid;
 use crate::fmu_state_bytes::Saved as SavedState;
 use crate::fmu_state_bytes::{self, LayerState, StateCode};
+use crate::guid::guid;
 use crate::model::FmuModel;
 use crate::status::Status;
 

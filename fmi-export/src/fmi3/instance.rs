@@ -9,7 +9,7 @@
 use super::fmi3FMUState;
 use super::state_machine::{Call, State};
 use super::values::{Dependencies, Get, Set};
-use crate::describe::guid;
+use crate::guid::guid;
 use crate::log::Logger;
 use crate::model::{FmuModel, ModelError, StepOutcome};
 use crate::status::Status;

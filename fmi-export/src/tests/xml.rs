@@ -2,10 +2,11 @@
 //! values equal to the getters; the GUID; documentation/index.html.
 
 use super::fixture::{Broken, Gain, Lag, FIXTURE_TOOL};
-use crate::describe::{check_variables, format_real, guid, model_description, Guid};
+use crate::describe::{check_variables, guid, model_description, Guid};
 use crate::documentation_html;
 use crate::model::FmuModel;
 use crate::variables::{Access, Causality};
+use crate::xml::format_real;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 use std::collections::BTreeMap;

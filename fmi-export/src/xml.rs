@@ -1,0 +1,208 @@
+//! What both versions' modelDescription.xml writers share: the writer and its error, the form
+//! of a Real, the start values read from a fresh model, and the elements that are the same
+//! in FMI 2.0 and FMI 3.0 (`UnitDefinitions`, `LogCategories`, `DefaultExperiment`).
+//! Output is deterministic (no timestamp, fixed attribute order) so that rebuilding gives
+//! byte-identical archives.
+
+use super::model::{FmuModel, ModelError, ModelInfo};
+use super::table_check::VariableProblems;
+use super::variables::{Access, Causality, Initial, LogCategory, Variable};
+use quick_xml::events::attributes::Attribute;
+use quick_xml::events::{BytesEnd, BytesStart, Event};
+use quick_xml::name::QName;
+use quick_xml::Writer;
+use std::borrow::Cow;
+use std::fmt;
+
+/// Why modelDescription.xml (or the start values it holds) cannot be written.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DescribeError {
+    /// The table fails [`check_variables`](crate::check_variables).
+    Variables(VariableProblems),
+    /// The model does not instantiate, so its start values cannot be read.
+    Instantiate {
+        model: &'static str,
+        error: ModelError,
+    },
+    /// The XML could not be written (the writer's or the text's problem, said in `message`).
+    Xml { message: String },
+}
+
+impl fmt::Display for DescribeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DescribeError::Variables(p) => write!(f, "{p}"),
+            DescribeError::Instantiate { model, error } => {
+                write!(
+                    f,
+                    "cannot instantiate {model} to read start values: {error}"
+                )
+            }
+            DescribeError::Xml { message } => f.write_str(message),
+        }
+    }
+}
+
+impl std::error::Error for DescribeError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            DescribeError::Variables(p) => Some(p),
+            DescribeError::Instantiate { error, .. } => Some(error),
+            DescribeError::Xml { .. } => None,
+        }
+    }
+}
+
+impl From<VariableProblems> for DescribeError {
+    fn from(p: VariableProblems) -> DescribeError {
+        DescribeError::Variables(p)
+    }
+}
+
+/// A Real as the shortest decimal that parses back to the same `f64`, in a form xs:double
+/// accepts (Rust never writes an exponent with `{}`, so very large or small magnitudes use
+/// `{:e}`, which is just as exact).
+pub(crate) fn format_real(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-5..1e16).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// The start value of every variable that has one (`Variable::has_start`), as the XML writes
+/// it, read from the getters of a freshly instantiated model.
+pub(crate) fn start_values<M: FmuModel>() -> Result<Vec<Option<String>>, DescribeError> {
+    let model = M::instantiate(None).map_err(|error| DescribeError::Instantiate {
+        model: M::INFO.model_identifier,
+        error,
+    })?;
+    Ok(M::VARIABLES
+        .iter()
+        .map(|var| {
+            var.has_start().then(|| match &var.access {
+                Access::Real(get, _) => format_real(get(&model)),
+                Access::Integer(get, _) => get(&model).to_string(),
+                Access::Boolean(get, _) => get(&model).to_string(),
+                Access::String(get, _) => get(&model).to_string(),
+            })
+        })
+        .collect())
+}
+
+/// An attribute whose value survives a parse exactly: beyond quick-xml's escaping of
+/// `& < > ' "`, whitespace controls become character references, which XML attribute-value
+/// normalization would otherwise turn into spaces.
+fn attribute<'a>(key: &'a str, value: &str) -> Attribute<'a> {
+    let escaped = quick_xml::escape::escape(value)
+        .replace('\n', "&#10;")
+        .replace('\r', "&#13;")
+        .replace('\t', "&#9;");
+    Attribute {
+        key: QName(key.as_bytes()),
+        value: Cow::Owned(escaped.into_bytes()),
+    }
+}
+
+fn element<'a>(name: &'a str, attributes: &[(&'a str, String)]) -> BytesStart<'a> {
+    let mut e = BytesStart::new(name);
+    for (k, v) in attributes {
+        e.push_attribute(attribute(k, v));
+    }
+    e
+}
+
+pub(crate) fn flag(b: bool) -> String {
+    b.to_string()
+}
+
+pub(crate) struct Xml(pub(crate) Writer<Vec<u8>>);
+
+impl Xml {
+    pub(crate) fn event(&mut self, e: Event<'_>) -> Result<(), DescribeError> {
+        self.0.write_event(e).map_err(|e| DescribeError::Xml {
+            message: format!("writing modelDescription.xml: {e}"),
+        })
+    }
+
+    pub(crate) fn empty(
+        &mut self,
+        name: &str,
+        attributes: &[(&str, String)],
+    ) -> Result<(), DescribeError> {
+        self.event(Event::Empty(element(name, attributes)))
+    }
+
+    pub(crate) fn open(
+        &mut self,
+        name: &str,
+        attributes: &[(&str, String)],
+    ) -> Result<(), DescribeError> {
+        self.event(Event::Start(element(name, attributes)))
+    }
+
+    pub(crate) fn close(&mut self, name: &str) -> Result<(), DescribeError> {
+        self.event(Event::End(BytesEnd::new(name)))
+    }
+}
+
+/// Is `var` one of `ModelStructure/InitialUnknowns`? FMI 2.0: outputs with initial approx or
+/// calculated, and calculated parameters (this FMU exposes no state derivatives), which is
+/// exactly the set fmpy's validation expects.
+pub(crate) fn is_initial_unknown<M>(var: &Variable<M>) -> bool {
+    (var.causality == Causality::Output
+        && matches!(
+            var.effective_initial(),
+            Some(Initial::Approx | Initial::Calculated)
+        ))
+        || var.causality == Causality::CalculatedParameter
+}
+
+/// `UnitDefinitions`, `LogCategories` and `DefaultExperiment`: the same in the FMI 2.0 and
+/// FMI 3.0 descriptions.
+pub(crate) fn write_units_categories_experiment(
+    x: &mut Xml,
+    info: &ModelInfo,
+) -> Result<(), DescribeError> {
+    if !info.units.is_empty() {
+        x.open("UnitDefinitions", &[])?;
+        for unit in info.units {
+            x.open("Unit", &[("name", unit.name.into())])?;
+            let exponents: Vec<(&str, String)> = [
+                ("kg", unit.kg),
+                ("m", unit.m),
+                ("s", unit.s),
+                ("rad", unit.rad),
+            ]
+            .into_iter()
+            .filter(|(_, e)| *e != 0)
+            .map(|(k, e)| (k, e.to_string()))
+            .collect();
+            x.empty("BaseUnit", &exponents)?;
+            x.close("Unit")?;
+        }
+        x.close("UnitDefinitions")?;
+    }
+    x.open("LogCategories", &[])?;
+    for c in LogCategory::ALL {
+        x.empty(
+            "Category",
+            &[
+                ("name", c.name().into()),
+                ("description", c.description().into()),
+            ],
+        )?;
+    }
+    x.close("LogCategories")?;
+    let (start, stop, step) = info.default_experiment;
+    x.empty(
+        "DefaultExperiment",
+        &[
+            ("startTime", format_real(start)),
+            ("stopTime", format_real(stop)),
+            ("stepSize", format_real(step)),
+        ],
+    )?;
+    Ok(())
+}
