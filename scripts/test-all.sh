@@ -101,8 +101,10 @@ step "OpenSim leg (examples/opensim-leg/build.sh: opensim and pythonfmu into .ve
 # opensim cannot be installed here, build.sh fails naming the pip command: no skip.
 ./examples/opensim-leg/build.sh
 
-step "pytest"
-.venv/bin/python -m pytest -q tests/python
+step "pytest (two workers, pytest-xdist)"
+# A file's tests stay on one worker (--dist loadfile), so a file's fixtures (the OpenSim runs,
+# the figures' runs) are computed once; conftest.py runs the main command once for both.
+.venv/bin/python -m pytest -q -n 2 --dist loadfile tests/python
 
 step "rehab-sweep: population sweeps on Dask (sweep/, installed into .venv)"
 cargo build --release --quiet -p rehab-cosim

@@ -1,6 +1,7 @@
 """Shared pieces of the fmpy tests: where the build puts things, the Rust harness's paper run,
 the fmpy master of examples/cosim_fmpy.py, and the pythonfmu-built legs."""
 
+import fcntl
 import os
 import pathlib
 import subprocess
@@ -24,11 +25,24 @@ MAIN = ["cargo", "run", "--release", "--quiet", "-p", "fmu-build", "--", "--figu
 def main_command():
     """The main command with the figures flag, once per session: everything the tests look at
     in target/fmu (the FMUs, the paper run, its figures, the SSP, the cross-check files) comes
-    from this run. REHAB_FMU_SKIP_BUILD=1 uses what target/fmu already holds."""
-    if os.environ.get("REHAB_FMU_SKIP_BUILD") != "1":
+    from this run. REHAB_FMU_SKIP_BUILD=1 uses what target/fmu already holds.
+
+    Under pytest-xdist (`-n 2`) each worker has its own session: the first to take the lock
+    runs the main command and marks target/fmu with the run's id, the others wait on the lock
+    and find the mark, so the command runs once and no test reads an archive being written."""
+    if os.environ.get("REHAB_FMU_SKIP_BUILD") == "1":
+        return
+    run_id = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    FMU_DIR.mkdir(parents=True, exist_ok=True)
+    mark = FMU_DIR / ".pytest-main-command"
+    with open(FMU_DIR / ".pytest-main-command.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if run_id is not None and mark.exists() and mark.read_text() == run_id:
+            return
         r = subprocess.run(MAIN, cwd=ROOT, capture_output=True, text=True)
         if r.returncode != 0:
             pytest.fail(f"{' '.join(MAIN)} failed:\n{r.stderr[-4000:]}")
+        mark.write_text(run_id or "")
 
 
 def built(name):
