@@ -1,8 +1,24 @@
-//! The exported FMI 3.0 symbols. A product crate invokes [`export_fmi3!`](crate::export_fmi3)
-//! once, naming its models, instead of `export_fmi2!`: the macro writes every function of the
-//! FMI 3.0 header (Model Exchange and Scheduled Execution ones included, since importers
-//! resolve them all) with its exact name and signature, each forwarding to its body in
-//! [`functions`](crate::fmi3::functions).
+//! The exported FMI 3.0 symbols, from one list. A product crate invokes
+//! [`export_fmi3!`](crate::export_fmi3) once, naming its models; the macro writes every
+//! function of the FMI 3.0 header (Model Exchange and Scheduled Execution ones included, since
+//! importers resolve them all) with its exact name and signature.
+//!
+//! The list is [`__fmi3_api!`](crate::__fmi3_api): one row per C function with its name, its
+//! arguments (the `fmi-sys` types) and what it does. The same rows are expanded twice: in this
+//! crate into the Rust bodies of [`functions`](crate::fmi3::functions) (by `__fmi3_body!`), and
+//! in the product crate into the `extern "C"` functions that forward to them (by
+//! `__fmi3_extern!`), so a signature is written once. A row is one of
+//!
+//! * `with name(args) = Call { |i, call| … }`: the core call on the instance, run by
+//!   `functions::with_instance` (NULL instance → Error, panic → Fatal);
+//! * `get`/`set name(C type, kind) = Call`: a typed value family with the standard's
+//!   `(instance, valueReferences, nValueReferences, values, nValues)` arguments; `kind` is the
+//!   `Get`/`Set` variant that carries the values, or the type's name in quotes when this FMU
+//!   has no variables of it (the instance says which variable the master meant);
+//! * `unsupported name(args) = Call`: answers Error with the reason the instance logs for that
+//!   `Call` (the functions of a capability this FMU declares absent);
+//! * `safe`/`plain`/`models name(args) [-> T]`: forwarded to the hand-written body of the same
+//!   name (`models` adds the models the invoker named, for the instantiation functions).
 
 /// Exports the FMI 3.0 API from the crate that invokes it, serving the given models (an
 /// expression of type `&'static [fmi_export::ModelEntry]`) as Co-Simulation FMUs.
@@ -16,1546 +32,394 @@
 #[macro_export]
 macro_rules! export_fmi3 {
     ($models:expr) => {
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub extern "C" fn fmi3GetVersion() -> *const ::std::ffi::c_char {
-            $crate::fmi3::functions::fmi3GetVersion()
+        /// The models `export_fmi3!` serves: the invoker's expression, evaluated where it wrote
+        /// it, each time an instantiation function runs.
+        #[doc(hidden)]
+        fn __fmi3_models() -> &'static [$crate::ModelEntry] {
+            $models
         }
 
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetDebugLogging(
-            instance: $crate::fmi3::fmi3Instance,
-            logging_on: $crate::fmi3::fmi3Boolean,
-            n_categories: usize,
-            categories: *const $crate::fmi3::fmi3String,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetDebugLogging(
-                    instance,
-                    logging_on,
-                    n_categories,
-                    categories,
-                )
-                .raw()
+        // A module of its own, so that the rows can name the fmi-sys types unqualified.
+        #[doc(hidden)]
+        #[allow(non_snake_case, clippy::too_many_arguments, clippy::missing_safety_doc)]
+        mod __fmi3_exports {
+            use ::std::ffi::c_char;
+            use $crate::fmi3::*;
+
+            $crate::__fmi3_api!(__fmi3_extern);
+
+            /// The exported FMI 3.0 functions, as the importer's function table.
+            pub fn fmi3_functions() -> Functions {
+                Functions {
+                    get_version: fmi3GetVersion,
+                    set_debug_logging: fmi3SetDebugLogging,
+                    instantiate_model_exchange: fmi3InstantiateModelExchange,
+                    instantiate_co_simulation: fmi3InstantiateCoSimulation,
+                    instantiate_scheduled_execution: fmi3InstantiateScheduledExecution,
+                    free_instance: fmi3FreeInstance,
+                    enter_initialization_mode: fmi3EnterInitializationMode,
+                    exit_initialization_mode: fmi3ExitInitializationMode,
+                    enter_event_mode: fmi3EnterEventMode,
+                    terminate: fmi3Terminate,
+                    reset: fmi3Reset,
+                    get_float32: fmi3GetFloat32,
+                    get_float64: fmi3GetFloat64,
+                    get_int8: fmi3GetInt8,
+                    get_uint8: fmi3GetUInt8,
+                    get_int16: fmi3GetInt16,
+                    get_uint16: fmi3GetUInt16,
+                    get_int32: fmi3GetInt32,
+                    get_uint32: fmi3GetUInt32,
+                    get_int64: fmi3GetInt64,
+                    get_uint64: fmi3GetUInt64,
+                    get_boolean: fmi3GetBoolean,
+                    get_string: fmi3GetString,
+                    get_binary: fmi3GetBinary,
+                    get_clock: fmi3GetClock,
+                    set_float32: fmi3SetFloat32,
+                    set_float64: fmi3SetFloat64,
+                    set_int8: fmi3SetInt8,
+                    set_uint8: fmi3SetUInt8,
+                    set_int16: fmi3SetInt16,
+                    set_uint16: fmi3SetUInt16,
+                    set_int32: fmi3SetInt32,
+                    set_uint32: fmi3SetUInt32,
+                    set_int64: fmi3SetInt64,
+                    set_uint64: fmi3SetUInt64,
+                    set_boolean: fmi3SetBoolean,
+                    set_string: fmi3SetString,
+                    set_binary: fmi3SetBinary,
+                    set_clock: fmi3SetClock,
+                    get_number_of_variable_dependencies: fmi3GetNumberOfVariableDependencies,
+                    get_variable_dependencies: fmi3GetVariableDependencies,
+                    get_fmu_state: fmi3GetFMUState,
+                    set_fmu_state: fmi3SetFMUState,
+                    free_fmu_state: fmi3FreeFMUState,
+                    serialized_fmu_state_size: fmi3SerializedFMUStateSize,
+                    serialize_fmu_state: fmi3SerializeFMUState,
+                    deserialize_fmu_state: fmi3DeserializeFMUState,
+                    get_directional_derivative: fmi3GetDirectionalDerivative,
+                    get_adjoint_derivative: fmi3GetAdjointDerivative,
+                    enter_configuration_mode: fmi3EnterConfigurationMode,
+                    exit_configuration_mode: fmi3ExitConfigurationMode,
+                    get_interval_decimal: fmi3GetIntervalDecimal,
+                    get_interval_fraction: fmi3GetIntervalFraction,
+                    get_shift_decimal: fmi3GetShiftDecimal,
+                    get_shift_fraction: fmi3GetShiftFraction,
+                    set_interval_decimal: fmi3SetIntervalDecimal,
+                    set_interval_fraction: fmi3SetIntervalFraction,
+                    set_shift_decimal: fmi3SetShiftDecimal,
+                    set_shift_fraction: fmi3SetShiftFraction,
+                    evaluate_discrete_states: fmi3EvaluateDiscreteStates,
+                    update_discrete_states: fmi3UpdateDiscreteStates,
+                    enter_continuous_time_mode: fmi3EnterContinuousTimeMode,
+                    completed_integrator_step: fmi3CompletedIntegratorStep,
+                    set_time: fmi3SetTime,
+                    set_continuous_states: fmi3SetContinuousStates,
+                    get_continuous_state_derivatives: fmi3GetContinuousStateDerivatives,
+                    get_event_indicators: fmi3GetEventIndicators,
+                    get_continuous_states: fmi3GetContinuousStates,
+                    get_nominals_of_continuous_states: fmi3GetNominalsOfContinuousStates,
+                    get_number_of_event_indicators: fmi3GetNumberOfEventIndicators,
+                    get_number_of_continuous_states: fmi3GetNumberOfContinuousStates,
+                    enter_step_mode: fmi3EnterStepMode,
+                    get_output_derivatives: fmi3GetOutputDerivatives,
+                    do_step: fmi3DoStep,
+                    activate_model_partition: fmi3ActivateModelPartition,
+                }
             }
         }
+        pub use __fmi3_exports::*;
+    };
+}
 
+/// One `extern "C"` function per row of [`__fmi3_api!`](crate::__fmi3_api), forwarding to
+/// the body of the same name in [`functions`](crate::fmi3::functions).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_extern {
+    (safe $name:ident () -> $ret:ty) => {
         #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-            instance_name: $crate::fmi3::fmi3String,
-            instantiation_token: $crate::fmi3::fmi3String,
-            resource_path: $crate::fmi3::fmi3String,
-            visible: $crate::fmi3::fmi3Boolean,
-            logging_on: $crate::fmi3::fmi3Boolean,
-            instance_environment: $crate::fmi3::fmi3InstanceEnvironment,
-            log_message: Option<$crate::fmi3::fmi3LogMessageCallback>,
-        ) -> $crate::fmi3::fmi3Instance {
-            // Evaluated outside the unsafe block: it is the invoker's expression.
-            let models: &'static [$crate::ModelEntry] = $models;
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3InstantiateModelExchange(
-                    instance_name,
-                    instantiation_token,
-                    resource_path,
-                    visible,
-                    logging_on,
-                    instance_environment,
-                    log_message,
-                    models,
-                )
-            }
+        pub extern "C" fn $name() -> $ret {
+            $crate::fmi3::functions::$name()
         }
-
+    };
+    (plain $name:ident ($($arg:ident: $ty:ty),*)) => {
         #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
-            instance_name: $crate::fmi3::fmi3String,
-            instantiation_token: $crate::fmi3::fmi3String,
-            resource_path: $crate::fmi3::fmi3String,
-            visible: $crate::fmi3::fmi3Boolean,
-            logging_on: $crate::fmi3::fmi3Boolean,
-            event_mode_used: $crate::fmi3::fmi3Boolean,
-            early_return_allowed: $crate::fmi3::fmi3Boolean,
-            required_intermediate_variables: *const $crate::fmi3::fmi3ValueReference,
+        pub unsafe extern "C" fn $name($($arg: $ty),*) {
+            // SAFETY: forwarded; the importer keeps the FMI contract.
+            unsafe { $crate::fmi3::functions::$name($($arg),*) }
+        }
+    };
+    (models $name:ident ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
+        #[no_mangle]
+        pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+            let models = super::__fmi3_models();
+            // SAFETY: forwarded; the importer keeps the FMI contract.
+            unsafe { $crate::fmi3::functions::$name($($arg,)* models) }
+        }
+    };
+    (get $name:ident ($t:ty, $kind:tt) = $call:ident) => {
+        $crate::__fmi3_extern!(with $name(
+            instance: fmi3Instance,
+            value_references: *const fmi3ValueReference,
+            n_value_references: usize,
+            values: *mut $t,
+            n_values: usize
+        ) = $call);
+    };
+    (set $name:ident ($t:ty, $kind:tt) = $call:ident) => {
+        $crate::__fmi3_extern!(with $name(
+            instance: fmi3Instance,
+            value_references: *const fmi3ValueReference,
+            n_value_references: usize,
+            values: *const $t,
+            n_values: usize
+        ) = $call);
+    };
+    ($kind:ident $name:ident ($($arg:ident: $ty:ty),*) = $call:ident $($body:tt)?) => {
+        #[no_mangle]
+        pub unsafe extern "C" fn $name($($arg: $ty),*) -> fmi3Status {
+            // SAFETY: forwarded; the importer keeps the FMI contract.
+            unsafe { $crate::fmi3::functions::$name($($arg),*).raw() }
+        }
+    };
+}
+
+/// The FMI 3.0 API, one row per function of the header, in its order; `$gen` is the macro
+/// that expands each row (see the module header for the kinds of rows).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_api {
+    ($gen:ident) => { $crate::__fmi3_api! { @rows $gen
+        safe fmi3GetVersion() -> *const c_char;
+        with fmi3SetDebugLogging(instance: fmi3Instance, logging_on: fmi3Boolean,
+            n_categories: usize, categories: *const fmi3String) = SetDebugLogging {
+            |i, _| i.set_debug_logging(logging_on, c_strings(categories, n_categories).as_deref())
+        };
+        // This FMU implements Co-Simulation only: the others answer NULL and say why.
+        models fmi3InstantiateModelExchange(instance_name: fmi3String,
+            instantiation_token: fmi3String, resource_path: fmi3String, visible: fmi3Boolean,
+            logging_on: fmi3Boolean, instance_environment: fmi3InstanceEnvironment,
+            log_message: Option<fmi3LogMessageCallback>) -> fmi3Instance;
+        models fmi3InstantiateCoSimulation(instance_name: fmi3String,
+            instantiation_token: fmi3String, resource_path: fmi3String, visible: fmi3Boolean,
+            logging_on: fmi3Boolean, event_mode_used: fmi3Boolean,
+            early_return_allowed: fmi3Boolean,
+            required_intermediate_variables: *const fmi3ValueReference,
             n_required_intermediate_variables: usize,
-            instance_environment: $crate::fmi3::fmi3InstanceEnvironment,
-            log_message: Option<$crate::fmi3::fmi3LogMessageCallback>,
-            intermediate_update: Option<$crate::fmi3::fmi3IntermediateUpdateCallback>,
-        ) -> $crate::fmi3::fmi3Instance {
-            // Evaluated outside the unsafe block: it is the invoker's expression.
-            let models: &'static [$crate::ModelEntry] = $models;
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3InstantiateCoSimulation(
-                    instance_name,
-                    instantiation_token,
-                    resource_path,
-                    visible,
-                    logging_on,
-                    event_mode_used,
-                    early_return_allowed,
-                    required_intermediate_variables,
-                    n_required_intermediate_variables,
-                    instance_environment,
-                    log_message,
-                    intermediate_update,
-                    models,
-                )
-            }
-        }
+            instance_environment: fmi3InstanceEnvironment,
+            log_message: Option<fmi3LogMessageCallback>,
+            intermediate_update: Option<fmi3IntermediateUpdateCallback>) -> fmi3Instance;
+        models fmi3InstantiateScheduledExecution(instance_name: fmi3String,
+            instantiation_token: fmi3String, resource_path: fmi3String, visible: fmi3Boolean,
+            logging_on: fmi3Boolean, instance_environment: fmi3InstanceEnvironment,
+            log_message: Option<fmi3LogMessageCallback>,
+            clock_update: Option<fmi3ClockUpdateCallback>,
+            lock_preemption: Option<fmi3LockPreemptionCallback>,
+            unlock_preemption: Option<fmi3UnlockPreemptionCallback>) -> fmi3Instance;
+        plain fmi3FreeInstance(instance: fmi3Instance);
+        with fmi3EnterInitializationMode(instance: fmi3Instance, tolerance_defined: fmi3Boolean,
+            tolerance: fmi3Float64, start_time: fmi3Float64, stop_time_defined: fmi3Boolean,
+            stop_time: fmi3Float64) = EnterInitializationMode {
+            // The tolerance is for the FMU's own integrator; the models step with fixed schemes.
+            |i, _| i.enter_initialization_mode(start_time, stop_time_defined.then_some(stop_time))
+        };
+        with fmi3ExitInitializationMode(instance: fmi3Instance) = ExitInitializationMode {
+            |i, _| i.exit_initialization_mode()
+        };
+        // No event mode (hasEventMode = false).
+        unsupported fmi3EnterEventMode(instance: fmi3Instance) = EnterEventMode;
+        with fmi3Terminate(instance: fmi3Instance) = Terminate { |i, _| i.terminate() };
+        with fmi3Reset(instance: fmi3Instance) = Reset { |i, _| i.reset() };
 
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-            instance_name: $crate::fmi3::fmi3String,
-            instantiation_token: $crate::fmi3::fmi3String,
-            resource_path: $crate::fmi3::fmi3String,
-            visible: $crate::fmi3::fmi3Boolean,
-            logging_on: $crate::fmi3::fmi3Boolean,
-            instance_environment: $crate::fmi3::fmi3InstanceEnvironment,
-            log_message: Option<$crate::fmi3::fmi3LogMessageCallback>,
-            clock_update: Option<$crate::fmi3::fmi3ClockUpdateCallback>,
-            lock_preemption: Option<$crate::fmi3::fmi3LockPreemptionCallback>,
-            unlock_preemption: Option<$crate::fmi3::fmi3UnlockPreemptionCallback>,
-        ) -> $crate::fmi3::fmi3Instance {
-            // Evaluated outside the unsafe block: it is the invoker's expression.
-            let models: &'static [$crate::ModelEntry] = $models;
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3InstantiateScheduledExecution(
-                    instance_name,
-                    instantiation_token,
-                    resource_path,
-                    visible,
-                    logging_on,
-                    instance_environment,
-                    log_message,
-                    clock_update,
-                    lock_preemption,
-                    unlock_preemption,
-                    models,
-                )
-            }
-        }
+        // The typed families. The tables have Float64, Int32, Boolean and String variables;
+        // a call of another type names the variable the master meant and its real type.
+        get fmi3GetFloat32(fmi3Float32, "Float32") = GetFloat32;
+        get fmi3GetFloat64(fmi3Float64, Float64) = GetFloat64;
+        get fmi3GetInt8(fmi3Int8, "Int8") = GetInt8;
+        get fmi3GetUInt8(fmi3UInt8, "UInt8") = GetUInt8;
+        get fmi3GetInt16(fmi3Int16, "Int16") = GetInt16;
+        get fmi3GetUInt16(fmi3UInt16, "UInt16") = GetUInt16;
+        get fmi3GetInt32(fmi3Int32, Int32) = GetInt32;
+        get fmi3GetUInt32(fmi3UInt32, "UInt32") = GetUInt32;
+        get fmi3GetInt64(fmi3Int64, "Int64") = GetInt64;
+        get fmi3GetUInt64(fmi3UInt64, "UInt64") = GetUInt64;
+        get fmi3GetBoolean(fmi3Boolean, Boolean) = GetBoolean;
+        get fmi3GetString(fmi3String, String) = GetString;
+        with fmi3GetBinary(instance: fmi3Instance, value_references: *const fmi3ValueReference,
+            n_value_references: usize, value_sizes: *mut usize, values: *mut fmi3Binary,
+            n_values: usize) = GetBinary {
+            |i, call| i.other_type(call, "Binary", slice(value_references, n_value_references))
+        };
+        with fmi3GetClock(instance: fmi3Instance, value_references: *const fmi3ValueReference,
+            n_value_references: usize, values: *mut fmi3Clock) = GetClock {
+            |i, call| i.other_type(call, "Clock", slice(value_references, n_value_references))
+        };
+        set fmi3SetFloat32(fmi3Float32, "Float32") = SetFloat32;
+        set fmi3SetFloat64(fmi3Float64, Float64) = SetFloat64;
+        set fmi3SetInt8(fmi3Int8, "Int8") = SetInt8;
+        set fmi3SetUInt8(fmi3UInt8, "UInt8") = SetUInt8;
+        set fmi3SetInt16(fmi3Int16, "Int16") = SetInt16;
+        set fmi3SetUInt16(fmi3UInt16, "UInt16") = SetUInt16;
+        set fmi3SetInt32(fmi3Int32, Int32) = SetInt32;
+        set fmi3SetUInt32(fmi3UInt32, "UInt32") = SetUInt32;
+        set fmi3SetInt64(fmi3Int64, "Int64") = SetInt64;
+        set fmi3SetUInt64(fmi3UInt64, "UInt64") = SetUInt64;
+        // Read as bytes, so that any byte the master passes is a value to check, not UB.
+        set fmi3SetBoolean(fmi3Boolean, Boolean) = SetBoolean;
+        with fmi3SetString(instance: fmi3Instance, value_references: *const fmi3ValueReference,
+            n_value_references: usize, values: *const fmi3String, n_values: usize) = SetString {
+            |i, call| i.set_values(call, slice(value_references, n_value_references),
+                c_strings(values, n_values).as_deref().map(Set::String))
+        };
+        with fmi3SetBinary(instance: fmi3Instance, value_references: *const fmi3ValueReference,
+            n_value_references: usize, value_sizes: *const usize, values: *const fmi3Binary,
+            n_values: usize) = SetBinary {
+            |i, call| i.other_type(call, "Binary", slice(value_references, n_value_references))
+        };
+        with fmi3SetClock(instance: fmi3Instance, value_references: *const fmi3ValueReference,
+            n_value_references: usize, values: *const fmi3Clock) = SetClock {
+            |i, call| i.other_type(call, "Clock", slice(value_references, n_value_references))
+        };
 
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3FreeInstance(instance: $crate::fmi3::fmi3Instance) {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3FreeInstance(instance) }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3EnterInitializationMode(
-            instance: $crate::fmi3::fmi3Instance,
-            tolerance_defined: $crate::fmi3::fmi3Boolean,
-            tolerance: $crate::fmi3::fmi3Float64,
-            start_time: $crate::fmi3::fmi3Float64,
-            stop_time_defined: $crate::fmi3::fmi3Boolean,
-            stop_time: $crate::fmi3::fmi3Float64,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3EnterInitializationMode(
-                    instance,
-                    tolerance_defined,
-                    tolerance,
-                    start_time,
-                    stop_time_defined,
-                    stop_time,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3ExitInitializationMode(
-            instance: $crate::fmi3::fmi3Instance,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3ExitInitializationMode(instance).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3EnterEventMode(
-            instance: $crate::fmi3::fmi3Instance,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3EnterEventMode(instance).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3Terminate(
-            instance: $crate::fmi3::fmi3Instance,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3Terminate(instance).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3Reset(
-            instance: $crate::fmi3::fmi3Instance,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3Reset(instance).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetFloat32(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3Float32,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetFloat32(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetFloat64(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3Float64,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetFloat64(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetInt8(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3Int8,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetInt8(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetUInt8(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3UInt8,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetUInt8(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetInt16(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3Int16,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetInt16(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetUInt16(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3UInt16,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetUInt16(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetInt32(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3Int32,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetInt32(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetUInt32(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3UInt32,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetUInt32(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetInt64(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3Int64,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetInt64(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetUInt64(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3UInt64,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetUInt64(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetBoolean(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3Boolean,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetBoolean(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetString(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3String,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetString(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetBinary(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            value_sizes: *mut usize,
-            values: *mut $crate::fmi3::fmi3Binary,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetBinary(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    value_sizes,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetClock(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *mut $crate::fmi3::fmi3Clock,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetClock(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetFloat32(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3Float32,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetFloat32(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetFloat64(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3Float64,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetFloat64(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetInt8(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3Int8,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetInt8(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetUInt8(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3UInt8,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetUInt8(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetInt16(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3Int16,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetInt16(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetUInt16(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3UInt16,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetUInt16(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetInt32(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3Int32,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetInt32(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetUInt32(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3UInt32,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetUInt32(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetInt64(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3Int64,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetInt64(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetUInt64(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3UInt64,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetUInt64(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetBoolean(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3Boolean,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetBoolean(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetString(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3String,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetString(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetBinary(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            value_sizes: *const usize,
-            values: *const $crate::fmi3::fmi3Binary,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetBinary(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    value_sizes,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetClock(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $crate::fmi3::fmi3Clock,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetClock(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
-            instance: $crate::fmi3::fmi3Instance,
-            value_reference: $crate::fmi3::fmi3ValueReference,
-            n_dependencies: *mut usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetNumberOfVariableDependencies(
-                    instance,
-                    value_reference,
-                    n_dependencies,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetVariableDependencies(
-            instance: $crate::fmi3::fmi3Instance,
-            dependent: $crate::fmi3::fmi3ValueReference,
-            element_indices_of_dependent: *mut usize,
-            independents: *mut $crate::fmi3::fmi3ValueReference,
+        with fmi3GetNumberOfVariableDependencies(instance: fmi3Instance,
+            value_reference: fmi3ValueReference, n_dependencies: *mut usize)
+            = GetNumberOfVariableDependencies {
+            |i, _| i.dependency_count(value_reference, n_dependencies.as_mut())
+        };
+        with fmi3GetVariableDependencies(instance: fmi3Instance, dependent: fmi3ValueReference,
+            element_indices_of_dependent: *mut usize, independents: *mut fmi3ValueReference,
             element_indices_of_independents: *mut usize,
-            dependency_kinds: *mut $crate::fmi3::fmi3DependencyKind,
-            n_dependencies: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetVariableDependencies(
-                    instance,
-                    dependent,
-                    element_indices_of_dependent,
-                    independents,
-                    element_indices_of_independents,
-                    dependency_kinds,
-                    n_dependencies,
-                )
-                .raw()
-            }
-        }
+            dependency_kinds: *mut fmi3DependencyKind, n_dependencies: usize)
+            = GetVariableDependencies {
+            |i, _| i.dependencies(dependent, dependencies(element_indices_of_dependent,
+                independents, element_indices_of_independents, dependency_kinds, n_dependencies))
+        };
 
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetFMUState(
-            instance: $crate::fmi3::fmi3Instance,
-            fmu_state: *mut $crate::fmi3::fmi3FMUState,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3GetFMUState(instance, fmu_state).raw() }
-        }
+        with fmi3GetFMUState(instance: fmi3Instance, fmu_state: *mut fmi3FMUState)
+            = GetFMUState { |i, _| i.get_fmu_state(fmu_state.as_mut()) };
+        with fmi3SetFMUState(instance: fmi3Instance, fmu_state: fmi3FMUState)
+            = SetFMUState { |i, _| i.set_fmu_state(fmu_state) };
+        with fmi3FreeFMUState(instance: fmi3Instance, fmu_state: *mut fmi3FMUState)
+            = FreeFMUState { |i, _| i.free_fmu_state(fmu_state.as_mut()) };
+        with fmi3SerializedFMUStateSize(instance: fmi3Instance, fmu_state: fmi3FMUState,
+            size: *mut usize) = SerializedFMUStateSize {
+            |i, _| i.serialized_fmu_state_size(fmu_state, size.as_mut())
+        };
+        with fmi3SerializeFMUState(instance: fmi3Instance, fmu_state: fmi3FMUState,
+            serialized_state: *mut fmi3Byte, size: usize) = SerializeFMUState {
+            |i, _| i.serialize_fmu_state(fmu_state, slice_mut(serialized_state, size))
+        };
+        with fmi3DeserializeFMUState(instance: fmi3Instance, serialized_state: *const fmi3Byte,
+            size: usize, fmu_state: *mut fmi3FMUState) = DeserializeFMUState {
+            |i, _| i.deserialize_fmu_state(slice(serialized_state, size), fmu_state.as_mut())
+        };
 
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetFMUState(
-            instance: $crate::fmi3::fmi3Instance,
-            fmu_state: $crate::fmi3::fmi3FMUState,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3SetFMUState(instance, fmu_state).raw() }
-        }
+        // No derivatives (providesDirectionalDerivatives/providesAdjointDerivatives = false).
+        unsupported fmi3GetDirectionalDerivative(instance: fmi3Instance,
+            unknowns: *const fmi3ValueReference, n_unknowns: usize,
+            knowns: *const fmi3ValueReference, n_knowns: usize, seed: *const fmi3Float64,
+            n_seed: usize, sensitivity: *mut fmi3Float64, n_sensitivity: usize)
+            = GetDirectionalDerivative;
+        unsupported fmi3GetAdjointDerivative(instance: fmi3Instance,
+            unknowns: *const fmi3ValueReference, n_unknowns: usize,
+            knowns: *const fmi3ValueReference, n_knowns: usize, seed: *const fmi3Float64,
+            n_seed: usize, sensitivity: *mut fmi3Float64, n_sensitivity: usize)
+            = GetAdjointDerivative;
 
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3FreeFMUState(
-            instance: $crate::fmi3::fmi3Instance,
-            fmu_state: *mut $crate::fmi3::fmi3FMUState,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3FreeFMUState(instance, fmu_state).raw() }
-        }
+        with fmi3EnterConfigurationMode(instance: fmi3Instance) = EnterConfigurationMode {
+            |i, _| i.enter_configuration_mode()
+        };
+        with fmi3ExitConfigurationMode(instance: fmi3Instance) = ExitConfigurationMode {
+            |i, _| i.exit_configuration_mode()
+        };
 
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
-            instance: $crate::fmi3::fmi3Instance,
-            fmu_state: $crate::fmi3::fmi3FMUState,
-            size: *mut usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SerializedFMUStateSize(instance, fmu_state, size).raw()
-            }
-        }
+        // No clocks.
+        unsupported fmi3GetIntervalDecimal(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            intervals: *mut fmi3Float64, qualifiers: *mut fmi3IntervalQualifier)
+            = GetIntervalDecimal;
+        unsupported fmi3GetIntervalFraction(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64,
+            qualifiers: *mut fmi3IntervalQualifier) = GetIntervalFraction;
+        unsupported fmi3GetShiftDecimal(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            shifts: *mut fmi3Float64) = GetShiftDecimal;
+        unsupported fmi3GetShiftFraction(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64) = GetShiftFraction;
+        unsupported fmi3SetIntervalDecimal(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            intervals: *const fmi3Float64) = SetIntervalDecimal;
+        unsupported fmi3SetIntervalFraction(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            counters: *const fmi3UInt64, resolutions: *const fmi3UInt64) = SetIntervalFraction;
+        unsupported fmi3SetShiftDecimal(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            shifts: *const fmi3Float64) = SetShiftDecimal;
+        unsupported fmi3SetShiftFraction(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            counters: *const fmi3UInt64, resolutions: *const fmi3UInt64) = SetShiftFraction;
+        // No event mode and no clocks: no discrete states to update.
+        unsupported fmi3EvaluateDiscreteStates(instance: fmi3Instance) = EvaluateDiscreteStates;
+        unsupported fmi3UpdateDiscreteStates(instance: fmi3Instance,
+            discrete_states_need_update: *mut fmi3Boolean, terminate_simulation: *mut fmi3Boolean,
+            nominals_of_continuous_states_changed: *mut fmi3Boolean,
+            values_of_continuous_states_changed: *mut fmi3Boolean,
+            next_event_time_defined: *mut fmi3Boolean, next_event_time: *mut fmi3Float64)
+            = UpdateDiscreteStates;
 
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SerializeFMUState(
-            instance: $crate::fmi3::fmi3Instance,
-            fmu_state: $crate::fmi3::fmi3FMUState,
-            serialized_state: *mut $crate::fmi3::fmi3Byte,
-            size: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SerializeFMUState(
-                    instance,
-                    fmu_state,
-                    serialized_state,
-                    size,
-                )
-                .raw()
-            }
-        }
+        // Model Exchange: this FMU implements Co-Simulation only.
+        unsupported fmi3EnterContinuousTimeMode(instance: fmi3Instance) = EnterContinuousTimeMode;
+        unsupported fmi3CompletedIntegratorStep(instance: fmi3Instance,
+            no_set_fmu_state_prior_to_current_point: fmi3Boolean,
+            enter_event_mode: *mut fmi3Boolean, terminate_simulation: *mut fmi3Boolean)
+            = CompletedIntegratorStep;
+        unsupported fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) = SetTime;
+        unsupported fmi3SetContinuousStates(instance: fmi3Instance,
+            continuous_states: *const fmi3Float64, n_continuous_states: usize)
+            = SetContinuousStates;
+        unsupported fmi3GetContinuousStateDerivatives(instance: fmi3Instance,
+            derivatives: *mut fmi3Float64, n_continuous_states: usize)
+            = GetContinuousStateDerivatives;
+        unsupported fmi3GetEventIndicators(instance: fmi3Instance,
+            event_indicators: *mut fmi3Float64, n_event_indicators: usize) = GetEventIndicators;
+        unsupported fmi3GetContinuousStates(instance: fmi3Instance,
+            continuous_states: *mut fmi3Float64, n_continuous_states: usize)
+            = GetContinuousStates;
+        unsupported fmi3GetNominalsOfContinuousStates(instance: fmi3Instance,
+            nominals: *mut fmi3Float64, n_continuous_states: usize)
+            = GetNominalsOfContinuousStates;
+        unsupported fmi3GetNumberOfEventIndicators(instance: fmi3Instance,
+            n_event_indicators: *mut usize) = GetNumberOfEventIndicators;
+        unsupported fmi3GetNumberOfContinuousStates(instance: fmi3Instance,
+            n_continuous_states: *mut usize) = GetNumberOfContinuousStates;
 
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3DeserializeFMUState(
-            instance: $crate::fmi3::fmi3Instance,
-            serialized_state: *const $crate::fmi3::fmi3Byte,
-            size: usize,
-            fmu_state: *mut $crate::fmi3::fmi3FMUState,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3DeserializeFMUState(
-                    instance,
-                    serialized_state,
-                    size,
-                    fmu_state,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-            instance: $crate::fmi3::fmi3Instance,
-            unknowns: *const $crate::fmi3::fmi3ValueReference,
-            n_unknowns: usize,
-            knowns: *const $crate::fmi3::fmi3ValueReference,
-            n_knowns: usize,
-            seed: *const $crate::fmi3::fmi3Float64,
-            n_seed: usize,
-            sensitivity: *mut $crate::fmi3::fmi3Float64,
-            n_sensitivity: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetDirectionalDerivative(
-                    instance,
-                    unknowns,
-                    n_unknowns,
-                    knowns,
-                    n_knowns,
-                    seed,
-                    n_seed,
-                    sensitivity,
-                    n_sensitivity,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetAdjointDerivative(
-            instance: $crate::fmi3::fmi3Instance,
-            unknowns: *const $crate::fmi3::fmi3ValueReference,
-            n_unknowns: usize,
-            knowns: *const $crate::fmi3::fmi3ValueReference,
-            n_knowns: usize,
-            seed: *const $crate::fmi3::fmi3Float64,
-            n_seed: usize,
-            sensitivity: *mut $crate::fmi3::fmi3Float64,
-            n_sensitivity: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetAdjointDerivative(
-                    instance,
-                    unknowns,
-                    n_unknowns,
-                    knowns,
-                    n_knowns,
-                    seed,
-                    n_seed,
-                    sensitivity,
-                    n_sensitivity,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3EnterConfigurationMode(
-            instance: $crate::fmi3::fmi3Instance,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3EnterConfigurationMode(instance).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3ExitConfigurationMode(
-            instance: $crate::fmi3::fmi3Instance,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3ExitConfigurationMode(instance).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetIntervalDecimal(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            intervals: *mut $crate::fmi3::fmi3Float64,
-            qualifiers: *mut $crate::fmi3::fmi3IntervalQualifier,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetIntervalDecimal(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    intervals,
-                    qualifiers,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetIntervalFraction(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            counters: *mut $crate::fmi3::fmi3UInt64,
-            resolutions: *mut $crate::fmi3::fmi3UInt64,
-            qualifiers: *mut $crate::fmi3::fmi3IntervalQualifier,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetIntervalFraction(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    counters,
-                    resolutions,
-                    qualifiers,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetShiftDecimal(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            shifts: *mut $crate::fmi3::fmi3Float64,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetShiftDecimal(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    shifts,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetShiftFraction(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            counters: *mut $crate::fmi3::fmi3UInt64,
-            resolutions: *mut $crate::fmi3::fmi3UInt64,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetShiftFraction(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    counters,
-                    resolutions,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetIntervalDecimal(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            intervals: *const $crate::fmi3::fmi3Float64,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetIntervalDecimal(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    intervals,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetIntervalFraction(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            counters: *const $crate::fmi3::fmi3UInt64,
-            resolutions: *const $crate::fmi3::fmi3UInt64,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetIntervalFraction(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    counters,
-                    resolutions,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetShiftDecimal(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            shifts: *const $crate::fmi3::fmi3Float64,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetShiftDecimal(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    shifts,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetShiftFraction(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            counters: *const $crate::fmi3::fmi3UInt64,
-            resolutions: *const $crate::fmi3::fmi3UInt64,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetShiftFraction(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    counters,
-                    resolutions,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(
-            instance: $crate::fmi3::fmi3Instance,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3EvaluateDiscreteStates(instance).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-            instance: $crate::fmi3::fmi3Instance,
-            discrete_states_need_update: *mut $crate::fmi3::fmi3Boolean,
-            terminate_simulation: *mut $crate::fmi3::fmi3Boolean,
-            nominals_of_continuous_states_changed: *mut $crate::fmi3::fmi3Boolean,
-            values_of_continuous_states_changed: *mut $crate::fmi3::fmi3Boolean,
-            next_event_time_defined: *mut $crate::fmi3::fmi3Boolean,
-            next_event_time: *mut $crate::fmi3::fmi3Float64,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3UpdateDiscreteStates(
-                    instance,
-                    discrete_states_need_update,
-                    terminate_simulation,
-                    nominals_of_continuous_states_changed,
-                    values_of_continuous_states_changed,
-                    next_event_time_defined,
-                    next_event_time,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(
-            instance: $crate::fmi3::fmi3Instance,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3EnterContinuousTimeMode(instance).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
-            instance: $crate::fmi3::fmi3Instance,
-            no_set_fmu_state_prior_to_current_point: $crate::fmi3::fmi3Boolean,
-            enter_event_mode: *mut $crate::fmi3::fmi3Boolean,
-            terminate_simulation: *mut $crate::fmi3::fmi3Boolean,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3CompletedIntegratorStep(
-                    instance,
-                    no_set_fmu_state_prior_to_current_point,
-                    enter_event_mode,
-                    terminate_simulation,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetTime(
-            instance: $crate::fmi3::fmi3Instance,
-            time: $crate::fmi3::fmi3Float64,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3SetTime(instance, time).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetContinuousStates(
-            instance: $crate::fmi3::fmi3Instance,
-            continuous_states: *const $crate::fmi3::fmi3Float64,
-            n_continuous_states: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3SetContinuousStates(
-                    instance,
-                    continuous_states,
-                    n_continuous_states,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
-            instance: $crate::fmi3::fmi3Instance,
-            derivatives: *mut $crate::fmi3::fmi3Float64,
-            n_continuous_states: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetContinuousStateDerivatives(
-                    instance,
-                    derivatives,
-                    n_continuous_states,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetEventIndicators(
-            instance: $crate::fmi3::fmi3Instance,
-            event_indicators: *mut $crate::fmi3::fmi3Float64,
-            n_event_indicators: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetEventIndicators(
-                    instance,
-                    event_indicators,
-                    n_event_indicators,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetContinuousStates(
-            instance: $crate::fmi3::fmi3Instance,
-            continuous_states: *mut $crate::fmi3::fmi3Float64,
-            n_continuous_states: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetContinuousStates(
-                    instance,
-                    continuous_states,
-                    n_continuous_states,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
-            instance: $crate::fmi3::fmi3Instance,
-            nominals: *mut $crate::fmi3::fmi3Float64,
-            n_continuous_states: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetNominalsOfContinuousStates(
-                    instance,
-                    nominals,
-                    n_continuous_states,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
-            instance: $crate::fmi3::fmi3Instance,
-            n_event_indicators: *mut usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetNumberOfEventIndicators(
-                    instance,
-                    n_event_indicators,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
-            instance: $crate::fmi3::fmi3Instance,
-            n_continuous_states: *mut usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetNumberOfContinuousStates(
-                    instance,
-                    n_continuous_states,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3EnterStepMode(
-            instance: $crate::fmi3::fmi3Instance,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::fmi3::functions::fmi3EnterStepMode(instance).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetOutputDerivatives(
-            instance: $crate::fmi3::fmi3Instance,
-            value_references: *const $crate::fmi3::fmi3ValueReference,
-            n_value_references: usize,
-            orders: *const $crate::fmi3::fmi3Int32,
-            values: *mut $crate::fmi3::fmi3Float64,
-            n_values: usize,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3GetOutputDerivatives(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    orders,
-                    values,
-                    n_values,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3DoStep(
-            instance: $crate::fmi3::fmi3Instance,
-            current_communication_point: $crate::fmi3::fmi3Float64,
-            communication_step_size: $crate::fmi3::fmi3Float64,
-            no_set_fmu_state_prior_to_current_point: $crate::fmi3::fmi3Boolean,
-            event_handling_needed: *mut $crate::fmi3::fmi3Boolean,
-            terminate_simulation: *mut $crate::fmi3::fmi3Boolean,
-            early_return: *mut $crate::fmi3::fmi3Boolean,
-            last_successful_time: *mut $crate::fmi3::fmi3Float64,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3DoStep(
-                    instance,
-                    current_communication_point,
-                    communication_step_size,
-                    no_set_fmu_state_prior_to_current_point,
-                    event_handling_needed,
-                    terminate_simulation,
-                    early_return,
-                    last_successful_time,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3ActivateModelPartition(
-            instance: $crate::fmi3::fmi3Instance,
-            clock_reference: $crate::fmi3::fmi3ValueReference,
-            activation_time: $crate::fmi3::fmi3Float64,
-        ) -> $crate::fmi3::fmi3Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::fmi3::functions::fmi3ActivateModelPartition(
-                    instance,
-                    clock_reference,
-                    activation_time,
-                )
-                .raw()
-            }
-        }
-
-        /// The exported FMI 3.0 functions, as the importer's function table.
-        pub fn fmi3_functions() -> $crate::fmi3::Functions {
-            $crate::fmi3::Functions {
-                get_version: fmi3GetVersion,
-                set_debug_logging: fmi3SetDebugLogging,
-                instantiate_model_exchange: fmi3InstantiateModelExchange,
-                instantiate_co_simulation: fmi3InstantiateCoSimulation,
-                instantiate_scheduled_execution: fmi3InstantiateScheduledExecution,
-                free_instance: fmi3FreeInstance,
-                enter_initialization_mode: fmi3EnterInitializationMode,
-                exit_initialization_mode: fmi3ExitInitializationMode,
-                enter_event_mode: fmi3EnterEventMode,
-                terminate: fmi3Terminate,
-                reset: fmi3Reset,
-                get_float32: fmi3GetFloat32,
-                get_float64: fmi3GetFloat64,
-                get_int8: fmi3GetInt8,
-                get_uint8: fmi3GetUInt8,
-                get_int16: fmi3GetInt16,
-                get_uint16: fmi3GetUInt16,
-                get_int32: fmi3GetInt32,
-                get_uint32: fmi3GetUInt32,
-                get_int64: fmi3GetInt64,
-                get_uint64: fmi3GetUInt64,
-                get_boolean: fmi3GetBoolean,
-                get_string: fmi3GetString,
-                get_binary: fmi3GetBinary,
-                get_clock: fmi3GetClock,
-                set_float32: fmi3SetFloat32,
-                set_float64: fmi3SetFloat64,
-                set_int8: fmi3SetInt8,
-                set_uint8: fmi3SetUInt8,
-                set_int16: fmi3SetInt16,
-                set_uint16: fmi3SetUInt16,
-                set_int32: fmi3SetInt32,
-                set_uint32: fmi3SetUInt32,
-                set_int64: fmi3SetInt64,
-                set_uint64: fmi3SetUInt64,
-                set_boolean: fmi3SetBoolean,
-                set_string: fmi3SetString,
-                set_binary: fmi3SetBinary,
-                set_clock: fmi3SetClock,
-                get_number_of_variable_dependencies: fmi3GetNumberOfVariableDependencies,
-                get_variable_dependencies: fmi3GetVariableDependencies,
-                get_fmu_state: fmi3GetFMUState,
-                set_fmu_state: fmi3SetFMUState,
-                free_fmu_state: fmi3FreeFMUState,
-                serialized_fmu_state_size: fmi3SerializedFMUStateSize,
-                serialize_fmu_state: fmi3SerializeFMUState,
-                deserialize_fmu_state: fmi3DeserializeFMUState,
-                get_directional_derivative: fmi3GetDirectionalDerivative,
-                get_adjoint_derivative: fmi3GetAdjointDerivative,
-                enter_configuration_mode: fmi3EnterConfigurationMode,
-                exit_configuration_mode: fmi3ExitConfigurationMode,
-                get_interval_decimal: fmi3GetIntervalDecimal,
-                get_interval_fraction: fmi3GetIntervalFraction,
-                get_shift_decimal: fmi3GetShiftDecimal,
-                get_shift_fraction: fmi3GetShiftFraction,
-                set_interval_decimal: fmi3SetIntervalDecimal,
-                set_interval_fraction: fmi3SetIntervalFraction,
-                set_shift_decimal: fmi3SetShiftDecimal,
-                set_shift_fraction: fmi3SetShiftFraction,
-                evaluate_discrete_states: fmi3EvaluateDiscreteStates,
-                update_discrete_states: fmi3UpdateDiscreteStates,
-                enter_continuous_time_mode: fmi3EnterContinuousTimeMode,
-                completed_integrator_step: fmi3CompletedIntegratorStep,
-                set_time: fmi3SetTime,
-                set_continuous_states: fmi3SetContinuousStates,
-                get_continuous_state_derivatives: fmi3GetContinuousStateDerivatives,
-                get_event_indicators: fmi3GetEventIndicators,
-                get_continuous_states: fmi3GetContinuousStates,
-                get_nominals_of_continuous_states: fmi3GetNominalsOfContinuousStates,
-                get_number_of_event_indicators: fmi3GetNumberOfEventIndicators,
-                get_number_of_continuous_states: fmi3GetNumberOfContinuousStates,
-                enter_step_mode: fmi3EnterStepMode,
-                get_output_derivatives: fmi3GetOutputDerivatives,
-                do_step: fmi3DoStep,
-                activate_model_partition: fmi3ActivateModelPartition,
-            }
-        }
+        // Co-Simulation without event mode never leaves step mode.
+        unsupported fmi3EnterStepMode(instance: fmi3Instance) = EnterStepMode;
+        // No output derivatives (maxOutputDerivativeOrder = 0).
+        unsupported fmi3GetOutputDerivatives(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            orders: *const fmi3Int32, values: *mut fmi3Float64, n_values: usize)
+            = GetOutputDerivatives;
+        with fmi3DoStep(instance: fmi3Instance, current_communication_point: fmi3Float64,
+            communication_step_size: fmi3Float64,
+            no_set_fmu_state_prior_to_current_point: fmi3Boolean,
+            event_handling_needed: *mut fmi3Boolean, terminate_simulation: *mut fmi3Boolean,
+            early_return: *mut fmi3Boolean, last_successful_time: *mut fmi3Float64) = DoStep {
+            |i, _| i.do_step(current_communication_point, communication_step_size,
+                step_out(event_handling_needed, terminate_simulation, early_return,
+                    last_successful_time))
+        };
+        // Scheduled Execution: this FMU implements Co-Simulation only.
+        unsupported fmi3ActivateModelPartition(instance: fmi3Instance,
+            clock_reference: fmi3ValueReference, activation_time: fmi3Float64)
+            = ActivateModelPartition;
+    } };
+    (@rows $gen:ident $($kind:ident $name:ident ($($sig:tt)*) $(-> $ret:ty)?
+        $(= $call:ident)? $({ $($body:tt)* })?;)*) => {
+        $($crate::$gen!($kind $name ($($sig)*) $(-> $ret)? $(= $call)? $({ $($body)* })?);)*
     };
 }
