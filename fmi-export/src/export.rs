@@ -1,8 +1,16 @@
-//! The exported symbols. A product crate invokes [`export_fmi2!`](crate::export_fmi2) once,
-//! naming its models; the macro writes every function of the FMI 2.0 Co-Simulation API with
-//! the header's exact name and signature, each forwarding to the generic body in
-//! [`functions`](crate::functions). The bodies live in this crate and know no model; only
-//! `fmi2Instantiate` is given the list to pick from by GUID.
+//! The exported FMI 2.0 symbols, from one list. A product crate invokes
+//! [`export_fmi2!`](crate::export_fmi2) once, naming its models; the macro writes every function
+//! of the FMI 2.0 Co-Simulation API with the header's exact name and signature. The bodies live
+//! in this crate and know no model; only `fmi2Instantiate` is given the list to pick from by
+//! GUID.
+//!
+//! The list is [`__fmi2_api!`](crate::__fmi2_api), one row per C function, with the same kinds
+//! of rows as the FMI 3.0 one (`fmi3/export.rs`): `with` (the core call on the instance),
+//! `get`/`set` (a typed value family: C type and `GetValues`/`SetValues` kind),
+//! `unsupported`, and `safe`/`plain`/`models` (forwarded to a body written out in
+//! [`functions`](crate::functions)). The rows expand in this crate into the Rust bodies of
+//! `functions` (`__fmi2_body!`) and in the product crate into the `extern "C"` functions that
+//! forward to them (`__fmi2_extern!`).
 
 /// Exports the FMI 2.0 Co-Simulation API from the crate that invokes it, serving the given
 /// models (an expression of type `&'static [fmi_export::ModelEntry]`).
@@ -15,470 +23,215 @@
 #[macro_export]
 macro_rules! export_fmi2 {
     ($models:expr) => {
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {
-            $crate::functions::fmi2GetTypesPlatform()
+        /// The models `export_fmi2!` serves: the invoker's expression, evaluated where it wrote
+        /// it, each time fmi2Instantiate runs.
+        #[doc(hidden)]
+        fn __fmi2_models() -> &'static [$crate::ModelEntry] {
+            $models
         }
 
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub extern "C" fn fmi2GetVersion() -> *const ::std::ffi::c_char {
-            $crate::functions::fmi2GetVersion()
-        }
+        // A module of its own, so that the rows can name the fmi-sys types unqualified.
+        #[doc(hidden)]
+        #[allow(non_snake_case, clippy::too_many_arguments, clippy::missing_safety_doc)]
+        mod __fmi2_exports {
+            use ::std::ffi::{c_char, c_int};
+            use $crate::fmi2::*;
 
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SetDebugLogging(
-            c: $crate::fmi2::fmi2Component,
-            loggingOn: $crate::fmi2::fmi2Boolean,
-            nCategories: usize,
-            categories: *const $crate::fmi2::fmi2String,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::functions::fmi2SetDebugLogging(c, loggingOn, nCategories, categories).raw()
+            $crate::__fmi2_api!(__fmi2_extern);
+
+            /// The exported functions, as the importer's function table.
+            pub fn fmi2_functions() -> Functions {
+                Functions {
+                    get_types_platform: fmi2GetTypesPlatform,
+                    get_version: fmi2GetVersion,
+                    set_debug_logging: fmi2SetDebugLogging,
+                    instantiate: fmi2Instantiate,
+                    free_instance: fmi2FreeInstance,
+                    setup_experiment: fmi2SetupExperiment,
+                    enter_initialization_mode: fmi2EnterInitializationMode,
+                    exit_initialization_mode: fmi2ExitInitializationMode,
+                    terminate: fmi2Terminate,
+                    reset: fmi2Reset,
+                    get_real: fmi2GetReal,
+                    get_integer: fmi2GetInteger,
+                    get_boolean: fmi2GetBoolean,
+                    get_string: fmi2GetString,
+                    set_real: fmi2SetReal,
+                    set_integer: fmi2SetInteger,
+                    set_boolean: fmi2SetBoolean,
+                    set_string: fmi2SetString,
+                    get_fmu_state: fmi2GetFMUstate,
+                    set_fmu_state: fmi2SetFMUstate,
+                    free_fmu_state: fmi2FreeFMUstate,
+                    serialized_fmu_state_size: fmi2SerializedFMUstateSize,
+                    serialize_fmu_state: fmi2SerializeFMUstate,
+                    deserialize_fmu_state: fmi2DeSerializeFMUstate,
+                    get_directional_derivative: fmi2GetDirectionalDerivative,
+                    set_real_input_derivatives: fmi2SetRealInputDerivatives,
+                    get_real_output_derivatives: fmi2GetRealOutputDerivatives,
+                    do_step: fmi2DoStep,
+                    cancel_step: fmi2CancelStep,
+                    get_status: fmi2GetStatus,
+                    get_real_status: fmi2GetRealStatus,
+                    get_integer_status: fmi2GetIntegerStatus,
+                    get_boolean_status: fmi2GetBooleanStatus,
+                    get_string_status: fmi2GetStringStatus,
+                }
             }
         }
+        pub use __fmi2_exports::*;
+    };
+}
 
+/// One `extern "C"` function per row of [`__fmi2_api!`](crate::__fmi2_api), forwarding to
+/// the body of the same name in [`functions`](crate::functions).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_extern {
+    (safe $name:ident () -> $ret:ty) => {
         #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2Instantiate(
-            instanceName: $crate::fmi2::fmi2String,
-            fmuType: ::std::ffi::c_int,
-            fmuGUID: $crate::fmi2::fmi2String,
-            fmuResourceLocation: $crate::fmi2::fmi2String,
-            functions: *const $crate::fmi2::fmi2CallbackFunctions,
-            _visible: $crate::fmi2::fmi2Boolean,
-            loggingOn: $crate::fmi2::fmi2Boolean,
-        ) -> $crate::fmi2::fmi2Component {
-            // Evaluated outside the unsafe block: it is the invoker's expression.
-            let models: &'static [$crate::ModelEntry] = $models;
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::functions::fmi2Instantiate(
-                    instanceName,
-                    fmuType,
-                    fmuGUID,
-                    fmuResourceLocation,
-                    functions,
-                    _visible,
-                    loggingOn,
-                    models,
-                )
-            }
+        pub extern "C" fn $name() -> $ret {
+            $crate::functions::$name()
         }
-
+    };
+    (plain $name:ident ($($arg:ident: $ty:ty),*)) => {
         #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2FreeInstance(c: $crate::fmi2::fmi2Component) {
+        pub unsafe extern "C" fn $name($($arg: $ty),*) {
             // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2FreeInstance(c) }
+            unsafe { $crate::functions::$name($($arg),*) }
         }
-
+    };
+    (models $name:ident ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
         #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SetupExperiment(
-            c: $crate::fmi2::fmi2Component,
-            _toleranceDefined: $crate::fmi2::fmi2Boolean,
-            _tolerance: $crate::fmi2::fmi2Real,
-            startTime: $crate::fmi2::fmi2Real,
-            stopTimeDefined: $crate::fmi2::fmi2Boolean,
-            stopTime: $crate::fmi2::fmi2Real,
-        ) -> $crate::fmi2::fmi2Status {
+        pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+            let models = super::__fmi2_models();
             // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::functions::fmi2SetupExperiment(
-                    c,
-                    _toleranceDefined,
-                    _tolerance,
-                    startTime,
-                    stopTimeDefined,
-                    stopTime,
-                )
-                .raw()
-            }
+            unsafe { $crate::functions::$name($($arg,)* models) }
         }
-
+    };
+    (get $name:ident ($t:ty, $kind:ident) = $call:ident) => {
+        $crate::__fmi2_extern!(with $name(c: fmi2Component, vr: *const fmi2ValueReference,
+            nvr: usize, value: *mut $t) = $call);
+    };
+    (set $name:ident ($t:ty, $kind:ident) = $call:ident) => {
+        $crate::__fmi2_extern!(with $name(c: fmi2Component, vr: *const fmi2ValueReference,
+            nvr: usize, value: *const $t) = $call);
+    };
+    ($kind:ident $name:ident ($($arg:ident: $ty:ty),*) = $call:ident $($body:tt)?) => {
         #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2EnterInitializationMode(
-            c: $crate::fmi2::fmi2Component,
-        ) -> $crate::fmi2::fmi2Status {
+        pub unsafe extern "C" fn $name($($arg: $ty),*) -> fmi2Status {
             // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2EnterInitializationMode(c).raw() }
+            unsafe { $crate::functions::$name($($arg),*).raw() }
         }
+    };
+}
 
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2ExitInitializationMode(
-            c: $crate::fmi2::fmi2Component,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2ExitInitializationMode(c).raw() }
-        }
+/// The FMI 2.0 common and Co-Simulation API, one row per function of the header, in its
+/// order; `$gen` is the macro that expands each row (see the module header).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_api {
+    ($gen:ident) => { $crate::__fmi2_api! { @rows $gen
+        safe fmi2GetTypesPlatform() -> *const c_char;
+        safe fmi2GetVersion() -> *const c_char;
+        with fmi2SetDebugLogging(c: fmi2Component, loggingOn: fmi2Boolean, nCategories: usize,
+            categories: *const fmi2String) = SetDebugLogging {
+            |i, _| i.set_debug_logging(loggingOn != fmi2False,
+                c_strings(categories, nCategories).as_deref())
+        };
+        models fmi2Instantiate(instanceName: fmi2String, fmuType: c_int, fmuGUID: fmi2String,
+            fmuResourceLocation: fmi2String, functions: *const fmi2CallbackFunctions,
+            visible: fmi2Boolean, loggingOn: fmi2Boolean) -> fmi2Component;
+        plain fmi2FreeInstance(c: fmi2Component);
+        with fmi2SetupExperiment(c: fmi2Component, toleranceDefined: fmi2Boolean,
+            tolerance: fmi2Real, startTime: fmi2Real, stopTimeDefined: fmi2Boolean,
+            stopTime: fmi2Real) = SetupExperiment {
+            // The tolerance is for the FMU's own integrator; the models step with fixed schemes.
+            |i, _| i.setup_experiment(startTime, (stopTimeDefined != fmi2False).then_some(stopTime))
+        };
+        with fmi2EnterInitializationMode(c: fmi2Component) = EnterInitializationMode {
+            |i, _| i.enter_initialization_mode()
+        };
+        with fmi2ExitInitializationMode(c: fmi2Component) = ExitInitializationMode {
+            |i, _| i.exit_initialization_mode()
+        };
+        with fmi2Terminate(c: fmi2Component) = Terminate { |i, _| i.terminate() };
+        with fmi2Reset(c: fmi2Component) = Reset { |i, _| i.reset() };
 
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2Terminate(
-            c: $crate::fmi2::fmi2Component,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2Terminate(c).raw() }
-        }
+        // The typed families, all of them served.
+        get fmi2GetReal(fmi2Real, Real) = GetReal;
+        get fmi2GetInteger(fmi2Integer, Integer) = GetInteger;
+        get fmi2GetBoolean(fmi2Boolean, Boolean) = GetBoolean;
+        get fmi2GetString(fmi2String, String) = GetString;
+        set fmi2SetReal(fmi2Real, Real) = SetReal;
+        set fmi2SetInteger(fmi2Integer, Integer) = SetInteger;
+        set fmi2SetBoolean(fmi2Boolean, Boolean) = SetBoolean;
+        with fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
+            value: *const fmi2String) = SetString {
+            |i, call| i.set_values(call, slice(vr, nvr),
+                c_strings(value, nvr).as_deref().map(SetValues::String))
+        };
 
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2Reset(
-            c: $crate::fmi2::fmi2Component,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2Reset(c).raw() }
-        }
+        with fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) = GetFMUstate {
+            |i, _| i.get_fmu_state(FMUstate.as_mut())
+        };
+        with fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) = SetFMUstate {
+            |i, _| i.set_fmu_state(FMUstate)
+        };
+        with fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) = FreeFMUstate {
+            |i, _| i.free_fmu_state(FMUstate.as_mut())
+        };
+        with fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: fmi2FMUstate,
+            size: *mut usize) = SerializedFMUstateSize {
+            |i, _| i.serialized_fmu_state_size(FMUstate, size.as_mut())
+        };
+        with fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate,
+            serializedState: *mut fmi2Byte, size: usize) = SerializeFMUstate {
+            |i, _| i.serialize_fmu_state(FMUstate, slice_mut(serializedState.cast::<u8>(), size))
+        };
+        with fmi2DeSerializeFMUstate(c: fmi2Component, serializedState: *const fmi2Byte,
+            size: usize, FMUstate: *mut fmi2FMUstate) = DeSerializeFMUstate {
+            |i, _| i.deserialize_fmu_state(slice(serializedState.cast::<u8>(), size),
+                FMUstate.as_mut())
+        };
 
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetReal(
-            c: $crate::fmi2::fmi2Component,
-            vr: *const $crate::fmi2::fmi2ValueReference,
-            nvr: usize,
-            value: *mut $crate::fmi2::fmi2Real,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2GetReal(c, vr, nvr, value).raw() }
-        }
+        // No directional derivatives, input interpolation or output derivatives (the
+        // capability flags say so).
+        unsupported fmi2GetDirectionalDerivative(c: fmi2Component,
+            vUnknown_ref: *const fmi2ValueReference, nUnknown: usize,
+            vKnown_ref: *const fmi2ValueReference, nKnown: usize, dvKnown: *const fmi2Real,
+            dvUnknown: *mut fmi2Real) = GetDirectionalDerivative;
+        unsupported fmi2SetRealInputDerivatives(c: fmi2Component,
+            vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer,
+            value: *const fmi2Real) = SetRealInputDerivatives;
+        unsupported fmi2GetRealOutputDerivatives(c: fmi2Component,
+            vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer,
+            value: *mut fmi2Real) = GetRealOutputDerivatives;
 
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetInteger(
-            c: $crate::fmi2::fmi2Component,
-            vr: *const $crate::fmi2::fmi2ValueReference,
-            nvr: usize,
-            value: *mut $crate::fmi2::fmi2Integer,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2GetInteger(c, vr, nvr, value).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetBoolean(
-            c: $crate::fmi2::fmi2Component,
-            vr: *const $crate::fmi2::fmi2ValueReference,
-            nvr: usize,
-            value: *mut $crate::fmi2::fmi2Boolean,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2GetBoolean(c, vr, nvr, value).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetString(
-            c: $crate::fmi2::fmi2Component,
-            vr: *const $crate::fmi2::fmi2ValueReference,
-            nvr: usize,
-            value: *mut $crate::fmi2::fmi2String,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2GetString(c, vr, nvr, value).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SetReal(
-            c: $crate::fmi2::fmi2Component,
-            vr: *const $crate::fmi2::fmi2ValueReference,
-            nvr: usize,
-            value: *const $crate::fmi2::fmi2Real,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2SetReal(c, vr, nvr, value).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SetInteger(
-            c: $crate::fmi2::fmi2Component,
-            vr: *const $crate::fmi2::fmi2ValueReference,
-            nvr: usize,
-            value: *const $crate::fmi2::fmi2Integer,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2SetInteger(c, vr, nvr, value).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SetBoolean(
-            c: $crate::fmi2::fmi2Component,
-            vr: *const $crate::fmi2::fmi2ValueReference,
-            nvr: usize,
-            value: *const $crate::fmi2::fmi2Boolean,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2SetBoolean(c, vr, nvr, value).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SetString(
-            c: $crate::fmi2::fmi2Component,
-            vr: *const $crate::fmi2::fmi2ValueReference,
-            nvr: usize,
-            value: *const $crate::fmi2::fmi2String,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2SetString(c, vr, nvr, value).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetFMUstate(
-            c: $crate::fmi2::fmi2Component,
-            FMUstate: *mut $crate::fmi2::fmi2FMUstate,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2GetFMUstate(c, FMUstate).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SetFMUstate(
-            c: $crate::fmi2::fmi2Component,
-            FMUstate: $crate::fmi2::fmi2FMUstate,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2SetFMUstate(c, FMUstate).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2FreeFMUstate(
-            c: $crate::fmi2::fmi2Component,
-            FMUstate: *mut $crate::fmi2::fmi2FMUstate,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2FreeFMUstate(c, FMUstate).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-            c: $crate::fmi2::fmi2Component,
-            FMUstate: $crate::fmi2::fmi2FMUstate,
-            size: *mut usize,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2SerializedFMUstateSize(c, FMUstate, size).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SerializeFMUstate(
-            c: $crate::fmi2::fmi2Component,
-            FMUstate: $crate::fmi2::fmi2FMUstate,
-            serializedState: *mut $crate::fmi2::fmi2Byte,
-            size: usize,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::functions::fmi2SerializeFMUstate(c, FMUstate, serializedState, size).raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-            c: $crate::fmi2::fmi2Component,
-            serializedState: *const $crate::fmi2::fmi2Byte,
-            size: usize,
-            FMUstate: *mut $crate::fmi2::fmi2FMUstate,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::functions::fmi2DeSerializeFMUstate(c, serializedState, size, FMUstate).raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-            c: $crate::fmi2::fmi2Component,
-            _vUnknown_ref: *const $crate::fmi2::fmi2ValueReference,
-            _nUnknown: usize,
-            _vKnown_ref: *const $crate::fmi2::fmi2ValueReference,
-            _nKnown: usize,
-            _dvKnown: *const $crate::fmi2::fmi2Real,
-            _dvUnknown: *mut $crate::fmi2::fmi2Real,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::functions::fmi2GetDirectionalDerivative(
-                    c,
-                    _vUnknown_ref,
-                    _nUnknown,
-                    _vKnown_ref,
-                    _nKnown,
-                    _dvKnown,
-                    _dvUnknown,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-            c: $crate::fmi2::fmi2Component,
-            _vr: *const $crate::fmi2::fmi2ValueReference,
-            _nvr: usize,
-            _order: *const $crate::fmi2::fmi2Integer,
-            _value: *const $crate::fmi2::fmi2Real,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::functions::fmi2SetRealInputDerivatives(c, _vr, _nvr, _order, _value).raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-            c: $crate::fmi2::fmi2Component,
-            _vr: *const $crate::fmi2::fmi2ValueReference,
-            _nvr: usize,
-            _order: *const $crate::fmi2::fmi2Integer,
-            _value: *mut $crate::fmi2::fmi2Real,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::functions::fmi2GetRealOutputDerivatives(c, _vr, _nvr, _order, _value).raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2DoStep(
-            c: $crate::fmi2::fmi2Component,
-            currentCommunicationPoint: $crate::fmi2::fmi2Real,
-            communicationStepSize: $crate::fmi2::fmi2Real,
-            _noSetFMUStatePriorToCurrentPoint: $crate::fmi2::fmi2Boolean,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe {
-                $crate::functions::fmi2DoStep(
-                    c,
-                    currentCommunicationPoint,
-                    communicationStepSize,
-                    _noSetFMUStatePriorToCurrentPoint,
-                )
-                .raw()
-            }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2CancelStep(
-            c: $crate::fmi2::fmi2Component,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2CancelStep(c).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetStatus(
-            c: $crate::fmi2::fmi2Component,
-            s: ::std::ffi::c_int,
-            value: *mut ::std::ffi::c_int,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2GetStatus(c, s, value).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetRealStatus(
-            c: $crate::fmi2::fmi2Component,
-            s: ::std::ffi::c_int,
-            value: *mut $crate::fmi2::fmi2Real,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2GetRealStatus(c, s, value).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetIntegerStatus(
-            c: $crate::fmi2::fmi2Component,
-            s: ::std::ffi::c_int,
-            _value: *mut $crate::fmi2::fmi2Integer,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2GetIntegerStatus(c, s, _value).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetBooleanStatus(
-            c: $crate::fmi2::fmi2Component,
-            s: ::std::ffi::c_int,
-            value: *mut $crate::fmi2::fmi2Boolean,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2GetBooleanStatus(c, s, value).raw() }
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetStringStatus(
-            c: $crate::fmi2::fmi2Component,
-            s: ::std::ffi::c_int,
-            _value: *mut $crate::fmi2::fmi2String,
-        ) -> $crate::fmi2::fmi2Status {
-            // SAFETY: forwarded; the importer keeps the FMI contract.
-            unsafe { $crate::functions::fmi2GetStringStatus(c, s, _value).raw() }
-        }
-
-        /// The exported functions, as the importer's function table.
-        pub fn fmi2_functions() -> $crate::fmi2::Functions {
-            $crate::fmi2::Functions {
-                get_types_platform: fmi2GetTypesPlatform,
-                get_version: fmi2GetVersion,
-                set_debug_logging: fmi2SetDebugLogging,
-                instantiate: fmi2Instantiate,
-                free_instance: fmi2FreeInstance,
-                setup_experiment: fmi2SetupExperiment,
-                enter_initialization_mode: fmi2EnterInitializationMode,
-                exit_initialization_mode: fmi2ExitInitializationMode,
-                terminate: fmi2Terminate,
-                reset: fmi2Reset,
-                get_real: fmi2GetReal,
-                get_integer: fmi2GetInteger,
-                get_boolean: fmi2GetBoolean,
-                get_string: fmi2GetString,
-                set_real: fmi2SetReal,
-                set_integer: fmi2SetInteger,
-                set_boolean: fmi2SetBoolean,
-                set_string: fmi2SetString,
-                get_fmu_state: fmi2GetFMUstate,
-                set_fmu_state: fmi2SetFMUstate,
-                free_fmu_state: fmi2FreeFMUstate,
-                serialized_fmu_state_size: fmi2SerializedFMUstateSize,
-                serialize_fmu_state: fmi2SerializeFMUstate,
-                deserialize_fmu_state: fmi2DeSerializeFMUstate,
-                get_directional_derivative: fmi2GetDirectionalDerivative,
-                set_real_input_derivatives: fmi2SetRealInputDerivatives,
-                get_real_output_derivatives: fmi2GetRealOutputDerivatives,
-                do_step: fmi2DoStep,
-                cancel_step: fmi2CancelStep,
-                get_status: fmi2GetStatus,
-                get_real_status: fmi2GetRealStatus,
-                get_integer_status: fmi2GetIntegerStatus,
-                get_boolean_status: fmi2GetBooleanStatus,
-                get_string_status: fmi2GetStringStatus,
-            }
-        }
+        with fmi2DoStep(c: fmi2Component, currentCommunicationPoint: fmi2Real,
+            communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean)
+            = DoStep {
+            |i, _| i.do_step(currentCommunicationPoint, communicationStepSize)
+        };
+        // Steps are synchronous: there is nothing to cancel.
+        unsupported fmi2CancelStep(c: fmi2Component) = CancelStep;
+        // `fmi2Status*` in C: an int-sized enum, written as the int it is.
+        with fmi2GetStatus(c: fmi2Component, s: c_int, value: *mut c_int) = GetStatus {
+            |i, call| i.get_status(call, s, StatusOut::Status(value.as_mut()))
+        };
+        with fmi2GetRealStatus(c: fmi2Component, s: c_int, value: *mut fmi2Real)
+            = GetRealStatus { |i, call| i.get_status(call, s, StatusOut::Real(value.as_mut())) };
+        with fmi2GetIntegerStatus(c: fmi2Component, s: c_int, value: *mut fmi2Integer)
+            = GetIntegerStatus { |i, call| i.get_status(call, s, StatusOut::Integer) };
+        with fmi2GetBooleanStatus(c: fmi2Component, s: c_int, value: *mut fmi2Boolean)
+            = GetBooleanStatus {
+            |i, call| i.get_status(call, s, StatusOut::Boolean(value.as_mut()))
+        };
+        with fmi2GetStringStatus(c: fmi2Component, s: c_int, value: *mut fmi2String)
+            = GetStringStatus { |i, call| i.get_status(call, s, StatusOut::String) };
+    } };
+    (@rows $gen:ident $($kind:ident $name:ident ($($sig:tt)*) $(-> $ret:ty)?
+        $(= $call:ident)? $({ $($body:tt)* })?;)*) => {
+        $($crate::$gen!($kind $name ($($sig)*) $(-> $ret)? $(= $call)? $({ $($body)* })?);)*
     };
 }
