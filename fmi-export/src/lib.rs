@@ -7,7 +7,8 @@
 //!
 //! * the exported C API ([`export_fmi2!`], bodies in [`functions`]), dispatching to the model
 //!   whose GUID the importer passes to `fmi2Instantiate` — one shared library serves every
-//!   listed model;
+//!   listed model; the symbols and their bodies are expanded from one list with a row per C
+//!   function (name, arguments, core call or "unsupported"), one list per version;
 //! * the FMI state machine, value-reference checks, logging and FMU-state (de)serialization;
 //!   what both versions share speaks neither (a call ends in one [`status::Status`], which
 //!   each version maps to its own C status);
