@@ -105,6 +105,19 @@ impl<M> Undo<M> {
     }
 }
 
+/// How many values the fast paths of a Real (Float64) get and set take in one call: what a
+/// master exchanges every step fits (the controller's six inputs and six outputs). A longer
+/// call goes the general way, with the same checks.
+pub(crate) const FAST_VALUES: usize = 8;
+
+/// The setter of a slot a fast set leaves unused: never called.
+pub(crate) fn no_setter<M>(_: &mut M, _: f64) {}
+
+/// The getter of a slot a fast get leaves unused: never called.
+pub(crate) fn no_getter<M>(_: &M) -> f64 {
+    0.0
+}
+
 pub(crate) fn who<M>(var: &Variable<M>, vr: u32) -> String {
     format!("\"{}\" (vr {vr})", var.name)
 }

@@ -4,7 +4,9 @@
 //! A set is all-or-nothing: every value reference, type, permission and value of the call is
 //! checked before the first setter runs, so a refused call leaves the model as it was.
 
-use super::assign::{check_value, who, write, CBoolean, SetValues, Undo, Write};
+use super::assign::{
+    check_value, no_getter, no_setter, who, write, CBoolean, SetValues, Undo, Write, FAST_VALUES,
+};
 use super::instance::Instance;
 use super::model::FmuModel;
 use super::state_machine::{Call, FmiState};
@@ -154,30 +156,43 @@ impl<M: FmuModel> Instance<M> {
 impl<M: FmuModel> Instance<M> {
     /// fmi2SetReal, the call a master makes every step: the checks and writes of
     /// `set_values` with the value type known, so that neither walk matches it per value.
+    /// The check keeps each value's setter, so that the writes do not look the rows up again.
     /// `None`, with nothing written, for a call that `set_values` makes itself: one it refuses
-    /// (it names the reason) and one that sets a tunable parameter after initialization
-    /// (with its undo).
+    /// (it names the reason), one that sets a tunable parameter after initialization (with
+    /// its undo), and one of more than [`FAST_VALUES`] values.
     #[inline]
     fn set_reals(&mut self, vr: &[u32], v: &[f64]) -> Option<Status> {
+        if vr.len() > FAST_VALUES {
+            return None;
+        }
         let table = M::VARIABLES;
-        for (&r, &x) in vr.iter().zip(v) {
+        let mut setters: [fn(&mut M, f64); FAST_VALUES] = [no_setter::<M>; FAST_VALUES];
+        for ((&r, &x), slot) in vr.iter().zip(v).zip(&mut setters) {
             let var = table.get(r as usize)?;
-            // check_value's rule for a Real, and may_set's
-            let ok = matches!(var.access, Access::Real(_, Some(_)))
-                && (x.is_finite() || var.causality == Causality::Input)
-                && self.may_set_ok(var)
-                && !(var.causality == Causality::Parameter
-                    && var.variability == Variability::Tunable
-                    && self.state == FmiState::StepComplete);
+            let Access::Real(_, Some(set)) = var.access else {
+                return None;
+            };
+            // check_value's rule for a Real, and may_set's. An input takes any value (the
+            // model's supervisor judges a NaN) and may be set in every state that lets
+            // fmi2SetReal in, unless it is a constant: the input is asked first, so that the
+            // values of a step's call are not looked at.
+            let ok = if var.causality == Causality::Input {
+                var.variability != Variability::Constant
+            } else {
+                x.is_finite()
+                    && self.may_set_ok(var)
+                    && !(var.causality == Causality::Parameter
+                        && var.variability == Variability::Tunable
+                        && self.state == FmiState::StepComplete)
+            };
             if !ok {
                 return None;
             }
+            *slot = set;
         }
         let model = &mut self.model;
-        for (&r, &x) in vr.iter().zip(v) {
-            if let Access::Real(_, Some(set)) = table[r as usize].access {
-                set(model, x);
-            }
+        for (set, &x) in setters.iter().zip(v) {
+            set(model, x);
         }
         if matches!(
             self.state,
@@ -186,6 +201,33 @@ impl<M: FmuModel> Instance<M> {
             self.model.refresh_outputs();
         }
         Some(Status::Ok)
+    }
+
+    /// fmi2GetReal's fast path, the other call of every step: every value reference checked
+    /// (a Real of the table) and its getter kept before the first value is written, as
+    /// `get_values` does. False, with nothing written, for a call `get_values` makes itself:
+    /// one it refuses (it names the reason) and one of more than [`FAST_VALUES`] values.
+    #[inline]
+    fn get_reals(&self, vr: &[u32], dst: &mut [f64]) -> bool {
+        if vr.len() > FAST_VALUES {
+            return false;
+        }
+        let table = M::VARIABLES;
+        let mut getters: [fn(&M) -> f64; FAST_VALUES] = [no_getter::<M>; FAST_VALUES];
+        for (&r, slot) in vr.iter().zip(&mut getters) {
+            match table.get(r as usize) {
+                Some(Variable {
+                    access: Access::Real(get, _),
+                    ..
+                }) => *slot = *get,
+                _ => return false,
+            }
+        }
+        let model = &self.model;
+        for (value, get) in dst.iter_mut().zip(&getters[..vr.len()]) {
+            *value = get(model);
+        }
+        true
     }
 }
 
@@ -202,6 +244,11 @@ impl<M: FmuModel> Values for Instance<M> {
         };
         if vr.is_empty() {
             return Status::Ok;
+        }
+        if let GetValues::Real(dst) = &mut out {
+            if self.get_reals(vr, dst) {
+                return Status::Ok;
+            }
         }
         // Everything is checked before the first value is written. The second walk indexes the
         // static table again rather than keeping the rows of the first: a lookup costs less

@@ -118,9 +118,10 @@ impl<M: FmuModel> Instance<M> {
         })
     }
 
-    /// The state check every call starts with: inlined into every call, the refusal kept out
-    /// of line (it is the rare path).
-    #[inline]
+    /// The state check every call starts with: inlined into every call (always: a call of
+    /// its own costs the step's three calls more than the check), the refusal kept out of
+    /// line (it is the rare path).
+    #[inline(always)]
     pub(super) fn enter(&mut self, call: Call) -> bool {
         self.log.trace(|| call.name());
         if call.allowed_in(self.state) {

@@ -8,7 +8,9 @@
 use super::fmi3String;
 use super::instance::Instance;
 use super::state_machine::{Call, State};
-use crate::assign::{check_value, who, write, CBoolean, SetValues, Undo, Write};
+use crate::assign::{
+    check_value, no_getter, no_setter, who, write, CBoolean, SetValues, Undo, Write, FAST_VALUES,
+};
 use crate::model::FmuModel;
 use crate::status::Status;
 use crate::variables::{Access, Causality, VarType, Variability, Variable};
@@ -214,6 +216,11 @@ impl<M: FmuModel> Instance<M> {
         let (Some(vr), Some(mut out)) = (vr, out) else {
             return Status::Error;
         };
+        if let Get::Float64(dst) = &mut out {
+            if self.get_float64s(vr, dst) {
+                return Status::Ok;
+            }
+        }
         let var_type = out.var_type();
         for &r in vr {
             if let Err(message) = lookup::<M>(r, var_type) {
@@ -280,35 +287,76 @@ impl<M: FmuModel> Instance<M> {
 
     /// fmi3SetFloat64, the call a master makes every step: the checks and writes of
     /// `set_values` with the value type known, so that neither walk matches it per value.
+    /// The check keeps each value's setter, so that the writes do not look the rows up again.
     /// `None`, with nothing written, for a call that `set_values` makes itself: one it refuses
-    /// (it names the reason: `time` is among the refused) and one that sets a tunable
-    /// parameter after initialization (with its undo).
+    /// (it names the reason: `time` is among the refused), one that sets a tunable parameter
+    /// after initialization (with its undo), and one of more than [`FAST_VALUES`] values.
     #[inline]
     fn set_float64s(&mut self, vr: &[u32], v: &[f64]) -> Option<Status> {
+        if vr.len() > FAST_VALUES {
+            return None;
+        }
         let table = M::VARIABLES;
-        for (&r, &x) in vr.iter().zip(v) {
+        let mut setters: [fn(&mut M, f64); FAST_VALUES] = [no_setter::<M>; FAST_VALUES];
+        for ((&r, &x), slot) in vr.iter().zip(v).zip(&mut setters) {
             let var = table.get(r as usize)?;
-            // check_value's rule for a Real, and may_set's
-            let ok = matches!(var.access, Access::Real(_, Some(_)))
-                && (x.is_finite() || var.causality == Causality::Input)
-                && self.may_set_ok(var)
-                && !(var.causality == Causality::Parameter
-                    && var.variability == Variability::Tunable
-                    && self.state == State::StepMode);
+            let Access::Real(_, Some(set)) = var.access else {
+                return None;
+            };
+            // check_value's rule for a Real, and may_set's. An input takes any value (the
+            // model's supervisor judges a NaN) and may be set in every state that lets
+            // fmi3SetFloat64 in but configuration mode, unless it is a constant: the input is
+            // asked first, so that the values of a step's call are not looked at.
+            let ok = if var.causality == Causality::Input {
+                var.variability != Variability::Constant && self.state != State::ConfigurationMode
+            } else {
+                x.is_finite()
+                    && self.may_set_ok(var)
+                    && !(var.causality == Causality::Parameter
+                        && var.variability == Variability::Tunable
+                        && self.state == State::StepMode)
+            };
             if !ok {
                 return None;
             }
+            *slot = set;
         }
         let model = &mut self.model;
-        for (&r, &x) in vr.iter().zip(v) {
-            if let Access::Real(_, Some(set)) = table[r as usize].access {
-                set(model, x);
-            }
+        for (set, &x) in setters.iter().zip(v) {
+            set(model, x);
         }
         if matches!(self.state, State::Instantiated | State::InitializationMode) {
             self.model.refresh_outputs();
         }
         Some(Status::Ok)
+    }
+
+    /// fmi3GetFloat64's fast path, the other call of every step: every value reference
+    /// checked (a Float64 of the table) and its getter kept before the first value is
+    /// written, as `get_values` does. False, with nothing written, for a call `get_values`
+    /// makes itself: one it refuses (it names the reason), one that reads `time`, and one of
+    /// more than [`FAST_VALUES`] values.
+    #[inline]
+    fn get_float64s(&self, vr: &[u32], dst: &mut [f64]) -> bool {
+        if vr.len() > FAST_VALUES {
+            return false;
+        }
+        let table = M::VARIABLES;
+        let mut getters: [fn(&M) -> f64; FAST_VALUES] = [no_getter::<M>; FAST_VALUES];
+        for (&r, slot) in vr.iter().zip(&mut getters) {
+            match table.get(r as usize) {
+                Some(Variable {
+                    access: Access::Real(get, _),
+                    ..
+                }) => *slot = *get,
+                _ => return false,
+            }
+        }
+        let model = &self.model;
+        for (value, get) in dst.iter_mut().zip(&getters[..vr.len()]) {
+            *value = get(model);
+        }
+        true
     }
 
     /// Whether the current state lets the master set `var`.
