@@ -156,8 +156,11 @@ impl Events {
         }
     }
 
+    /// In the order they were pushed. `push` fills the first free slot and nothing frees
+    /// one, so the events end at the first free slot: a step without any (most of them)
+    /// looks at one slot, not four.
     pub fn iter(&self) -> impl Iterator<Item = &Event> {
-        self.items.iter().flatten()
+        self.items.iter().map_while(Option::as_ref)
     }
 
     pub fn is_empty(&self) -> bool {
