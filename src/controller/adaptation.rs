@@ -303,18 +303,26 @@ pub fn update_within(
 ) -> u16 {
     let (gain, lo, hi) = (p.gains(), &b.lo, &b.hi);
     let nominal = &b.nominal;
-    let mut next = *th;
-    let mut at_bound = 0u16;
+    // One loop per operation, each the same on every element and none depending on another
+    // element: the compiler takes two parameters per vector instruction, and every value is
+    // the one the operations give one parameter at a time.
+    let mut next = [0.0; N];
     for i in 0..N {
         let grad = y.rows[0][i] * s[0] + y.rows[1][i] * s[1];
+        next[i] = th[i] + h * gain[i] * grad;
+    }
+    for i in 0..N {
         // f64::clamp without its assertion that lo ≤ hi (every bound pair is, by
-        // construction and Params::validate): the same value, NaN included
-        // (selects and a non-short-circuit `|`, which compile without branches)
-        let v = th[i] + h * gain[i] * grad;
+        // construction and Params::validate): the same value, NaN included (selects,
+        // which compile without branches)
+        let v = next[i];
         let v = if v < lo[i] { lo[i] } else { v };
-        let v = if v > hi[i] { hi[i] } else { v };
-        at_bound |= u16::from((v <= lo[i]) | (v >= hi[i])) << i;
-        next[i] = v;
+        next[i] = if v > hi[i] { hi[i] } else { v };
+    }
+    let mut at_bound = 0u16;
+    for i in 0..N {
+        // a non-short-circuit `|`, without branches
+        at_bound |= u16::from((next[i] <= lo[i]) | (next[i] >= hi[i])) << i;
     }
     // The box alone can combine inertias into an M that is not positive definite; such a
     // step of the inertial parameters is not taken (the estimate before it is physical).
