@@ -325,6 +325,9 @@ impl Call {
         }
     }
 
+    // Inlined always, so that a call known where it is checked costs its state check a
+    // constant, and one that is not (the values' functions) a table's load, not a call.
+    #[inline(always)]
     fn mask(self) -> u16 {
         match self {
             Call::SetDebugLogging => INST | CONF | INIT | STEP | TERM | ERROR,

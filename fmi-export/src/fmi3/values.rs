@@ -166,42 +166,49 @@ fn unknown(len: usize, vr: u32) -> String {
 
 impl<M: FmuModel> Instance<M> {
     /// The common checks of a getter or setter: state, NULL arrays, and one value per value
-    /// reference (every variable of this FMU is a scalar).
+    /// reference (every variable of this FMU is a scalar). The value references and the
+    /// values, when they pass: the call's arrays are taken apart once, here.
     /// Inlined into every get and set, the refusals kept out of line.
     #[inline]
-    fn enter_values(&mut self, call: Call, vr: Option<&[u32]>, n_values: Option<usize>) -> bool {
+    fn enter_values<'a, V>(
+        &mut self,
+        call: Call,
+        vr: Option<&'a [u32]>,
+        values: Option<V>,
+        len: impl Fn(&V) -> usize,
+    ) -> Option<(&'a [u32], V)> {
         if !self.enter(call) {
-            return false;
+            return None;
         }
-        match (vr, n_values) {
-            (Some(vr), Some(n)) if n == vr.len() => true,
-            _ => self.refuse_values(call, vr, n_values),
+        match (vr, values) {
+            (Some(vr), Some(values)) if len(&values) == vr.len() => Some((vr, values)),
+            (vr, values) => {
+                self.refuse_values(call, vr, values.as_ref().map(len));
+                None
+            }
         }
     }
 
     #[cold]
     #[inline(never)]
-    fn refuse_values(&mut self, call: Call, vr: Option<&[u32]>, n_values: Option<usize>) -> bool {
+    fn refuse_values(&mut self, call: Call, vr: Option<&[u32]>, n_values: Option<usize>) {
         let Some(vr) = vr else {
             self.fail(call, "valueReferences[] is NULL but nValueReferences > 0");
-            return false;
+            return;
         };
         let Some(n) = n_values else {
             self.fail(call, "values[] is NULL but nValues > 0");
-            return false;
+            return;
         };
-        if n != vr.len() {
-            self.fail(
-                call,
-                format_args!(
-                    "nValues = {n} differs from nValueReferences = {}; every variable of this \
-                     FMU is a scalar",
-                    vr.len()
-                ),
-            );
-            return false;
-        }
-        true
+        // only called when a check failed: here it is the count
+        self.fail(
+            call,
+            format_args!(
+                "nValues = {n} differs from nValueReferences = {}; every variable of this \
+                 FMU is a scalar",
+                vr.len()
+            ),
+        );
     }
 
     pub(crate) fn get_values(
@@ -210,10 +217,7 @@ impl<M: FmuModel> Instance<M> {
         vr: Option<&[u32]>,
         out: Option<Get<'_>>,
     ) -> Status {
-        if !self.enter_values(call, vr, out.as_ref().map(Get::len)) {
-            return Status::Error;
-        }
-        let (Some(vr), Some(mut out)) = (vr, out) else {
+        let Some((vr, mut out)) = self.enter_values(call, vr, out, Get::len) else {
             return Status::Error;
         };
         if let Get::Float64(dst) = &mut out {
@@ -405,10 +409,7 @@ impl<M: FmuModel> Instance<M> {
         vr: Option<&[u32]>,
         values: Option<Set<'_>>,
     ) -> Status {
-        if !self.enter_values(call, vr, values.as_ref().map(Set::len)) {
-            return Status::Error;
-        }
-        let (Some(vr), Some(values)) = (vr, values) else {
+        let Some((vr, values)) = self.enter_values(call, vr, values, Set::len) else {
             return Status::Error;
         };
         if vr.is_empty() {
