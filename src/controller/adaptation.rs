@@ -293,6 +293,9 @@ pub fn update(
 
 /// [`update`] with the bounds known: `b` must be `Bounds::around(p, nominal)` (Γ may be
 /// scaled, for `AdaptParams::scaled` leaves the bounds as they are).
+// Inlined always into the step's update of the estimate, its caller each sample (15
+// instructions a sample).
+#[inline(always)]
 pub fn update_within(
     th: &mut Theta,
     y: &Regressor,

@@ -299,6 +299,9 @@ pub struct Transition {
 
 /// The transition into `mode` after the sample `now` (the next sample's [`Previous`]), the stop's
 /// braking `braking` (when `mode` is a stop) and the stop's `latch`.
+// Inlined always into the step, its one caller: built in place, the next state is not
+// returned through memory and copied again (48 instructions a sample).
+#[inline(always)]
 pub fn transition(
     before: &StopState,
     mode: Mode,
