@@ -3,14 +3,14 @@
 //!   τ_r = M·q̈_ref + C·q̇_ref + G + α(K·e + D·ė) + L·s + τ_c,
 //!   q̇_ref = (1 − β)(q̇_d + α·A·e + (1 − α)·q̇_h),  s = q̇_ref − q̇,  e = q_d − q.
 
-use super::adaptation::{self, Regressor};
-use super::learning::{self, Learned};
+use super::adaptation::{self, Regressor, Theta};
+use super::learning::{self, Learned, LearningBuffer, Rates};
 use super::loop_gains::Gains;
 use super::modes::Mode;
 use super::params::Params;
 use super::sample::Sample;
-use super::stop::{Braking, Previous};
-use super::{assistance, compensation, MultiModeController};
+use super::stop::{Braking, Previous, StopState};
+use super::{assistance, compensation};
 use crate::dynamics::Posture;
 use nalgebra::{Matrix2, Vector2};
 
@@ -42,6 +42,33 @@ pub(super) struct Frame {
     pub pose: Posture,
     /// the hold's gains as the loop's delay allows them (loop_gains.rs)
     pub gains: Gains,
+}
+
+/// What the law reads of the controller's state as it was before the sample: borrowed where
+/// it is more than a word, so that handing it over copies nothing of size.
+pub(super) struct Before<'a> {
+    /// moving or stopped, and the stop's brake
+    pub stop: &'a StopState,
+    /// q̇_h of Eq 20
+    pub dq_h: &'a Vector2<f64>,
+    /// θ̂, the estimated model
+    pub theta: &'a Theta,
+    /// Eq 16's memory
+    pub buffer: &'a LearningBuffer,
+    /// the task cycle j, from 1
+    pub cycle: u32,
+    /// Eq 16's rates at this cycle
+    pub rates: &'a Rates,
+    /// η_j of Eq 14
+    pub eta: f64,
+    /// the last robot-dominant L
+    pub l_last: &'a Matrix2<f64>,
+    /// the robot has moved since the run began
+    pub moved: bool,
+    /// the leg's first answer has dated the loop's delay (loop_gains.rs)
+    pub answered: bool,
+    /// the observer's estimate of the torque the model does not explain
+    pub residual: Vector2<f64>,
 }
 
 /// The law's result at one sample, before it is committed to the state.
@@ -149,141 +176,143 @@ fn path_reference(
     (dq_ref, ddq_ref)
 }
 
-impl MultiModeController {
-    /// Eq 3 in the given mode, from the state before this sample.
-    pub(super) fn law(&self, f: &Frame, mode: Mode, p: &Params) -> Law {
-        let robot = &p.robot;
-        let x = &f.x;
+/// Eq 3 in the given mode, from the state before this sample (`before`): what the law
+/// computes is all in its result, for the step to commit.
+// Inlined always into the step, its two callers: what `Before` borrows is then read where it
+// is, and the law's result is built in place (as a call of its own, with `Before` to build,
+// the step cost 36 instructions more; inlined, 14 fewer than the method it replaces).
+#[inline(always)]
+pub(super) fn law(before: &Before<'_>, f: &Frame, mode: Mode, p: &Params) -> Law {
+    let robot = &p.robot;
+    let x = &f.x;
 
-        let (dq_ref, ddq_ref, braking) = if mode == Mode::SafetyStop {
-            // a stop that runs on keeps its brake; a new one brakes from this sample
-            stop_reference(self.stop.braking(), f, p)
-        } else {
-            let (v, a) = path_reference(f, &self.dq_h, self.stop.prev(), p);
-            (v, a, Braking::NotStarted)
-        };
-        let s = dq_ref - x.dq;
+    let (dq_ref, ddq_ref, braking) = if mode == Mode::SafetyStop {
+        // a stop that runs on keeps its brake; a new one brakes from this sample
+        stop_reference(before.stop.braking(), f, p)
+    } else {
+        let (v, a) = path_reference(f, before.dq_h, before.stop.prev(), p);
+        (v, a, Braking::NotStarted)
+    };
+    let s = dq_ref - x.dq;
 
-        // M·q̈_ref + C·q̇_ref + G: of the estimated model θ̂ (Y·θ̂), or the nominal robot's
-        let (reference, regressor) = if p.adapt {
-            let y = Regressor::at(&f.pose, &x.q, &x.dq, &dq_ref, &ddq_ref);
-            (y.torque(&self.theta), Some((y, s)))
-        } else {
-            let r = robot.mass(&x.q) * ddq_ref
-                + robot.coriolis(&x.q, &x.dq) * dq_ref
-                + robot.gravity(&x.q);
-            (r, None)
-        };
+    // M·q̈_ref + C·q̇_ref + G: of the estimated model θ̂ (Y·θ̂), or the nominal robot's
+    let (reference, regressor) = if p.adapt {
+        let y = Regressor::at(&f.pose, &x.q, &x.dq, &dq_ref, &ddq_ref);
+        (y.torque(before.theta), Some((y, s)))
+    } else {
+        let r =
+            robot.mass(&x.q) * ddq_ref + robot.coriolis(&x.q, &x.dq) * dq_ref + robot.gravity(&x.q);
+        (r, None)
+    };
 
-        // Eq 16, in robot-dominant mode only, and paused while homing
-        let before = self.buffer.get(f.slot);
-        let (learned, store) = if mode == Mode::RobotDominant && !f.homing {
-            if self.cycle <= 1 {
-                (Learned::default(), true)
-            } else {
-                let ed = if p.d_learning_consistent { f.de } else { f.e };
-                (learning::update(&before, &self.rates, &s, &f.e, &ed), true)
-            }
+    // Eq 16, in robot-dominant mode only, and paused while homing
+    let stored = before.buffer.get(f.slot);
+    let (learned, store) = if mode == Mode::RobotDominant && !f.homing {
+        if before.cycle <= 1 {
+            (Learned::default(), true)
         } else {
-            (before, false)
-        };
-
-        let impedance = if mode == Mode::SafetyStop {
-            Vector2::zeros()
-        } else {
-            (learned.k * f.e + learned.d * f.de) * f.alpha
-        };
-
-        // the hold's own gain in a stop (it holds position, Eq 25's L only damps); Eq 15
-        // in robot-dominant mode, else the last robot-dominant L (Eq 22, 24). A damping stop
-        // brakes with κ·M̂ (κ·M of the nominal robot for the paper's law): every direction of
-        // motion decays at the rate κ, which even a delay not yet seen allows.
-        let damping = matches!(braking, Braking::Damping { .. });
-        let l = if damping {
-            let m = if p.adapt {
-                adaptation::mass_at(&self.theta, f.pose.c2)
-            } else {
-                robot.mass(&x.q)
-            };
-            m * f.gains.damp
-        } else if mode == Mode::SafetyStop && p.adapt {
-            adaptation::mass_at(&self.theta, f.pose.c2) * f.gains.kappa
-        } else if mode == Mode::RobotDominant {
-            assistance::robot_dominant_gain(self.eta, p, f.gains.l_max)
-        } else {
-            assistance::held_gain(self.cycle, &self.l_last, p)
-        };
-
-        // τ_c: learned (Eq 16), the patient's torque compensated (Eq 21–23), or in a stop
-        // the patient's torque neutralised (Eq 25)
-        let tau_c = match mode {
-            Mode::RobotDominant => learned.tau_c,
-            Mode::PatientDominant => {
-                compensation::compensated(&f.tau_h, &s, p.theta_c, p.s_min) - f.tau_h
-            }
-            Mode::SafetyStop => -f.tau_h,
-        };
-
-        // Patient-dominant mode has no position feedback (α = 0), so any torque the model
-        // misses drifts the leg; the observer's estimate of it is cancelled there, faded in
-        // and out with α and β (docs/paper-flaws.md). A stop the supervisor holds cancels it
-        // too, but for a real overspeed's brake (whose cause the estimate has taken in): when
-        // readings fail, robot-dominant mode's learned terms drop out of the command while
-        // the hold can trust nothing to catch the model's error, which would speed the leg up.
-        // The stop a run starts in holds the leg on the nominal model, which this leg may
-        // miss by its whole gravity at once: the hold alone gives way by ΔG/(L·Λ) while the
-        // estimate learns ΔG over a second. There, once the leg's first answer has dated the
-        // loop's delay and that delay allows the hold its full gain, the observer's estimate
-        // is cancelled as well, and the estimate learns from the torque the hold delivers,
-        // s − L⁻¹·r (Eq 3 with the cancellation in it), so that what is cancelled passes into
-        // θ̂ before the exit. A delay nobody declared and no answer has dated gets no such
-        // second loop: the hold alone is what the monitor watches.
-        let start_hold = p.adapt
-            && !self.moved
-            && self.monitor.answered()
-            && matches!(braking, Braking::Held { .. })
-            && p.hold_bandwidth > 0.0
-            && f.gains.kappa >= p.hold_bandwidth;
-        let cancel = if (mode == Mode::SafetyStop && f.fault && !damping) || start_hold {
-            1.0
-        } else {
-            (1.0 - f.alpha) * (1.0 - f.beta)
-        };
-        let unexplained = if p.adapt {
-            self.observer.residual() * -cancel
-        } else {
-            Vector2::zeros()
-        };
-
-        let feedback = l * s;
-        // A damping stop scales its braking torque as a whole to what τ_max leaves beside the
-        // rest of the command, rather than letting the saturation cut each joint on its own:
-        // −σ·κ·M̂·q̇ with σ ∈ [0, 1] takes energy out in every case, and a cut of one joint
-        // only would turn the torque, and could put energy in.
-        let feedback = if damping {
-            let rest = reference + impedance + tau_c + unexplained;
-            feedback * room(&rest, &feedback, p.tau_max)
-        } else {
-            feedback
-        };
-        Law {
-            tau: reference + impedance + feedback + tau_c + unexplained,
-            dq_ref,
-            l,
-            learned,
-            tau_c,
-            store,
-            braking,
-            regressor: match (regressor, start_hold) {
-                (Some((y, s)), true) => {
-                    let back = l
-                        .try_inverse()
-                        .map_or(Vector2::zeros(), |li| li * unexplained);
-                    Some((y, s + back))
-                }
-                (r, _) => r,
-            },
+            let ed = if p.d_learning_consistent { f.de } else { f.e };
+            (learning::update(&stored, before.rates, &s, &f.e, &ed), true)
         }
+    } else {
+        (stored, false)
+    };
+
+    let impedance = if mode == Mode::SafetyStop {
+        Vector2::zeros()
+    } else {
+        (learned.k * f.e + learned.d * f.de) * f.alpha
+    };
+
+    // the hold's own gain in a stop (it holds position, Eq 25's L only damps); Eq 15
+    // in robot-dominant mode, else the last robot-dominant L (Eq 22, 24). A damping stop
+    // brakes with κ·M̂ (κ·M of the nominal robot for the paper's law): every direction of
+    // motion decays at the rate κ, which even a delay not yet seen allows.
+    let damping = matches!(braking, Braking::Damping { .. });
+    let l = if damping {
+        let m = if p.adapt {
+            adaptation::mass_at(before.theta, f.pose.c2)
+        } else {
+            robot.mass(&x.q)
+        };
+        m * f.gains.damp
+    } else if mode == Mode::SafetyStop && p.adapt {
+        adaptation::mass_at(before.theta, f.pose.c2) * f.gains.kappa
+    } else if mode == Mode::RobotDominant {
+        assistance::robot_dominant_gain(before.eta, p, f.gains.l_max)
+    } else {
+        assistance::held_gain(before.cycle, before.l_last, p)
+    };
+
+    // τ_c: learned (Eq 16), the patient's torque compensated (Eq 21–23), or in a stop
+    // the patient's torque neutralised (Eq 25)
+    let tau_c = match mode {
+        Mode::RobotDominant => learned.tau_c,
+        Mode::PatientDominant => {
+            compensation::compensated(&f.tau_h, &s, p.theta_c, p.s_min) - f.tau_h
+        }
+        Mode::SafetyStop => -f.tau_h,
+    };
+
+    // Patient-dominant mode has no position feedback (α = 0), so any torque the model
+    // misses drifts the leg; the observer's estimate of it is cancelled there, faded in
+    // and out with α and β (docs/paper-flaws.md). A stop the supervisor holds cancels it
+    // too, but for a real overspeed's brake (whose cause the estimate has taken in): when
+    // readings fail, robot-dominant mode's learned terms drop out of the command while
+    // the hold can trust nothing to catch the model's error, which would speed the leg up.
+    // The stop a run starts in holds the leg on the nominal model, which this leg may
+    // miss by its whole gravity at once: the hold alone gives way by ΔG/(L·Λ) while the
+    // estimate learns ΔG over a second. There, once the leg's first answer has dated the
+    // loop's delay and that delay allows the hold its full gain, the observer's estimate
+    // is cancelled as well, and the estimate learns from the torque the hold delivers,
+    // s − L⁻¹·r (Eq 3 with the cancellation in it), so that what is cancelled passes into
+    // θ̂ before the exit. A delay nobody declared and no answer has dated gets no such
+    // second loop: the hold alone is what the monitor watches.
+    let start_hold = p.adapt
+        && !before.moved
+        && before.answered
+        && matches!(braking, Braking::Held { .. })
+        && p.hold_bandwidth > 0.0
+        && f.gains.kappa >= p.hold_bandwidth;
+    let cancel = if (mode == Mode::SafetyStop && f.fault && !damping) || start_hold {
+        1.0
+    } else {
+        (1.0 - f.alpha) * (1.0 - f.beta)
+    };
+    let unexplained = if p.adapt {
+        before.residual * -cancel
+    } else {
+        Vector2::zeros()
+    };
+
+    let feedback = l * s;
+    // A damping stop scales its braking torque as a whole to what τ_max leaves beside the
+    // rest of the command, rather than letting the saturation cut each joint on its own:
+    // −σ·κ·M̂·q̇ with σ ∈ [0, 1] takes energy out in every case, and a cut of one joint
+    // only would turn the torque, and could put energy in.
+    let feedback = if damping {
+        let rest = reference + impedance + tau_c + unexplained;
+        feedback * room(&rest, &feedback, p.tau_max)
+    } else {
+        feedback
+    };
+    Law {
+        tau: reference + impedance + feedback + tau_c + unexplained,
+        dq_ref,
+        l,
+        learned,
+        tau_c,
+        store,
+        braking,
+        regressor: match (regressor, start_hold) {
+            (Some((y, s)), true) => {
+                let back = l
+                    .try_inverse()
+                    .map_or(Vector2::zeros(), |li| li * unexplained);
+                Some((y, s + back))
+            }
+            (r, _) => r,
+        },
     }
 }
 
@@ -321,6 +350,7 @@ pub(super) fn saturate(tau: &Vector2<f64>, p: &Params) -> (Vector2<f64>, bool) {
 mod tests {
     use super::super::stop::{Brake, Lead, StopState};
     use super::*;
+    use crate::controller::MultiModeController;
     use nalgebra::Matrix2;
 
     const T: f64 = 12.0;
@@ -393,7 +423,7 @@ mod tests {
             homing: None,
         };
         let f = frame(1.0, 0.0);
-        let law = c.law(&f, Mode::RobotDominant, &p);
+        let law = super::law(&c.law_before(), &f, Mode::RobotDominant, &p);
         let r = &p.robot;
         let dq_ref = f.dq_d + p.a_gain * f.e;
         let ddq_ref = (dq_ref - vp) / H;
@@ -434,8 +464,8 @@ mod tests {
             ddq_d: Some(ddq_d),
             ..frame(1.0, beta)
         };
-        let a = c.law(&eq56, Mode::RobotDominant, &p);
-        let b = c.law(&table, Mode::RobotDominant, &p);
+        let a = super::law(&c.law_before(), &eq56, Mode::RobotDominant, &p);
+        let b = super::law(&c.law_before(), &table, Mode::RobotDominant, &p);
         close(&a.dq_ref, &b.dq_ref);
         let shift = (ddq_d - (eq56.dq_d - dq_d_before) / H) * (1.0 - beta);
         close(&(b.tau - a.tau), &(p.robot.mass(&eq56.x.q) * shift));
@@ -459,7 +489,7 @@ mod tests {
             homing: None,
         };
         let f = frame(0.0, 0.3);
-        let law = c.law(&f, Mode::PatientDominant, &p);
+        let law = super::law(&c.law_before(), &f, Mode::PatientDominant, &p);
         let r = &p.robot;
         let dq_ref = (f.dq_d + c.dq_h) * 0.7;
         let ddq_ref = (dq_ref - vp) / H;
@@ -483,7 +513,7 @@ mod tests {
         let p = paper_law();
         let c = controller(&p);
         let f = frame(0.0, 1.0);
-        let law = c.law(&f, Mode::SafetyStop, &p);
+        let law = super::law(&c.law_before(), &f, Mode::SafetyStop, &p);
         let r = &p.robot;
         let dq_ref = f.brake_from;
         let s = dq_ref - f.x.dq;
@@ -513,7 +543,7 @@ mod tests {
             fault: None,
             homing: None,
         };
-        let law = c.law(&f, Mode::SafetyStop, &p);
+        let law = super::law(&c.law_before(), &f, Mode::SafetyStop, &p);
         let dq_ref = dq_stop / 2.0;
         let ddq_ref = -dq_stop * (std::f64::consts::PI / (2.0 * p.t_brake));
         let s = dq_ref - f.x.dq;
@@ -534,7 +564,7 @@ mod tests {
         let p = Params::default();
         let c = controller(&p);
         let f = frame(0.0, 1.0);
-        let law = c.law(&f, Mode::SafetyStop, &p);
+        let law = super::law(&c.law_before(), &f, Mode::SafetyStop, &p);
         match law.braking {
             Braking::Held { brake, anchor } => {
                 assert_eq!(brake.t_stop, T);
@@ -548,7 +578,7 @@ mod tests {
         let mut f = frame(0.0, 1.0);
         f.posture_trusted = false;
         assert!(matches!(
-            c.law(&f, Mode::SafetyStop, &p).braking,
+            super::law(&c.law_before(), &f, Mode::SafetyStop, &p).braking,
             Braking::Open(_)
         ));
     }
@@ -564,7 +594,7 @@ mod tests {
             p.d_learning_consistent = consistent;
             let mut c = controller(&p);
             c.cycle = 2;
-            c.law(&f, Mode::RobotDominant, &p).learned
+            super::law(&c.law_before(), &f, Mode::RobotDominant, &p).learned
         };
         let with = run(true);
         let without = run(false);
@@ -591,11 +621,11 @@ mod tests {
         let mut c = controller(&p);
         c.cycle = 2;
         let mut f = frame(1.0, 0.0);
-        let learning = c.law(&f, Mode::RobotDominant, &p);
+        let learning = super::law(&c.law_before(), &f, Mode::RobotDominant, &p);
         assert!(learning.store);
         assert_ne!(learning.learned, Learned::default());
         f.homing = true;
-        let homing = c.law(&f, Mode::RobotDominant, &p);
+        let homing = super::law(&c.law_before(), &f, Mode::RobotDominant, &p);
         assert!(!homing.store);
         assert_eq!(homing.learned, Learned::default(), "the slot's old value");
     }

@@ -548,7 +548,7 @@ impl MultiModeController {
             gains,
         };
         let mut mode = Mode::from_factors(f.alpha, f.beta);
-        let mut law = self.law(&frame, mode, p);
+        let mut law = law::law(&self.law_before(), &frame, mode, p);
 
         // Saturation: a demand beyond the limit stops the robot at once, this very sample.
         if latch.fault.is_none() {
@@ -558,7 +558,7 @@ impl MultiModeController {
                 frame.alpha = f.alpha;
                 frame.beta = f.beta;
                 mode = Mode::SafetyStop;
-                law = self.law(&frame, mode, p);
+                law = law::law(&self.law_before(), &frame, mode, p);
             }
         }
         let (tau, saturated) = law::saturate(&law.tau, p);
@@ -653,6 +653,23 @@ impl MultiModeController {
         out.tau_c = law.tau_c;
         out.fault = latch.fault;
         out.loop_delay = loop_gains::loop_delay(h, &self.params, self.monitor.seen());
+    }
+
+    /// What the law reads of the state before the sample (law.rs).
+    fn law_before(&self) -> law::Before<'_> {
+        law::Before {
+            stop: &self.stop,
+            dq_h: &self.dq_h,
+            theta: &self.theta,
+            buffer: &self.buffer,
+            cycle: self.cycle,
+            rates: &self.rates,
+            eta: self.eta,
+            l_last: &self.l_last,
+            moved: self.moved,
+            answered: self.monitor.answered(),
+            residual: self.observer.residual(),
+        }
     }
 
     /// The momentum observer takes the sample (adapt only); an untrusted posture restarts it.
