@@ -55,6 +55,7 @@ impl Status {
     }
 
     /// Interprets a raw `fmi3Status`: the shared five, and no `Pending` (FMI 3.0 has none).
+    #[inline]
     pub(crate) fn from_raw3(raw: fmi_sys::fmi3::fmi3Status) -> Status {
         fmi_sys::Status::from_raw(raw).map_or(Status::Unknown(raw), Status::from)
     }

@@ -20,6 +20,7 @@ use crate::loaded::c_str_to_string;
 use crate::{Error, LogLine, Status, ECHO_ENV_VAR};
 
 /// An `fmi3Status` as a [`Status`]; anything outside `fmi3OK` … `fmi3Fatal` stays a number.
+#[inline]
 pub fn status3(raw: fmi3Status) -> Status {
     Status::from_raw3(raw)
 }
@@ -276,7 +277,10 @@ impl Instance3 {
         status3(unsafe { (self.functions().reset)(self.instance) })
     }
 
-    /// `fmi3DoStep`, with its out-arguments.
+    /// `fmi3DoStep`, with its out-arguments. Inlined, so that a caller reading only some of
+    /// them does not pay for copying the others out (a master of fixed steps reads the status
+    /// and checks three flags).
+    #[inline]
     pub fn do_step(
         &self,
         current_communication_point: f64,
