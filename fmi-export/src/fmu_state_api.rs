@@ -1,53 +1,47 @@
-//! The FMI 2.0 FMU-state calls; bytes: `fmu_state_bytes.rs`; life cycle: `state_machine.rs`.
+//! The FMU-state calls of both versions (get, set, free, size, serialize, deserialize) on the
+//! core [`Instance`]; the bytes are `fmu_state_bytes.rs`. A face supplies only what is its
+//! own through [`Machine`]: its states and which of them allow a call, its call names and
+//! spelling of "FMU state", and the identity its bytes are stamped with, so that a state of
+//! one version is refused by the other.
 //!
-//! fmi2GetFMUstate & co. for every model, built on `FmuModel::snapshot`/`restore` and the
-//! byte format of `fmu_state_bytes.rs`, or, for a model that keeps in-memory copies
+//! Built on `FmuModel::snapshot`/`restore`, or, for a model that keeps in-memory copies
 //! (`FmuModel::save_copy`/`restore_copy`), on those: then a state is encoded only when the
 //! master serializes it (`fmu_state_bytes::Saved`).
 //!
-//! An `fmi2FMUstate` handed to the master is the address of a `SavedState` owned by the
-//! instance's table. The layer only compares it with the table's keys; it never reads
-//! through a pointer the master gives back.
+//! An FMU state handed to the master is the address of a `Saved` owned by the instance's
+//! table. The layer only compares it with the table's keys; it never reads through a pointer
+//! the master gives back.
 
-use super::fmu_state_bytes::{self, LayerState, Saved, StateError};
-use super::guid::guid;
-use super::instance::Instance;
-use super::model::FmuModel;
-use super::state_machine::{Call, FmiState};
-use super::status::Status;
-use super::types::fmi2FMUstate;
+use crate::fmu_state_bytes::{LayerState, Saved};
+use crate::instance_core::{Instance, Machine};
+use crate::model::FmuModel;
+use crate::status::Status;
+use libc::c_void;
 
-/// A saved FMI 2.0 state of a model `M`.
-pub(crate) type SavedState<M> = Saved<M, FmiState>;
+/// `fmi2FMUstate` and `fmi3FMUState`: both an opaque pointer.
+pub(crate) type FmuState = *mut c_void;
 
-fn key(state: fmi2FMUstate) -> usize {
+fn key(state: FmuState) -> usize {
     state as usize
 }
 
-fn before_initialization(state: FmiState) -> bool {
-    matches!(state, FmiState::Instantiated | FmiState::InitializationMode)
-}
-
-/// The FMU-state functions: what the extern functions call.
+/// The FMU-state functions, a supertrait of each face's `AnyInstance`: what the extern
+/// functions call.
 pub(crate) trait FmuStates {
-    fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Status;
-    fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Status;
-    fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Status;
-    fn serialized_fmu_state_size(
-        &mut self,
-        state: fmi2FMUstate,
-        size: Option<&mut usize>,
-    ) -> Status;
-    fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: Option<&mut [u8]>) -> Status;
+    fn get_fmu_state(&mut self, state: Option<&mut FmuState>) -> Status;
+    fn set_fmu_state(&mut self, state: FmuState) -> Status;
+    fn free_fmu_state(&mut self, state: Option<&mut FmuState>) -> Status;
+    fn serialized_fmu_state_size(&mut self, state: FmuState, size: Option<&mut usize>) -> Status;
+    fn serialize_fmu_state(&mut self, state: FmuState, out: Option<&mut [u8]>) -> Status;
     fn deserialize_fmu_state(
         &mut self,
         bytes: Option<&[u8]>,
-        state: Option<&mut fmi2FMUstate>,
+        state: Option<&mut FmuState>,
     ) -> Status;
 }
 
-impl<M: FmuModel> Instance<M> {
-    fn layer_state(&self) -> LayerState<FmiState> {
+impl<M: FmuModel, S: Machine> Instance<M, S> {
+    fn layer_state(&self) -> LayerState<S> {
         LayerState {
             fmi_state: self.state,
             start_time: self.start_time,
@@ -58,7 +52,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// State check plus the capability flags; `serialize` asks for canSerializeFMUstate too.
-    fn enter_fmu_state_call(&mut self, call: Call, serialize: bool) -> bool {
+    fn enter_fmu_state_call(&mut self, call: S::Call, serialize: bool) -> bool {
         if !self.enter(call) {
             return false;
         }
@@ -66,98 +60,116 @@ impl<M: FmuModel> Instance<M> {
         if !info.can_get_and_set_fmu_state {
             self.fail(
                 call,
-                "not supported: this FMU cannot save and restore its state \
-                 (canGetAndSetFMUstate = false)",
+                format_args!(
+                    "not supported: this FMU cannot save and restore its state \
+                     (canGetAndSet{} = false)",
+                    S::FMU_STATE
+                ),
             );
             return false;
         }
         if serialize && !info.can_serialize_fmu_state {
             self.fail(
                 call,
-                "not supported: this FMU cannot serialize its state (canSerializeFMUstate = false)",
+                format_args!(
+                    "not supported: this FMU cannot serialize its state (canSerialize{} = false)",
+                    S::FMU_STATE
+                ),
             );
             return false;
         }
         true
     }
 
-    /// Saves the instance into `*slot` if it is one of ours (the standard lets the FMU reuse
-    /// it, and its memory is), as a new state if `*slot` is NULL.
-    fn save_into(&mut self, call: Call, slot: &mut fmi2FMUstate) -> Status {
-        let layer = self.layer_state();
-        if slot.is_null() {
-            let mut saved = Box::new(SavedState::<M>::empty());
-            saved.save(guid::<M>, layer, &mut self.model);
-            self.keep(slot, saved);
-            return Status::Ok;
-        }
-        match self.saved.get_mut(&key(*slot)) {
-            Some(saved) => {
-                saved.save(guid::<M>, layer, &mut self.model);
-                Status::Ok
-            }
-            None => self.fail(
-                call,
-                "*FMUstate is neither NULL nor a state of this instance",
+    /// The message for a `*slot` that is neither NULL nor ours.
+    fn foreign_slot(&mut self, call: S::Call) -> Status {
+        self.fail(
+            call,
+            format_args!(
+                "*{} is neither NULL nor a state of this instance",
+                S::FMU_STATE
             ),
-        }
+        )
+    }
+
+    fn unknown_handle(&mut self, call: S::Call) -> Status {
+        self.fail(
+            call,
+            format_args!(
+                "{} is not a state of this instance (or was freed)",
+                S::FMU_STATE
+            ),
+        )
     }
 
     /// Keeps `saved` in the table and hands its address to the master in `*slot`.
-    fn keep(&mut self, slot: &mut fmi2FMUstate, mut saved: Box<SavedState<M>>) {
-        let handle = (&mut *saved as *mut SavedState<M>).cast::<libc::c_void>();
+    fn keep(&mut self, slot: &mut FmuState, mut saved: Box<Saved<M, S>>) {
+        let handle = (&mut *saved as *mut Saved<M, S>).cast::<c_void>();
         self.saved.insert(key(handle), saved);
         *slot = handle;
     }
 
-    fn saved_len(&mut self, call: Call, state: fmi2FMUstate) -> Option<usize> {
+    fn saved_len(&mut self, call: S::Call, state: FmuState) -> Option<usize> {
         let len = self
             .saved
             .get_mut(&key(state))
-            .map(|s| s.bytes(guid::<M>).len());
+            .map(|s| s.bytes(S::identity::<M>).len());
         if len.is_none() {
-            self.fail(call, StateError::UnknownHandle);
+            self.unknown_handle(call);
         }
         len
     }
 }
 
-impl<M: FmuModel> FmuStates for Instance<M> {
-    fn get_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Status {
-        let call = Call::GetFMUstate;
+impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
+    /// Saves the instance into `*slot` if it is one of ours (the standards let the FMU reuse
+    /// it, and its memory is), as a new state if `*slot` is NULL.
+    fn get_fmu_state(&mut self, state: Option<&mut FmuState>) -> Status {
+        let call = S::FMU_STATE_CALLS[0];
         if !self.enter_fmu_state_call(call, false) {
             return Status::Error;
         }
         let Some(slot) = state else {
-            return self.fail(call, "FMUstate is NULL");
+            return self.null(call, S::FMU_STATE);
         };
-        self.save_into(call, slot)
+        let layer = self.layer_state();
+        if slot.is_null() {
+            let mut saved = Box::new(Saved::<M, S>::empty());
+            saved.save(S::identity::<M>, layer, &mut self.model);
+            self.keep(slot, saved);
+            return Status::Ok;
+        }
+        match self.saved.get_mut(&key(*slot)) {
+            Some(saved) => {
+                saved.save(S::identity::<M>, layer, &mut self.model);
+                Status::Ok
+            }
+            None => self.foreign_slot(call),
+        }
     }
 
-    fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Status {
-        let call = Call::SetFMUstate;
+    fn set_fmu_state(&mut self, state: FmuState) -> Status {
+        let call = S::FMU_STATE_CALLS[1];
         if !self.enter_fmu_state_call(call, false) {
             return Status::Error;
         }
         let restored = match self.saved.get_mut(&key(state)) {
-            None => Err(StateError::UnknownHandle),
+            None => return self.unknown_handle(call),
             Some(saved) => match saved.copy_mut() {
                 // a state that never left the instance: nothing to decode or check
                 Some((layer, copy)) => self
                     .model
-                    .restore_copy(copy, before_initialization(layer.fmi_state))
+                    .restore_copy(copy, layer.fmi_state.before_initialization())
                     .map(|()| layer)
-                    .map_err(StateError::Model),
-                None => fmu_state_bytes::decode(guid::<M>(), saved.bytes(guid::<M>)).and_then(
-                    |(layer, model)| {
-                        let restored = if before_initialization(layer.fmi_state) {
-                            self.model.restore_before_initialization(model)
-                        } else {
-                            self.model.restore(model)
-                        };
-                        restored.map(|()| layer).map_err(StateError::Model)
-                    },
-                ),
+                    .map_err(|e| e.to_string()),
+                None => S::decode::<M>(saved.bytes(S::identity::<M>)).and_then(|(layer, model)| {
+                    let restored = if layer.fmi_state.before_initialization() {
+                        self.model.restore_before_initialization(model)
+                    } else {
+                        self.model.restore(model)
+                    };
+                    restored.map(|()| layer).map_err(|e| e.to_string())
+                }),
             },
         };
         let layer = match restored {
@@ -169,19 +181,19 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         self.time = layer.time;
         self.stop_time = layer.stop_time;
         self.step_size = layer.step_size;
-        if before_initialization(self.state) {
+        if self.state.before_initialization() {
             self.model.refresh_outputs();
         }
         Status::Ok
     }
 
-    fn free_fmu_state(&mut self, state: Option<&mut fmi2FMUstate>) -> Status {
-        let call = Call::FreeFMUstate;
+    fn free_fmu_state(&mut self, state: Option<&mut FmuState>) -> Status {
+        let call = S::FMU_STATE_CALLS[2];
         if !self.enter_fmu_state_call(call, false) {
             return Status::Error;
         }
         let Some(slot) = state else {
-            return self.fail(call, "FMUstate is NULL");
+            return self.null(call, S::FMU_STATE);
         };
         if slot.is_null() {
             return Status::Ok;
@@ -189,19 +201,18 @@ impl<M: FmuModel> FmuStates for Instance<M> {
         if self.saved.remove(&key(*slot)).is_none() {
             return self.fail(
                 call,
-                "*FMUstate is not a state of this instance (or was freed)",
+                format_args!(
+                    "*{} is not a state of this instance (or was freed)",
+                    S::FMU_STATE
+                ),
             );
         }
         *slot = std::ptr::null_mut();
         Status::Ok
     }
 
-    fn serialized_fmu_state_size(
-        &mut self,
-        state: fmi2FMUstate,
-        size: Option<&mut usize>,
-    ) -> Status {
-        let call = Call::SerializedFMUstateSize;
+    fn serialized_fmu_state_size(&mut self, state: FmuState, size: Option<&mut usize>) -> Status {
+        let call = S::FMU_STATE_CALLS[3];
         if !self.enter_fmu_state_call(call, true) {
             return Status::Error;
         }
@@ -209,14 +220,14 @@ impl<M: FmuModel> FmuStates for Instance<M> {
             return Status::Error;
         };
         let Some(size) = size else {
-            return self.fail(call, "size is NULL");
+            return self.null(call, "size");
         };
         *size = len;
         Status::Ok
     }
 
-    fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: Option<&mut [u8]>) -> Status {
-        let call = Call::SerializeFMUstate;
+    fn serialize_fmu_state(&mut self, state: FmuState, out: Option<&mut [u8]>) -> Status {
+        let call = S::FMU_STATE_CALLS[4];
         if !self.enter_fmu_state_call(call, true) {
             return Status::Error;
         }
@@ -224,19 +235,20 @@ impl<M: FmuModel> FmuStates for Instance<M> {
             return Status::Error;
         };
         let Some(out) = out else {
-            return self.fail(call, "serializedState is NULL");
+            return self.null(call, "serializedState");
         };
         if out.len() != len {
             return self.fail(
                 call,
                 format_args!(
-                    "size = {} differs from the {len} bytes fmi2SerializedFMUstateSize gave",
-                    out.len()
+                    "size = {} differs from the {len} bytes {} gave",
+                    out.len(),
+                    S::call_name(S::FMU_STATE_CALLS[3])
                 ),
             );
         }
         if let Some(saved) = self.saved.get_mut(&key(state)) {
-            out.copy_from_slice(saved.bytes(guid::<M>));
+            out.copy_from_slice(saved.bytes(S::identity::<M>));
         }
         Status::Ok
     }
@@ -247,22 +259,22 @@ impl<M: FmuModel> FmuStates for Instance<M> {
     fn deserialize_fmu_state(
         &mut self,
         bytes: Option<&[u8]>,
-        state: Option<&mut fmi2FMUstate>,
+        state: Option<&mut FmuState>,
     ) -> Status {
-        let call = Call::DeSerializeFMUstate;
+        let call = S::FMU_STATE_CALLS[5];
         if !self.enter_fmu_state_call(call, true) {
             return Status::Error;
         }
         let Some(bytes) = bytes else {
-            return self.fail(call, "serializedState is NULL");
+            return self.null(call, "serializedState");
         };
         let Some(slot) = state else {
-            return self.fail(call, "FMUstate is NULL");
+            return self.null(call, S::FMU_STATE);
         };
-        if let Err(message) = fmu_state_bytes::decode::<FmiState>(guid::<M>(), bytes) {
+        if let Err(message) = S::decode::<M>(bytes) {
             return self.fail(call, message);
         }
-        let saved = Box::new(SavedState::<M>::of_bytes(bytes.to_vec()));
+        let saved = Box::new(Saved::<M, S>::of_bytes(bytes.to_vec()));
         if slot.is_null() {
             self.keep(slot, saved);
             return Status::Ok;
@@ -272,10 +284,7 @@ impl<M: FmuModel> FmuStates for Instance<M> {
                 **old = *saved;
                 Status::Ok
             }
-            None => self.fail(
-                call,
-                "*FMUstate is neither NULL nor a state of this instance",
-            ),
+            None => self.foreign_slot(call),
         }
     }
 }

@@ -166,8 +166,6 @@ pub(crate) enum StateError {
     Checksum,
     /// The FMI state stored is not one this face saves a state in.
     FmiStateCode { code: u8 },
-    /// The FMU-state handle handed back is not one of this instance's states.
-    UnknownHandle,
     /// The model refused its part of the state.
     Model(ModelError),
 }
@@ -206,9 +204,6 @@ impl fmt::Display for StateError {
             StateError::Checksum => f.write_str("corrupted FMU state: checksum mismatch"),
             StateError::FmiStateCode { code } => {
                 write!(f, "corrupted FMU state: invalid FMI state code {code}")
-            }
-            StateError::UnknownHandle => {
-                f.write_str("FMUstate is not a state of this instance (or was freed)")
             }
             StateError::Model(e) => write!(f, "{e}"),
         }

@@ -1,14 +1,13 @@
-//! One FMU instance: the FMI state machine around a model value. Value access lives in
-//! `values.rs`, FMU states in `fmu_state_api.rs`; both are further `impl` blocks of [`Instance`].
+//! One FMI 2.0 instance: the core instance (`instance_core.rs`) over the FMI 2.0 state
+//! machine. Value access lives in `values.rs`, FMU states in `fmu_state_api.rs`; both are
+//! further `impl` blocks of [`Instance`].
 //!
 //! Error policy: every call answered fmi2Error puts the instance in the `Error` state (see
 //! `state_machine.rs` for what is still allowed there), and no refused call changes a value, the
 //! time or the model: each call checks everything before it writes anything.
 
-use super::fmu_state_api::{FmuStates, SavedState};
-use super::guid::guid;
-use super::log::Logger;
-use super::model::{FmuModel, ModelError, StepOutcome};
+use super::fmu_state_api::FmuStates;
+use super::model::{FmuModel, StepOutcome};
 use super::state_machine::{Call, FmiState};
 use super::status::Status;
 use super::time::time_tolerance;
@@ -17,10 +16,7 @@ use super::types::{
 };
 use super::values::Values;
 use libc::c_int;
-use std::collections::HashMap;
-use std::ffi::{CStr, CString};
-use std::fmt::Display;
-use std::path::PathBuf;
+use std::ffi::CStr;
 
 /// Where the value of fmi2GetStatus & co. goes; `None` is a NULL pointer from the master.
 pub(crate) enum StatusOut<'a> {
@@ -54,95 +50,8 @@ pub(crate) trait AnyInstance: Values + FmuStates {
     fn panicked(&mut self, call: Call, message: &str);
 }
 
-pub(crate) struct Instance<M: FmuModel> {
-    pub(super) log: Logger,
-    resources: Option<PathBuf>,
-    pub(super) state: FmiState,
-    pub(super) start_time: f64,
-    pub(super) stop_time: Option<f64>,
-    /// Where the next step must start.
-    pub(super) time: f64,
-    /// The first step size, enforced for models that cannot vary it.
-    pub(super) step_size: Option<f64>,
-    pub(super) model: M,
-    /// Backing store of the pointers fmi2GetString handed out; cleared by the next
-    /// fmi2GetString, so they outlive the "until the next call" the standard asks for.
-    pub(super) strings: Vec<CString>,
-    /// Saved FMU states, keyed by the address handed to the master as `fmi2FMUstate`. Owning
-    /// them here means a pointer is only ever looked up, never dereferenced: a stale or
-    /// foreign pointer is refused instead of read, and fmi2FreeInstance frees what the
-    /// master forgot.
-    pub(super) saved: HashMap<usize, Box<SavedState<M>>>,
-}
-
-impl<M: FmuModel> Instance<M> {
-    pub(crate) fn new(log: Logger, resources: Option<PathBuf>) -> Result<Self, ModelError> {
-        let model = M::instantiate(resources.as_deref())?;
-        log.trace(|| {
-            format!(
-                "fmi2Instantiate: {} (GUID {}), resources {}",
-                M::INFO.model_identifier,
-                guid::<M>(),
-                resources
-                    .as_deref()
-                    .map_or("none".to_string(), |p| p.display().to_string())
-            )
-        });
-        Ok(Instance {
-            log,
-            resources,
-            state: FmiState::Instantiated,
-            start_time: 0.0,
-            stop_time: None,
-            time: 0.0,
-            step_size: None,
-            model,
-            strings: Vec::new(),
-            saved: HashMap::new(),
-        })
-    }
-
-    /// The state check every call starts with: inlined into every call, the refusal kept out
-    /// of line (it is the rare path).
-    #[inline]
-    pub(super) fn enter(&mut self, call: Call) -> bool {
-        self.log.trace(|| call.name());
-        if call.allowed_in(self.state) {
-            return true;
-        }
-        self.refuse(call)
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn refuse(&mut self, call: Call) -> bool {
-        let message = format!(
-            "illegal call sequence: {} in state {}",
-            call.name(),
-            self.state.name()
-        );
-        self.log.error(&message);
-        self.enter_error();
-        false
-    }
-
-    fn enter_error(&mut self) {
-        if self.state != FmiState::Fatal {
-            self.state = FmiState::Error;
-        }
-    }
-
-    /// Logs `message` under the function's name and answers fmi2Error.
-    pub(super) fn fail(&mut self, call: Call, message: impl Display) -> Status {
-        self.log.error(&format!("{}: {message}", call.name()));
-        self.enter_error();
-        Status::Error
-    }
-
-    fn null(&mut self, call: Call, argument: &str) -> Status {
-        self.fail(call, format_args!("{argument} is NULL"))
-    }
-}
+/// An FMI 2.0 instance: the core instance over the FMI 2.0 state machine.
+pub(crate) type Instance<M> = crate::instance_core::Instance<M, FmiState>;
 
 impl<M: FmuModel> AnyInstance for Instance<M> {
     fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Status {

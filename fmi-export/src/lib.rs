@@ -32,6 +32,7 @@ pub mod functions;
 mod guid;
 mod hash;
 mod instance;
+mod instance_core;
 mod instantiate;
 mod log;
 pub mod model;

@@ -13,7 +13,11 @@
 //!   "formerly stored, non-erroneous" state the standard lets a master go back to.
 //! * `Fatal`, entered on a panic: only fmi2FreeInstance.
 
-use super::fmu_state_bytes::StateCode;
+use crate::fmu_state_bytes::StateCode;
+use crate::guid::guid;
+use crate::instance_core::Machine;
+use crate::model::FmuModel;
+use std::borrow::Cow;
 
 /// Where an instance is in its life cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -76,6 +80,47 @@ impl StateCode for FmiState {
             .into_iter()
             .find(|s| s.code() == code)
             .filter(|s| Call::GetFMUstate.allowed_in(*s))
+    }
+}
+
+impl Machine for FmiState {
+    type Call = Call;
+    const INSTANTIATED: Self = FmiState::Instantiated;
+    const ERROR: Self = FmiState::Error;
+    const FATAL: Self = FmiState::Fatal;
+    const INSTANTIATE: &'static str = "fmi2Instantiate";
+    const TOKEN: &'static str = "GUID";
+    const FMU_STATE: &'static str = "FMUstate";
+    const FMU_STATE_CALLS: [Call; 6] = [
+        Call::GetFMUstate,
+        Call::SetFMUstate,
+        Call::FreeFMUstate,
+        Call::SerializedFMUstateSize,
+        Call::SerializeFMUstate,
+        Call::DeSerializeFMUstate,
+    ];
+
+    fn state_name(self) -> &'static str {
+        self.name()
+    }
+
+    fn call_name(call: Call) -> &'static str {
+        call.name()
+    }
+
+    #[inline]
+    fn allowed(call: Call, state: FmiState) -> bool {
+        call.allowed_in(state)
+    }
+
+    fn before_initialization(self) -> bool {
+        matches!(self, FmiState::Instantiated | FmiState::InitializationMode)
+    }
+
+    /// The GUID alone: FMI 2.0 states predate the version tag FMI 3.0 adds, and an FMI 3.0
+    /// state is refused here as a state of another model.
+    fn identity<M: FmuModel>() -> Cow<'static, str> {
+        Cow::Borrowed(guid::<M>())
     }
 }
 
@@ -231,6 +276,7 @@ impl Call {
         }
     }
 
+    #[inline]
     pub(crate) fn allowed_in(self, state: FmiState) -> bool {
         self.mask() & state.bit() != 0
     }

@@ -1,27 +1,17 @@
-//! One FMI 3.0 Co-Simulation instance: the FMI 3.0 state machine (`state_machine.rs`) around
-//! the same model value, variable table, logger and FMU-state bytes the FMI 2.0 layer uses.
-//! Values live in `values.rs`, FMU states in `fmu_state_api.rs`, both further `impl` blocks of
-//! [`Instance`].
+//! One FMI 3.0 Co-Simulation instance: the core instance (`../instance_core.rs`) over the
+//! FMI 3.0 state machine (`state_machine.rs`). Values live in `values.rs`, FMU states in
+//! `../fmu_state_api.rs`, both further `impl` blocks of [`Instance`].
 //!
 //! Error policy, as in FMI 2.0: every call answered fmi3Error puts the instance in `Error`,
 //! and no refused call changes a value, the time or the model.
 
-use super::fmi3FMUState;
 use super::state_machine::{Call, State};
 use super::values::{Dependencies, Get, Set};
-use crate::guid::guid;
-use crate::log::Logger;
-use crate::model::{FmuModel, ModelError, StepOutcome};
+use crate::fmu_state_api::FmuStates;
+use crate::model::{FmuModel, StepOutcome};
 use crate::status::Status;
 use crate::time::time_tolerance;
-use std::collections::HashMap;
-use std::ffi::{CStr, CString};
-use std::fmt::Display;
-use std::path::PathBuf;
-
-/// A saved FMI 3.0 state of a model `M` (`fmu_state_bytes::Saved`), at the address handed to
-/// the master.
-pub(crate) type Saved<M> = crate::fmu_state_bytes::Saved<M, State>;
+use std::ffi::CStr;
 
 /// The out-arguments of fmi3DoStep.
 pub(crate) struct StepOut<'a> {
@@ -34,7 +24,7 @@ pub(crate) struct StepOut<'a> {
 /// The object-safe face of [`Instance`] the extern functions call through. `None` and `Err`
 /// arguments stand for NULL pointers the master passed where something was needed, which the
 /// instance reports after its state check.
-pub(crate) trait AnyInstance {
+pub(crate) trait AnyInstance: FmuStates {
     fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Status;
     fn enter_initialization_mode(&mut self, start_time: f64, stop_time: Option<f64>) -> Status;
     fn exit_initialization_mode(&mut self) -> Status;
@@ -51,20 +41,6 @@ pub(crate) trait AnyInstance {
     fn other_type(&mut self, call: Call, type_name: &str, vr: Option<&[u32]>) -> Status;
     fn dependency_count(&mut self, vr: u32, out: Option<&mut usize>) -> Status;
     fn dependencies(&mut self, vr: u32, out: Result<Dependencies<'_>, &'static str>) -> Status;
-    fn get_fmu_state(&mut self, state: Option<&mut fmi3FMUState>) -> Status;
-    fn set_fmu_state(&mut self, state: fmi3FMUState) -> Status;
-    fn free_fmu_state(&mut self, state: Option<&mut fmi3FMUState>) -> Status;
-    fn serialized_fmu_state_size(
-        &mut self,
-        state: fmi3FMUState,
-        size: Option<&mut usize>,
-    ) -> Status;
-    fn serialize_fmu_state(&mut self, state: fmi3FMUState, out: Option<&mut [u8]>) -> Status;
-    fn deserialize_fmu_state(
-        &mut self,
-        bytes: Option<&[u8]>,
-        state: Option<&mut fmi3FMUState>,
-    ) -> Status;
     /// A function this FMU declares absent: fmi3Error with the reason (after the state check
     /// for functions of the Co-Simulation state machine).
     fn unsupported(&mut self, call: Call) -> Status;
@@ -73,92 +49,8 @@ pub(crate) trait AnyInstance {
     fn panicked(&mut self, call: Call, message: &str);
 }
 
-pub(crate) struct Instance<M: FmuModel> {
-    pub(super) log: Logger,
-    resources: Option<PathBuf>,
-    pub(super) state: State,
-    pub(super) start_time: f64,
-    pub(super) stop_time: Option<f64>,
-    /// Where the next step must start; also the value of the independent variable `time`.
-    pub(super) time: f64,
-    /// The first step size, enforced for models that cannot vary it.
-    pub(super) step_size: Option<f64>,
-    pub(super) model: M,
-    /// Backing store of the pointers fmi3GetString handed out, until the next fmi3GetString.
-    pub(super) strings: Vec<CString>,
-    /// Saved FMU states by the address handed out, as in the FMI 2.0 layer: a pointer from the
-    /// master is only ever looked up, never dereferenced.
-    pub(super) saved: HashMap<usize, Box<Saved<M>>>,
-}
-
-impl<M: FmuModel> Instance<M> {
-    pub(crate) fn new(log: Logger, resources: Option<PathBuf>) -> Result<Self, ModelError> {
-        let model = M::instantiate(resources.as_deref())?;
-        log.trace(|| {
-            format!(
-                "fmi3InstantiateCoSimulation: {} (instantiationToken {}), resources {}",
-                M::INFO.model_identifier,
-                guid::<M>(),
-                resources
-                    .as_deref()
-                    .map_or("none".to_string(), |p| p.display().to_string())
-            )
-        });
-        Ok(Instance {
-            log,
-            resources,
-            state: State::Instantiated,
-            start_time: 0.0,
-            stop_time: None,
-            time: 0.0,
-            step_size: None,
-            model,
-            strings: Vec::new(),
-            saved: HashMap::new(),
-        })
-    }
-
-    /// The state check every call starts with: inlined into every call, the refusal kept out
-    /// of line (it is the rare path).
-    #[inline]
-    pub(super) fn enter(&mut self, call: Call) -> bool {
-        self.log.trace(|| call.name());
-        if call.allowed_in(self.state) {
-            return true;
-        }
-        self.refuse(call)
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn refuse(&mut self, call: Call) -> bool {
-        let message = format!(
-            "illegal call sequence: {} in state {}",
-            call.name(),
-            self.state.name()
-        );
-        self.log.error(&message);
-        self.enter_error();
-        false
-    }
-
-    fn enter_error(&mut self) {
-        if self.state != State::Fatal {
-            self.state = State::Error;
-        }
-    }
-
-    /// Logs `message` under the function's name and answers fmi3Error.
-    pub(super) fn fail(&mut self, call: Call, message: impl Display) -> Status {
-        self.log.error(&format!("{}: {message}", call.name()));
-        self.enter_error();
-        Status::Error
-    }
-
-    pub(super) fn null(&mut self, call: Call, argument: &str) -> Status {
-        self.fail(call, format_args!("{argument} is NULL"))
-    }
-}
+/// An FMI 3.0 instance: the core instance over the FMI 3.0 state machine.
+pub(crate) type Instance<M> = crate::instance_core::Instance<M, State>;
 
 impl<M: FmuModel> AnyInstance for Instance<M> {
     fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Status {
@@ -291,38 +183,6 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
 
     fn dependencies(&mut self, vr: u32, out: Result<Dependencies<'_>, &'static str>) -> Status {
         Instance::dependencies(self, vr, out)
-    }
-
-    fn get_fmu_state(&mut self, state: Option<&mut fmi3FMUState>) -> Status {
-        Instance::get_fmu_state(self, state)
-    }
-
-    fn set_fmu_state(&mut self, state: fmi3FMUState) -> Status {
-        Instance::set_fmu_state(self, state)
-    }
-
-    fn free_fmu_state(&mut self, state: Option<&mut fmi3FMUState>) -> Status {
-        Instance::free_fmu_state(self, state)
-    }
-
-    fn serialized_fmu_state_size(
-        &mut self,
-        state: fmi3FMUState,
-        size: Option<&mut usize>,
-    ) -> Status {
-        Instance::serialized_fmu_state_size(self, state, size)
-    }
-
-    fn serialize_fmu_state(&mut self, state: fmi3FMUState, out: Option<&mut [u8]>) -> Status {
-        Instance::serialize_fmu_state(self, state, out)
-    }
-
-    fn deserialize_fmu_state(
-        &mut self,
-        bytes: Option<&[u8]>,
-        state: Option<&mut fmi3FMUState>,
-    ) -> Status {
-        Instance::deserialize_fmu_state(self, bytes, state)
     }
 
     fn unsupported(&mut self, call: Call) -> Status {

@@ -15,7 +15,6 @@ pub use fmi_sys::fmi3::*;
 
 mod describe;
 mod export;
-mod fmu_state_api;
 pub mod functions;
 mod instance;
 mod state_machine;

@@ -1,4 +1,5 @@
-//! The FMI 3.0 state machine; FMU states are `fmu_state_api.rs` and `../fmu_state_bytes.rs`.
+//! The FMI 3.0 state machine and what the core needs of it (`Machine`); FMU states are
+//! `../fmu_state_api.rs` and `../fmu_state_bytes.rs`.
 //!
 //! The FMI 3.0 Co-Simulation calling-sequence matrix this layer implements (the standard's
 //! state machine of §4.3, restricted to what a Co-Simulation FMU without event mode, clocks
@@ -9,6 +10,12 @@
 //! fmi3FreeInstance stay allowed), and `Fatal`, entered on a panic (only fmi3FreeInstance).
 //! Functions of Model Exchange, Scheduled Execution, clocks and event mode are refused in
 //! every state with the reason, and the XML declares the capabilities they need absent.
+
+use crate::fmu_state_bytes::{self, LayerState, StateCode};
+use crate::guid::guid;
+use crate::instance_core::Machine;
+use crate::model::FmuModel;
+use std::borrow::Cow;
 
 /// Where an FMI 3.0 instance is in its life cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,6 +55,87 @@ impl State {
 
     fn bit(self) -> u16 {
         1 << (self as u16)
+    }
+}
+
+/// The FMU-state bytes store the life-cycle state as one byte from a table both faces share;
+/// FMI 3.0's states take the codes of their FMI 2.0 counterparts: Instantiated,
+/// InitializationMode and Terminated those of the same names, StepMode that of StepComplete
+/// (the state a step leaves an FMI 2.0 instance in). Configuration mode cannot be saved.
+impl StateCode for State {
+    fn code(self) -> u8 {
+        match self {
+            State::Instantiated => 0,
+            State::InitializationMode => 1,
+            State::Terminated => 6,
+            // GetFMUState is refused in every other state before it gets here.
+            _ => 2,
+        }
+    }
+
+    fn from_code(code: u8) -> Option<State> {
+        match code {
+            0 => Some(State::Instantiated),
+            1 => Some(State::InitializationMode),
+            2 => Some(State::StepMode),
+            6 => Some(State::Terminated),
+            _ => None,
+        }
+    }
+}
+
+impl Machine for State {
+    type Call = Call;
+    const INSTANTIATED: Self = State::Instantiated;
+    const ERROR: Self = State::Error;
+    const FATAL: Self = State::Fatal;
+    const INSTANTIATE: &'static str = "fmi3InstantiateCoSimulation";
+    const TOKEN: &'static str = "instantiationToken";
+    const FMU_STATE: &'static str = "FMUState";
+    const FMU_STATE_CALLS: [Call; 6] = [
+        Call::GetFMUState,
+        Call::SetFMUState,
+        Call::FreeFMUState,
+        Call::SerializedFMUStateSize,
+        Call::SerializeFMUState,
+        Call::DeserializeFMUState,
+    ];
+
+    fn state_name(self) -> &'static str {
+        self.name()
+    }
+
+    fn call_name(call: Call) -> &'static str {
+        call.name()
+    }
+
+    #[inline]
+    fn allowed(call: Call, state: State) -> bool {
+        call.allowed_in(state)
+    }
+
+    fn before_initialization(self) -> bool {
+        matches!(self, State::Instantiated | State::InitializationMode)
+    }
+
+    /// The FMI version is part of the identity the bytes store in place of the GUID, so an
+    /// FMI 2.0 state is refused here by name, and an FMI 3.0 state by an FMI 2.0 instance as
+    /// a state of another model.
+    fn identity<M: FmuModel>() -> Cow<'static, str> {
+        Cow::Owned(format!("FMI 3.0 {}", guid::<M>()))
+    }
+
+    /// An FMI 2.0 state of the same model is named as such.
+    fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState<State>, &[u8]), String> {
+        match fmu_state_bytes::decode(&Self::identity::<M>(), bytes) {
+            Ok(decoded) => Ok(decoded),
+            Err(_) if fmu_state_bytes::decode::<State>(guid::<M>(), bytes).is_ok() => Err(
+                "this is an FMI 2.0 FMU state of this model; an FMI 3.0 instance restores \
+                 FMI 3.0 states only"
+                    .to_string(),
+            ),
+            Err(e) => Err(e.to_string()),
+        }
     }
 }
 
