@@ -125,7 +125,7 @@ impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
     /// Saves the instance into `*slot` if it is one of ours (the standards let the FMU reuse
     /// it, and its memory is), as a new state if `*slot` is NULL.
     fn get_fmu_state(&mut self, state: Option<&mut FmuState>) -> Status {
-        let call = S::FMU_STATE_CALLS[0];
+        let call = S::CALLS.get_fmu_state;
         if !self.enter_fmu_state_call(call, false) {
             return Status::Error;
         }
@@ -149,7 +149,7 @@ impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
     }
 
     fn set_fmu_state(&mut self, state: FmuState) -> Status {
-        let call = S::FMU_STATE_CALLS[1];
+        let call = S::CALLS.set_fmu_state;
         if !self.enter_fmu_state_call(call, false) {
             return Status::Error;
         }
@@ -188,7 +188,7 @@ impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
     }
 
     fn free_fmu_state(&mut self, state: Option<&mut FmuState>) -> Status {
-        let call = S::FMU_STATE_CALLS[2];
+        let call = S::CALLS.free_fmu_state;
         if !self.enter_fmu_state_call(call, false) {
             return Status::Error;
         }
@@ -212,7 +212,7 @@ impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
     }
 
     fn serialized_fmu_state_size(&mut self, state: FmuState, size: Option<&mut usize>) -> Status {
-        let call = S::FMU_STATE_CALLS[3];
+        let call = S::CALLS.serialized_fmu_state_size;
         if !self.enter_fmu_state_call(call, true) {
             return Status::Error;
         }
@@ -227,7 +227,7 @@ impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
     }
 
     fn serialize_fmu_state(&mut self, state: FmuState, out: Option<&mut [u8]>) -> Status {
-        let call = S::FMU_STATE_CALLS[4];
+        let call = S::CALLS.serialize_fmu_state;
         if !self.enter_fmu_state_call(call, true) {
             return Status::Error;
         }
@@ -243,7 +243,7 @@ impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
                 format_args!(
                     "size = {} differs from the {len} bytes {} gave",
                     out.len(),
-                    S::call_name(S::FMU_STATE_CALLS[3])
+                    S::call_name(S::CALLS.serialized_fmu_state_size)
                 ),
             );
         }
@@ -261,7 +261,7 @@ impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
         bytes: Option<&[u8]>,
         state: Option<&mut FmuState>,
     ) -> Status {
-        let call = S::FMU_STATE_CALLS[5];
+        let call = S::CALLS.deserialize_fmu_state;
         if !self.enter_fmu_state_call(call, true) {
             return Status::Error;
         }

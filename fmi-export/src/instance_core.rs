@@ -17,11 +17,12 @@
 use crate::fmu_state_bytes::{self, LayerState, Saved, StateCode};
 use crate::guid::guid;
 use crate::log::Logger;
-use crate::model::{FmuModel, ModelError};
+use crate::model::{FmuModel, ModelError, StepOutcome};
 use crate::status::Status;
+use crate::time::time_tolerance;
 use std::borrow::Cow;
 use std::collections::HashMap;
-use std::ffi::CString;
+use std::ffi::{CStr, CString};
 use std::fmt::Display;
 use std::path::PathBuf;
 
@@ -40,8 +41,14 @@ pub(crate) trait Machine: StateCode + Eq + 'static {
 
     /// How the version spells an FMU state in its names and messages (`FMUstate`, `FMUState`).
     const FMU_STATE: &'static str;
-    /// The FMU-state calls, in the order get, set, free, size, serialize, deserialize.
-    const FMU_STATE_CALLS: [Self::Call; 6];
+    /// The version's names of the calls the core answers.
+    const CALLS: Calls<Self::Call>;
+    const INITIALIZATION_MODE: Self;
+    /// The state initialization leaves the instance in, where it steps.
+    const STEPPING: Self;
+    const TERMINATED: Self;
+    /// The call that sets the stop time, for the message of a step past it.
+    const STOP_TIME_FROM: &'static str;
 
     fn state_name(self) -> &'static str;
     fn call_name(call: Self::Call) -> &'static str;
@@ -58,6 +65,37 @@ pub(crate) trait Machine: StateCode + Eq + 'static {
     fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState<Self>, &[u8]), String> {
         fmu_state_bytes::decode(&Self::identity::<M>(), bytes).map_err(|e| e.to_string())
     }
+}
+
+/// A version's calls the core answers itself, so that it can name them and check their state.
+pub(crate) struct Calls<C> {
+    pub(crate) set_debug_logging: C,
+    pub(crate) exit_initialization_mode: C,
+    pub(crate) terminate: C,
+    pub(crate) reset: C,
+    pub(crate) free_instance: C,
+    pub(crate) get_fmu_state: C,
+    pub(crate) set_fmu_state: C,
+    pub(crate) free_fmu_state: C,
+    pub(crate) serialized_fmu_state_size: C,
+    pub(crate) serialize_fmu_state: C,
+    pub(crate) deserialize_fmu_state: C,
+}
+
+/// The calls both versions answer alike, a supertrait of each face's `AnyInstance` as
+/// `FmuStates` is. Slices and references stand for the master's arrays and out-parameters;
+/// `None` means the master passed NULL where something was needed, which the instance
+/// reports after its state check.
+pub(crate) trait LifeCycle {
+    type Call;
+    fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Status;
+    fn exit_initialization_mode(&mut self) -> Status;
+    fn terminate(&mut self) -> Status;
+    fn reset(&mut self) -> Status;
+    /// True when freeing the instance is allowed; the caller then drops it.
+    fn may_free(&mut self) -> bool;
+    /// A panic escaped the model: log it and refuse everything but freeing the instance.
+    fn panicked(&mut self, call: Self::Call, message: &str);
 }
 
 pub(crate) struct Instance<M: FmuModel, S: Machine> {
@@ -149,5 +187,188 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
 
     pub(crate) fn null(&mut self, call: S::Call, argument: &str) -> Status {
         self.fail(call, format_args!("{argument} is NULL"))
+    }
+
+    /// The experiment's times, checked, from fmi2SetupExperiment or
+    /// fmi3EnterInitializationMode (after the caller's state check).
+    pub(crate) fn setup(
+        &mut self,
+        call: S::Call,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Status {
+        if !start_time.is_finite() {
+            return self.fail(call, format_args!("startTime = {start_time} is not finite"));
+        }
+        if let Some(stop) = stop_time {
+            if !stop.is_finite() || stop < start_time {
+                return self.fail(
+                    call,
+                    format_args!("stopTime = {stop} must be finite and ≥ startTime = {start_time}"),
+                );
+            }
+        }
+        self.start_time = start_time;
+        self.time = start_time;
+        self.stop_time = stop_time;
+        Status::Ok
+    }
+
+    /// Enters initialization mode (after the caller's state check).
+    pub(crate) fn initialize(&mut self) -> Status {
+        self.state = S::INITIALIZATION_MODE;
+        self.model.refresh_outputs();
+        Status::Ok
+    }
+
+    /// The step from `t` to `t + h`, after the caller's state check: every argument is
+    /// checked before the model steps, and the time moves only if it stepped.
+    #[inline]
+    pub(crate) fn step(&mut self, call: S::Call, t: f64, h: f64) -> Status {
+        if !t.is_finite() {
+            return self.fail(
+                call,
+                format_args!("currentCommunicationPoint = {t} is not finite"),
+            );
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return self.fail(
+                call,
+                format_args!("communicationStepSize = {h} must be finite and > 0"),
+            );
+        }
+        if (t - self.time).abs() > time_tolerance(self.time) {
+            let expected = self.time;
+            return self.fail(
+                call,
+                format_args!(
+                    "currentCommunicationPoint = {t} is not where the last step ended \
+                     ({expected}); every step must start where the previous one ended"
+                ),
+            );
+        }
+        if !M::INFO.can_handle_variable_communication_step_size {
+            if let Some(h0) = self.step_size {
+                if (h - h0).abs() > 1e-9 * h0 {
+                    return self.fail(
+                        call,
+                        format_args!(
+                            "communicationStepSize = {h} differs from the first step's {h0}; \
+                             this FMU needs a constant step size \
+                             (canHandleVariableCommunicationStepSize = false)"
+                        ),
+                    );
+                }
+            }
+        }
+        let end = t + h;
+        if let Some(stop) = self.stop_time {
+            if end > stop + time_tolerance(stop) {
+                return self.fail(
+                    call,
+                    format_args!(
+                        "the step would end at {end}, past stopTime = {stop} \
+                         given to {}",
+                        S::STOP_TIME_FROM
+                    ),
+                );
+            }
+        }
+        let status = match self.model.do_step(t, h, &mut self.log) {
+            StepOutcome::Ok => Status::Ok,
+            StepOutcome::Warning => Status::Warning,
+            StepOutcome::Error(message) => return self.fail(call, message),
+        };
+        self.time = end;
+        self.step_size.get_or_insert(h);
+        status
+    }
+}
+
+impl<M: FmuModel, S: Machine> LifeCycle for Instance<M, S> {
+    type Call = S::Call;
+
+    fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&CStr>]>) -> Status {
+        let call = S::CALLS.set_debug_logging;
+        if !self.enter(call) {
+            return Status::Error;
+        }
+        let Some(categories) = categories else {
+            return self.null(call, "categories[] with nCategories > 0");
+        };
+        let mut names = Vec::with_capacity(categories.len());
+        for (i, c) in categories.iter().enumerate() {
+            match c.map(|c| c.to_str()) {
+                None => return self.null(call, &format!("categories[{i}]")),
+                Some(Err(_)) => {
+                    return self.fail(call, format_args!("categories[{i}] is not UTF-8"))
+                }
+                Some(Ok(name)) => names.push(name),
+            }
+        }
+        match self.log.set_debug_logging(on, &names) {
+            Ok(()) => Status::Ok,
+            Err(message) => self.fail(call, message),
+        }
+    }
+
+    fn exit_initialization_mode(&mut self) -> Status {
+        let call = S::CALLS.exit_initialization_mode;
+        if !self.enter(call) {
+            return Status::Error;
+        }
+        // On Err the instance goes to Error, not back to InitializationMode: the standards
+        // allow nothing but reading, a saved state, reset or free after an error. A master
+        // that wants to retry resets (start values back) or restores a state it saved in
+        // initialization mode, fixes the parameter and exits again. Without event mode
+        // (FMI 3.0's eventModeUsed = false) the instance goes straight to stepping.
+        match self.model.exit_initialization(self.start_time) {
+            Ok(()) => {
+                self.state = S::STEPPING;
+                self.time = self.start_time;
+                Status::Ok
+            }
+            Err(message) => self.fail(call, message),
+        }
+    }
+
+    fn terminate(&mut self) -> Status {
+        if !self.enter(S::CALLS.terminate) {
+            return Status::Error;
+        }
+        self.state = S::TERMINATED;
+        Status::Ok
+    }
+
+    fn reset(&mut self) -> Status {
+        let call = S::CALLS.reset;
+        if !self.enter(call) {
+            return Status::Error;
+        }
+        match M::instantiate(self.resources.as_deref()) {
+            Ok(model) => {
+                self.model = model;
+                self.state = S::INSTANTIATED;
+                self.start_time = 0.0;
+                self.time = 0.0;
+                self.stop_time = None;
+                self.step_size = None;
+                self.strings.clear();
+                Status::Ok
+            }
+            Err(message) => self.fail(call, message),
+        }
+    }
+
+    fn may_free(&mut self) -> bool {
+        self.enter(S::CALLS.free_instance)
+    }
+
+    fn panicked(&mut self, call: S::Call, message: &str) {
+        self.state = S::FATAL;
+        self.log.fatal(&format!(
+            "{}: internal error: {message}; the instance can only be freed",
+            S::call_name(call)
+        ));
     }
 }

@@ -1,4 +1,5 @@
-//! The FMI 2.0 state machine; FMU states are `fmu_state_api.rs` and `fmu_state_bytes.rs`.
+//! The FMI 2.0 state machine and what the core needs of it (`Machine`); FMU states are
+//! `fmu_state_api.rs` and `fmu_state_bytes.rs`.
 //!
 //! The FMI 2.0 Co-Simulation calling-sequence matrix (standard §4.2.4).
 //!
@@ -15,7 +16,7 @@
 
 use crate::fmu_state_bytes::StateCode;
 use crate::guid::guid;
-use crate::instance_core::Machine;
+use crate::instance_core::{Calls, Machine};
 use crate::model::FmuModel;
 use std::borrow::Cow;
 
@@ -91,14 +92,23 @@ impl Machine for FmiState {
     const INSTANTIATE: &'static str = "fmi2Instantiate";
     const TOKEN: &'static str = "GUID";
     const FMU_STATE: &'static str = "FMUstate";
-    const FMU_STATE_CALLS: [Call; 6] = [
-        Call::GetFMUstate,
-        Call::SetFMUstate,
-        Call::FreeFMUstate,
-        Call::SerializedFMUstateSize,
-        Call::SerializeFMUstate,
-        Call::DeSerializeFMUstate,
-    ];
+    const CALLS: Calls<Call> = Calls {
+        set_debug_logging: Call::SetDebugLogging,
+        exit_initialization_mode: Call::ExitInitializationMode,
+        terminate: Call::Terminate,
+        reset: Call::Reset,
+        free_instance: Call::FreeInstance,
+        get_fmu_state: Call::GetFMUstate,
+        set_fmu_state: Call::SetFMUstate,
+        free_fmu_state: Call::FreeFMUstate,
+        serialized_fmu_state_size: Call::SerializedFMUstateSize,
+        serialize_fmu_state: Call::SerializeFMUstate,
+        deserialize_fmu_state: Call::DeSerializeFMUstate,
+    };
+    const INITIALIZATION_MODE: Self = FmiState::InitializationMode;
+    const STEPPING: Self = FmiState::StepComplete;
+    const TERMINATED: Self = FmiState::Terminated;
+    const STOP_TIME_FROM: &'static str = "fmi2SetupExperiment";
 
     fn state_name(self) -> &'static str {
         self.name()

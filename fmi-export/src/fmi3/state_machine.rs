@@ -13,7 +13,7 @@
 
 use crate::fmu_state_bytes::{self, LayerState, StateCode};
 use crate::guid::guid;
-use crate::instance_core::Machine;
+use crate::instance_core::{Calls, Machine};
 use crate::model::FmuModel;
 use std::borrow::Cow;
 
@@ -92,14 +92,23 @@ impl Machine for State {
     const INSTANTIATE: &'static str = "fmi3InstantiateCoSimulation";
     const TOKEN: &'static str = "instantiationToken";
     const FMU_STATE: &'static str = "FMUState";
-    const FMU_STATE_CALLS: [Call; 6] = [
-        Call::GetFMUState,
-        Call::SetFMUState,
-        Call::FreeFMUState,
-        Call::SerializedFMUStateSize,
-        Call::SerializeFMUState,
-        Call::DeserializeFMUState,
-    ];
+    const CALLS: Calls<Call> = Calls {
+        set_debug_logging: Call::SetDebugLogging,
+        exit_initialization_mode: Call::ExitInitializationMode,
+        terminate: Call::Terminate,
+        reset: Call::Reset,
+        free_instance: Call::FreeInstance,
+        get_fmu_state: Call::GetFMUState,
+        set_fmu_state: Call::SetFMUState,
+        free_fmu_state: Call::FreeFMUState,
+        serialized_fmu_state_size: Call::SerializedFMUStateSize,
+        serialize_fmu_state: Call::SerializeFMUState,
+        deserialize_fmu_state: Call::DeserializeFMUState,
+    };
+    const INITIALIZATION_MODE: Self = State::InitializationMode;
+    const STEPPING: Self = State::StepMode;
+    const TERMINATED: Self = State::Terminated;
+    const STOP_TIME_FROM: &'static str = "fmi3EnterInitializationMode";
 
     fn state_name(self) -> &'static str {
         self.name()
