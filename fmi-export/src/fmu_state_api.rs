@@ -13,7 +13,8 @@
 //! the master gives back.
 
 use crate::fmu_state_bytes::{LayerState, Saved};
-use crate::instance_core::{Instance, Machine};
+use crate::instance_core::Instance;
+use crate::machine::Machine;
 use crate::model::FmuModel;
 use crate::status::Status;
 use libc::c_void;

@@ -1,86 +1,26 @@
 //! The version-neutral instance: [`Instance`], one model value with the bookkeeping both
 //! faces share (life-cycle state, experiment times, logger, strings handed out, saved FMU
-//! states), generic over the face's state machine ([`Machine`]). The FMU-state calls are a
-//! further `impl` block in `fmu_state_api.rs`; each face's values and call mapping are
-//! `impl` blocks on its own instantiation (`instance.rs`, `fmi3/instance.rs`).
-//!
-//! The two state machines stay two tables behind one trait rather than one superset table:
-//! each is its standard's matrix verbatim (FMI 2.0's StepInProgress/StepFailed/StepCanceled,
-//! FMI 3.0's ConfigurationMode and its calls of other interface types), which the tests pin
-//! column by column, while everything the core needs of them is a handful of states and a
-//! lookup. A superset would make every matrix carry the other version's columns and calls.
+//! states), generic over the face's state machine ([`Machine`], `machine.rs`); the calls
+//! both versions answer alike ([`LifeCycle`]) and the parts of the others they share (the
+//! experiment's checks, the step). The FMU-state calls are a further `impl` block in
+//! `fmu_state_api.rs`; each face's values and call mapping are `impl` blocks on its own
+//! instantiation (`instance.rs`, `fmi3/instance.rs`).
 //!
 //! Error policy, for both versions: every call answered with an error puts the instance in
 //! the machine's `Error` state, and no refused call changes a value, the time or the model:
 //! each call checks everything before it writes anything.
 
-use crate::fmu_state_bytes::{self, LayerState, Saved, StateCode};
+use crate::fmu_state_bytes::Saved;
 use crate::guid::guid;
 use crate::log::Logger;
+use crate::machine::Machine;
 use crate::model::{FmuModel, ModelError, StepOutcome};
 use crate::status::Status;
 use crate::time::time_tolerance;
-use std::borrow::Cow;
 use std::collections::HashMap;
 use std::ffi::{CStr, CString};
 use std::fmt::Display;
 use std::path::PathBuf;
-
-/// What the core needs of a version's state machine; implemented by its state type.
-pub(crate) trait Machine: StateCode + Eq + 'static {
-    /// The version's functions that act on an instance.
-    type Call: Copy;
-
-    const INSTANTIATED: Self;
-    const ERROR: Self;
-    const FATAL: Self;
-
-    /// The C function that creates an instance, and what it calls the GUID, for the trace.
-    const INSTANTIATE: &'static str;
-    const TOKEN: &'static str;
-
-    /// How the version spells an FMU state in its names and messages (`FMUstate`, `FMUState`).
-    const FMU_STATE: &'static str;
-    /// The version's names of the calls the core answers.
-    const CALLS: Calls<Self::Call>;
-    const INITIALIZATION_MODE: Self;
-    /// The state initialization leaves the instance in, where it steps.
-    const STEPPING: Self;
-    const TERMINATED: Self;
-    /// The call that sets the stop time, for the message of a step past it.
-    const STOP_TIME_FROM: &'static str;
-
-    fn state_name(self) -> &'static str;
-    fn call_name(call: Self::Call) -> &'static str;
-    /// The calling-sequence matrix.
-    fn allowed(call: Self::Call, state: Self) -> bool;
-
-    /// Whether a state saved here is restored with `FmuModel::restore_before_initialization`.
-    fn before_initialization(self) -> bool;
-
-    /// What the FMU-state bytes store as their owner; it tells the versions' states apart.
-    fn identity<M: FmuModel>() -> Cow<'static, str>;
-
-    /// Checks `bytes` as a state of `M` saved by this version.
-    fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState<Self>, &[u8]), String> {
-        fmu_state_bytes::decode(&Self::identity::<M>(), bytes).map_err(|e| e.to_string())
-    }
-}
-
-/// A version's calls the core answers itself, so that it can name them and check their state.
-pub(crate) struct Calls<C> {
-    pub(crate) set_debug_logging: C,
-    pub(crate) exit_initialization_mode: C,
-    pub(crate) terminate: C,
-    pub(crate) reset: C,
-    pub(crate) free_instance: C,
-    pub(crate) get_fmu_state: C,
-    pub(crate) set_fmu_state: C,
-    pub(crate) free_fmu_state: C,
-    pub(crate) serialized_fmu_state_size: C,
-    pub(crate) serialize_fmu_state: C,
-    pub(crate) deserialize_fmu_state: C,
-}
 
 /// The calls both versions answer alike, a supertrait of each face's `AnyInstance` as
 /// `FmuStates` is. Slices and references stand for the master's arrays and out-parameters;

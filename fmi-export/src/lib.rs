@@ -35,6 +35,7 @@ mod instance;
 mod instance_core;
 mod instantiate;
 mod log;
+mod machine;
 pub mod model;
 mod png;
 mod registry;

@@ -16,58 +16,68 @@
 
 use crate::fmu_state_bytes::StateCode;
 use crate::guid::guid;
-use crate::instance_core::{Calls, Machine};
+use crate::machine::{state_machine, Calls, Machine};
 use crate::model::FmuModel;
 use std::borrow::Cow;
 
-/// Where an instance is in its life cycle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum FmiState {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    /// Only after an asynchronous fmi2DoStep returned fmi2Pending; this FMU is synchronous and
-    /// never enters it, but the matrix keeps the column so the table stays the standard's.
-    StepInProgress,
-    /// Only after fmi2DoStep returned fmi2Discard, which this layer never answers.
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-    Fatal,
-}
-
-impl FmiState {
-    pub(crate) const ALL: [FmiState; 9] = [
-        FmiState::Instantiated,
-        FmiState::InitializationMode,
-        FmiState::StepComplete,
-        FmiState::StepInProgress,
-        FmiState::StepFailed,
-        FmiState::StepCanceled,
-        FmiState::Terminated,
-        FmiState::Error,
-        FmiState::Fatal,
-    ];
-
-    pub(crate) fn name(self) -> &'static str {
-        match self {
-            FmiState::Instantiated => "Instantiated",
-            FmiState::InitializationMode => "InitializationMode",
-            FmiState::StepComplete => "StepComplete",
-            FmiState::StepInProgress => "StepInProgress",
-            FmiState::StepFailed => "StepFailed",
-            FmiState::StepCanceled => "StepCanceled",
-            FmiState::Terminated => "Terminated",
-            FmiState::Error => "Error",
-            FmiState::Fatal => "Fatal",
-        }
+state_machine! {
+    /// Where an instance is in its life cycle.
+    states FmiState {
+        Instantiated = INST,
+        InitializationMode = INIT,
+        StepComplete = DONE,
+        /// Only after an asynchronous fmi2DoStep returned fmi2Pending; this FMU is synchronous
+        /// and never enters it, but the matrix keeps the column so the table stays the
+        /// standard's.
+        StepInProgress = BUSY,
+        /// Only after fmi2DoStep returned fmi2Discard, which this layer never answers.
+        StepFailed = FAILED,
+        StepCanceled = CANCELED,
+        Terminated = TERM,
+        Error = ERROR,
+        Fatal = FATAL,
     }
 
-    fn bit(self) -> u16 {
-        1 << (self as u16)
+    /// Every FMI function that acts on an instance, with the states it is allowed in.
+    calls Call("fmi2") {
+        SetDebugLogging => ANY_BUT_BUSY | BUSY | ERROR,
+        FreeInstance => ANY_BUT_BUSY | ERROR | FATAL,
+        SetupExperiment => INST,
+        EnterInitializationMode => INST,
+        ExitInitializationMode => INIT,
+        Terminate => DONE | FAILED,
+        Reset => ANY_BUT_BUSY | ERROR,
+        GetReal => GETTABLE,
+        GetInteger => GETTABLE,
+        GetBoolean => GETTABLE,
+        GetString => GETTABLE,
+        SetReal => INST | INIT | DONE,
+        SetInteger => INST | INIT | DONE,
+        SetBoolean => INST | INIT | DONE,
+        SetString => INST | INIT | DONE,
+        GetFMUstate => ANY_BUT_BUSY,
+        SetFMUstate => ANY_BUT_BUSY | ERROR,
+        FreeFMUstate => ANY_BUT_BUSY | ERROR,
+        SerializedFMUstateSize => ANY_BUT_BUSY | ERROR,
+        SerializeFMUstate => ANY_BUT_BUSY | ERROR,
+        DeSerializeFMUstate => ANY_BUT_BUSY | ERROR,
+        GetDirectionalDerivative => GETTABLE,
+        SetRealInputDerivatives => INST | INIT | DONE,
+        GetRealOutputDerivatives => DONE | FAILED | CANCELED | TERM | ERROR,
+        DoStep => DONE,
+        CancelStep => BUSY,
+        GetStatus => STATUS,
+        GetRealStatus => STATUS,
+        GetIntegerStatus => STATUS,
+        GetBooleanStatus => STATUS,
+        GetStringStatus => STATUS,
     }
 }
+
+const ANY_BUT_BUSY: u16 = INST | INIT | DONE | FAILED | CANCELED | TERM;
+/// Where values (and directional derivatives) can be read.
+const GETTABLE: u16 = INIT | DONE | FAILED | CANCELED | TERM | ERROR;
+const STATUS: u16 = DONE | BUSY | FAILED | TERM;
 
 impl StateCode for FmiState {
     /// The state's place in the matrix; the format's table of codes is this one.
@@ -85,7 +95,6 @@ impl StateCode for FmiState {
 }
 
 impl Machine for FmiState {
-    type Call = Call;
     const INSTANTIATED: Self = FmiState::Instantiated;
     const ERROR: Self = FmiState::Error;
     const FATAL: Self = FmiState::Fatal;
@@ -110,19 +119,6 @@ impl Machine for FmiState {
     const TERMINATED: Self = FmiState::Terminated;
     const STOP_TIME_FROM: &'static str = "fmi2SetupExperiment";
 
-    fn state_name(self) -> &'static str {
-        self.name()
-    }
-
-    fn call_name(call: Call) -> &'static str {
-        call.name()
-    }
-
-    #[inline]
-    fn allowed(call: Call, state: FmiState) -> bool {
-        call.allowed_in(state)
-    }
-
     fn before_initialization(self) -> bool {
         matches!(self, FmiState::Instantiated | FmiState::InitializationMode)
     }
@@ -131,164 +127,6 @@ impl Machine for FmiState {
     /// state is refused here as a state of another model.
     fn identity<M: FmuModel>() -> Cow<'static, str> {
         Cow::Borrowed(guid::<M>())
-    }
-}
-
-/// Every FMI function that acts on an instance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Call {
-    SetDebugLogging,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-}
-
-const INST: u16 = 1 << FmiState::Instantiated as u16;
-const INIT: u16 = 1 << FmiState::InitializationMode as u16;
-const DONE: u16 = 1 << FmiState::StepComplete as u16;
-const BUSY: u16 = 1 << FmiState::StepInProgress as u16;
-const FAILED: u16 = 1 << FmiState::StepFailed as u16;
-const CANCELED: u16 = 1 << FmiState::StepCanceled as u16;
-const TERM: u16 = 1 << FmiState::Terminated as u16;
-const ERROR: u16 = 1 << FmiState::Error as u16;
-const FATAL: u16 = 1 << FmiState::Fatal as u16;
-
-impl Call {
-    #[cfg(test)]
-    pub(crate) const ALL: [Call; 31] = [
-        Call::SetDebugLogging,
-        Call::FreeInstance,
-        Call::SetupExperiment,
-        Call::EnterInitializationMode,
-        Call::ExitInitializationMode,
-        Call::Terminate,
-        Call::Reset,
-        Call::GetReal,
-        Call::GetInteger,
-        Call::GetBoolean,
-        Call::GetString,
-        Call::SetReal,
-        Call::SetInteger,
-        Call::SetBoolean,
-        Call::SetString,
-        Call::GetFMUstate,
-        Call::SetFMUstate,
-        Call::FreeFMUstate,
-        Call::SerializedFMUstateSize,
-        Call::SerializeFMUstate,
-        Call::DeSerializeFMUstate,
-        Call::GetDirectionalDerivative,
-        Call::SetRealInputDerivatives,
-        Call::GetRealOutputDerivatives,
-        Call::DoStep,
-        Call::CancelStep,
-        Call::GetStatus,
-        Call::GetRealStatus,
-        Call::GetIntegerStatus,
-        Call::GetBooleanStatus,
-        Call::GetStringStatus,
-    ];
-
-    pub(crate) fn name(self) -> &'static str {
-        match self {
-            Call::SetDebugLogging => "fmi2SetDebugLogging",
-            Call::FreeInstance => "fmi2FreeInstance",
-            Call::SetupExperiment => "fmi2SetupExperiment",
-            Call::EnterInitializationMode => "fmi2EnterInitializationMode",
-            Call::ExitInitializationMode => "fmi2ExitInitializationMode",
-            Call::Terminate => "fmi2Terminate",
-            Call::Reset => "fmi2Reset",
-            Call::GetReal => "fmi2GetReal",
-            Call::GetInteger => "fmi2GetInteger",
-            Call::GetBoolean => "fmi2GetBoolean",
-            Call::GetString => "fmi2GetString",
-            Call::SetReal => "fmi2SetReal",
-            Call::SetInteger => "fmi2SetInteger",
-            Call::SetBoolean => "fmi2SetBoolean",
-            Call::SetString => "fmi2SetString",
-            Call::GetFMUstate => "fmi2GetFMUstate",
-            Call::SetFMUstate => "fmi2SetFMUstate",
-            Call::FreeFMUstate => "fmi2FreeFMUstate",
-            Call::SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
-            Call::SerializeFMUstate => "fmi2SerializeFMUstate",
-            Call::DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
-            Call::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            Call::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            Call::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            Call::DoStep => "fmi2DoStep",
-            Call::CancelStep => "fmi2CancelStep",
-            Call::GetStatus => "fmi2GetStatus",
-            Call::GetRealStatus => "fmi2GetRealStatus",
-            Call::GetIntegerStatus => "fmi2GetIntegerStatus",
-            Call::GetBooleanStatus => "fmi2GetBooleanStatus",
-            Call::GetStringStatus => "fmi2GetStringStatus",
-        }
-    }
-
-    fn mask(self) -> u16 {
-        const ANY_BUT_BUSY: u16 = INST | INIT | DONE | FAILED | CANCELED | TERM;
-        match self {
-            Call::SetDebugLogging => ANY_BUT_BUSY | BUSY | ERROR,
-            Call::FreeInstance => ANY_BUT_BUSY | ERROR | FATAL,
-            Call::Reset => ANY_BUT_BUSY | ERROR,
-            Call::SetupExperiment | Call::EnterInitializationMode => INST,
-            Call::ExitInitializationMode => INIT,
-            Call::Terminate => DONE | FAILED,
-            Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => {
-                INIT | DONE | FAILED | CANCELED | TERM | ERROR
-            }
-            Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => {
-                INST | INIT | DONE
-            }
-            Call::GetFMUstate => ANY_BUT_BUSY,
-            Call::SetFMUstate
-            | Call::FreeFMUstate
-            | Call::SerializedFMUstateSize
-            | Call::SerializeFMUstate
-            | Call::DeSerializeFMUstate => ANY_BUT_BUSY | ERROR,
-            Call::GetDirectionalDerivative => INIT | DONE | FAILED | CANCELED | TERM | ERROR,
-            Call::SetRealInputDerivatives => INST | INIT | DONE,
-            Call::GetRealOutputDerivatives => DONE | FAILED | CANCELED | TERM | ERROR,
-            Call::DoStep => DONE,
-            Call::CancelStep => BUSY,
-            Call::GetStatus
-            | Call::GetRealStatus
-            | Call::GetIntegerStatus
-            | Call::GetBooleanStatus
-            | Call::GetStringStatus => DONE | BUSY | FAILED | TERM,
-        }
-    }
-
-    #[inline]
-    pub(crate) fn allowed_in(self, state: FmiState) -> bool {
-        self.mask() & state.bit() != 0
     }
 }
 
