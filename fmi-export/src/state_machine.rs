@@ -131,17 +131,5 @@ impl Machine for FmiState {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_state_saved_in_error_or_fatal_or_mid_step_does_not_read_back() {
-        for s in FmiState::ALL {
-            let readable = FmiState::from_code(s.code()) == Some(s);
-            assert_eq!(readable, Call::GetFMUstate.allowed_in(s), "{}", s.name());
-        }
-        for s in [FmiState::StepInProgress, FmiState::Error, FmiState::Fatal] {
-            assert_eq!(FmiState::from_code(s.code()), None, "{}", s.name());
-        }
-    }
-}
+#[path = "tests/unit/state_machine.rs"]
+mod tests;
