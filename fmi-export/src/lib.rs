@@ -9,9 +9,10 @@
 //!   whose GUID the importer passes to `fmi2Instantiate` — one shared library serves every
 //!   listed model; the symbols and their bodies are expanded from one list with a row per C
 //!   function (name, arguments, core call or "unsupported"), one list per version;
-//! * the FMI state machine, value-reference checks, logging and FMU-state (de)serialization;
-//!   what both versions share speaks neither (a call ends in one [`status::Status`], which
-//!   each version maps to its own C status);
+//! * one version-neutral core (`instance_core.rs`, `machine.rs`, `fmu_state_api.rs`): the
+//!   instance over a version's state machine, its life cycle and step, value checks, logging
+//!   and FMU states; it speaks neither version (a call ends in one [`status::Status`], which
+//!   each version maps to its own C status), and each version is a thin face on it;
 //! * modelDescription.xml ([`model_description`]), the GUID ([`guid`]), a table check
 //!   ([`check_variables`]) and documentation/index.html ([`documentation_html`]), all from the
 //!   same variable table the code uses;
