@@ -100,19 +100,9 @@ pub(super) unsafe fn instantiate(
         return refuse("fmuGUID is NULL");
     };
     let guid = guid.to_string_lossy();
-    let Some(entry) = registry::find(models, &guid) else {
-        let known: Vec<String> = models
-            .iter()
-            .map(|m| format!("{} {}", m.identifier(), m.guid()))
-            .collect();
-        let known = if known.is_empty() {
-            "none".to_string()
-        } else {
-            known.join(", ")
-        };
-        return refuse(&format!(
-            "unknown GUID {guid}; the models of this binary are: {known}"
-        ));
+    let entry = match registry::find(models, "GUID", &guid) {
+        Ok(entry) => entry,
+        Err(message) => return refuse(&message),
     };
     // SAFETY: as above.
     let resources = match unsafe { c_str(resource_location) } {

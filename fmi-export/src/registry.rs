@@ -110,7 +110,26 @@ impl ModelEntry {
     }
 }
 
-/// The model of `models` whose GUID is `guid`.
-pub(crate) fn find(models: &'static [ModelEntry], guid: &str) -> Option<&'static ModelEntry> {
-    models.iter().find(|m| m.guid() == guid)
+/// The model of `models` whose GUID is `guid`; else why not, naming the models there are
+/// (`what` is how the version calls the GUID).
+pub(crate) fn find(
+    models: &'static [ModelEntry],
+    what: &str,
+    guid: &str,
+) -> Result<&'static ModelEntry, String> {
+    if let Some(entry) = models.iter().find(|m| m.guid() == guid) {
+        return Ok(entry);
+    }
+    let known: Vec<String> = models
+        .iter()
+        .map(|m| format!("{} {}", m.identifier(), m.guid()))
+        .collect();
+    let known = if known.is_empty() {
+        "none".to_string()
+    } else {
+        known.join(", ")
+    };
+    Err(format!(
+        "unknown {what} {guid}; the models of this binary are: {known}"
+    ))
 }

@@ -261,19 +261,9 @@ unsafe fn instantiate(
         return refuse("instantiationToken is NULL");
     };
     let token = token.to_string_lossy();
-    let Some(entry) = registry::find(models, &token) else {
-        let known: Vec<String> = models
-            .iter()
-            .map(|m| format!("{} {}", m.identifier(), m.guid()))
-            .collect();
-        let known = if known.is_empty() {
-            "none".to_string()
-        } else {
-            known.join(", ")
-        };
-        return refuse(&format!(
-            "unknown instantiationToken {token}; the models of this binary are: {known}"
-        ));
+    let entry = match registry::find(models, "instantiationToken", &token) {
+        Ok(entry) => entry,
+        Err(message) => return refuse(&message),
     };
     // FMI 3.0 passes the resources folder as a native path, not as a URI.
     // SAFETY: as above.
