@@ -38,6 +38,7 @@ pub(crate) trait LifeCycle {
     fn panicked(&mut self, call: Self::Call, message: &str);
 }
 
+/// One instance of the model `M` under the state machine `S` of one FMI version.
 pub(crate) struct Instance<M: FmuModel, S: Machine> {
     pub(crate) log: Logger,
     pub(crate) resources: Option<PathBuf>,
