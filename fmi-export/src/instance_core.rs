@@ -88,9 +88,10 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
         })
     }
 
-    /// The state check every call starts with: inlined into every call, the refusal kept out
-    /// of line (it is the rare path).
-    #[inline]
+    /// The state check every call starts with: inlined into every call (always: a call of
+    /// its own costs the step's three calls more than the check), the refusal kept out of
+    /// line (it is the rare path).
+    #[inline(always)]
     pub(crate) fn enter(&mut self, call: S::Call) -> bool {
         self.log.trace(|| S::call_name(call));
         if S::allowed(call, self.state) {

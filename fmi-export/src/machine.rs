@@ -122,13 +122,17 @@ macro_rules! state_machine {
                 }
             }
 
+            // Inlined always, so that a call known where it is checked costs its state
+            // check a constant, and one that is not (the values' functions) a table's load,
+            // not a call.
+            #[inline(always)]
             fn mask(self) -> u16 {
                 match self {
                     $($Call::$call => $mask,)+
                 }
             }
 
-            #[inline]
+            #[inline(always)]
             pub(crate) fn allowed_in(self, state: $State) -> bool {
                 self.mask() & state.bit() != 0
             }
@@ -145,7 +149,8 @@ macro_rules! state_machine {
                 call.name()
             }
 
-            #[inline]
+            // Inlined always: the core's state check calls it on every C call.
+            #[inline(always)]
             fn allowed(call: $Call, state: $State) -> bool {
                 call.allowed_in(state)
             }
