@@ -211,7 +211,21 @@ fn run(
             c
         }
     };
-    let output = command.output().expect("the runner starts");
+    let mut output = command.output().expect("the runner starts");
+    if !output.status.success()
+        && output.stderr.is_empty()
+        && matches!(runner.how, How::Wine { .. })
+    {
+        // Once in many full runs wine has exited 1 before the program said a word (the test
+        // master prints every failure of its own, and a panic prints too): wine could not
+        // start it. That one case is run again, once, and said; a failure of the program
+        // fails as before.
+        eprintln!(
+            "{label}: wine exited {} without a word: run again once",
+            output.status
+        );
+        output = command.output().expect("the runner starts");
+    }
     assert!(
         output.status.success(),
         "{label}: {}\n{}",
