@@ -10,6 +10,7 @@
 //! the machine's `Error` state, and no refused call changes a value, the time or the model:
 //! each call checks everything before it writes anything.
 
+use crate::assign::{no_getter, FAST_VALUES};
 use crate::fmu_state_bytes::Saved;
 use crate::guid::guid;
 use crate::log::Logger;
@@ -17,6 +18,7 @@ use crate::machine::Machine;
 use crate::model::{FmuModel, ModelError, StepOutcome};
 use crate::status::Status;
 use crate::time::time_tolerance;
+use crate::variables::{Access, Variable};
 use std::collections::HashMap;
 use std::ffi::{CStr, CString};
 use std::fmt::Display;
@@ -312,5 +314,36 @@ impl<M: FmuModel, S: Machine> LifeCycle for Instance<M, S> {
             "{}: internal error: {message}; the instance can only be freed",
             S::call_name(call)
         ));
+    }
+}
+
+impl<M: FmuModel, S: Machine> Instance<M, S> {
+    /// The fast path of the Real (Float64) get, the other call of every step, for both
+    /// versions: every value reference checked (a Real of the table) and its getter kept
+    /// before the first value is written, as the general get does. False, with nothing
+    /// written, for a call the general get makes itself: one it refuses (it names the
+    /// reason; FMI 3.0's `time`, one past the table, is among them) and one of more than
+    /// [`FAST_VALUES`] values.
+    #[inline]
+    pub(crate) fn get_reals(&self, vr: &[u32], dst: &mut [f64]) -> bool {
+        if vr.len() > FAST_VALUES {
+            return false;
+        }
+        let table = M::VARIABLES;
+        let mut getters: [fn(&M) -> f64; FAST_VALUES] = [no_getter::<M>; FAST_VALUES];
+        for (&r, slot) in vr.iter().zip(&mut getters) {
+            match table.get(r as usize) {
+                Some(Variable {
+                    access: Access::Real(get, _),
+                    ..
+                }) => *slot = *get,
+                _ => return false,
+            }
+        }
+        let model = &self.model;
+        for (value, get) in dst.iter_mut().zip(&getters[..vr.len()]) {
+            *value = get(model);
+        }
+        true
     }
 }

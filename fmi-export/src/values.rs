@@ -5,7 +5,7 @@
 //! checked before the first setter runs, so a refused call leaves the model as it was.
 
 use super::assign::{
-    check_value, no_getter, no_setter, who, write, CBoolean, SetValues, Undo, Write, FAST_VALUES,
+    check_value, no_setter, who, write, CBoolean, SetValues, Undo, Write, FAST_VALUES,
 };
 use super::instance::Instance;
 use super::model::FmuModel;
@@ -201,33 +201,6 @@ impl<M: FmuModel> Instance<M> {
             self.model.refresh_outputs();
         }
         Some(Status::Ok)
-    }
-
-    /// fmi2GetReal's fast path, the other call of every step: every value reference checked
-    /// (a Real of the table) and its getter kept before the first value is written, as
-    /// `get_values` does. False, with nothing written, for a call `get_values` makes itself:
-    /// one it refuses (it names the reason) and one of more than [`FAST_VALUES`] values.
-    #[inline]
-    fn get_reals(&self, vr: &[u32], dst: &mut [f64]) -> bool {
-        if vr.len() > FAST_VALUES {
-            return false;
-        }
-        let table = M::VARIABLES;
-        let mut getters: [fn(&M) -> f64; FAST_VALUES] = [no_getter::<M>; FAST_VALUES];
-        for (&r, slot) in vr.iter().zip(&mut getters) {
-            match table.get(r as usize) {
-                Some(Variable {
-                    access: Access::Real(get, _),
-                    ..
-                }) => *slot = *get,
-                _ => return false,
-            }
-        }
-        let model = &self.model;
-        for (value, get) in dst.iter_mut().zip(&getters[..vr.len()]) {
-            *value = get(model);
-        }
-        true
     }
 }
 

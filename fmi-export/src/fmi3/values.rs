@@ -9,7 +9,7 @@ use super::fmi3String;
 use super::instance::Instance;
 use super::state_machine::{Call, State};
 use crate::assign::{
-    check_value, no_getter, no_setter, who, write, CBoolean, SetValues, Undo, Write, FAST_VALUES,
+    check_value, no_setter, who, write, CBoolean, SetValues, Undo, Write, FAST_VALUES,
 };
 use crate::model::FmuModel;
 use crate::status::Status;
@@ -221,7 +221,7 @@ impl<M: FmuModel> Instance<M> {
             return Status::Error;
         };
         if let Get::Float64(dst) = &mut out {
-            if self.get_float64s(vr, dst) {
+            if self.get_reals(vr, dst) {
                 return Status::Ok;
             }
         }
@@ -333,34 +333,6 @@ impl<M: FmuModel> Instance<M> {
             self.model.refresh_outputs();
         }
         Some(Status::Ok)
-    }
-
-    /// fmi3GetFloat64's fast path, the other call of every step: every value reference
-    /// checked (a Float64 of the table) and its getter kept before the first value is
-    /// written, as `get_values` does. False, with nothing written, for a call `get_values`
-    /// makes itself: one it refuses (it names the reason), one that reads `time`, and one of
-    /// more than [`FAST_VALUES`] values.
-    #[inline]
-    fn get_float64s(&self, vr: &[u32], dst: &mut [f64]) -> bool {
-        if vr.len() > FAST_VALUES {
-            return false;
-        }
-        let table = M::VARIABLES;
-        let mut getters: [fn(&M) -> f64; FAST_VALUES] = [no_getter::<M>; FAST_VALUES];
-        for (&r, slot) in vr.iter().zip(&mut getters) {
-            match table.get(r as usize) {
-                Some(Variable {
-                    access: Access::Real(get, _),
-                    ..
-                }) => *slot = *get,
-                _ => return false,
-            }
-        }
-        let model = &self.model;
-        for (value, get) in dst.iter_mut().zip(&getters[..vr.len()]) {
-            *value = get(model);
-        }
-        true
     }
 
     /// Whether the current state lets the master set `var`.
