@@ -153,6 +153,42 @@ fn wine_path(path: &Path) -> String {
     format!("Z:{}", path.display()).replace('/', "\\")
 }
 
+/// One run of the test master: its label, the runner, the pair of archives (controller,
+/// leg) and the test master's options.
+type Job<'a> = (String, &'static Runner, (&'a Path, &'a Path), &'a [&'a str]);
+
+/// Every job's output and wall time, in the jobs' order, run two at a time: the emulated
+/// runs (qemu's, the slowest, then wine's) start first, so that the last to finish is short.
+fn run_all(root: &Path, work: &Path, jobs: &[Job<'_>]) -> Vec<(String, f64)> {
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by_key(|&i| match jobs[i].1.how {
+        How::Qemu => 0,
+        How::Wine { .. } => 1,
+        How::Native => 2,
+    });
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::Mutex::new(vec![None; jobs.len()]);
+    std::thread::scope(|scope| {
+        for _ in 0..2 {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(&i) = order.get(k) else {
+                    return;
+                };
+                let (label, runner, pair, extra) = &jobs[i];
+                let started = std::time::Instant::now();
+                let text = run(root, work, runner, *pair, extra, label);
+                let took = started.elapsed().as_secs_f64();
+                done.lock().unwrap()[i] = Some((text, took));
+            });
+        }
+    });
+    let done = done.into_inner().unwrap();
+    done.into_iter()
+        .map(|d| d.expect("every run finished"))
+        .collect()
+}
+
 /// Runs the test master on `runner` for one pair of archives, with the test master's options
 /// `extra`, and returns what it wrote.
 fn run(
@@ -192,8 +228,9 @@ fn run(
         }
         How::Wine { win32 } => {
             // the stand-in DLL lies beside the program, which Windows' loader searches first
+            // one copy per run, since two runs of one platform may be under way at once
             let dir = work.join(runner.platform);
-            let exe = dir.join(exe_name);
+            let exe = dir.join(format!("couple-{label}.exe"));
             std::fs::copy(&built, &exe).unwrap();
             let prefix = work.join(if win32 { "wine32" } else { "wine64" });
             let mut c = Command::new("wine");
@@ -391,77 +428,79 @@ fn the_paper_runs_on_every_platform_this_machine_runs_as_on_x86_64_linux() {
         );
     }
 
+    // Every run first, two at a time (they are independent processes, and emulated ones are
+    // slow), then the comparisons in order: the paper through both versions on every runner,
+    // then the trajectory table through FMI 2.0.
+    let table = ["--stop", "30", "--set", "trajectory=gait.csv"];
+    let mut jobs: Vec<Job<'_>> = Vec::new();
+    for (version, pair) in ["fmi2", "fmi3"].iter().zip(&archives) {
+        for runner in RUNNERS.iter().filter(|r| r.fmi2 || *version == "fmi3") {
+            let label = format!("{}-{version}", runner.platform);
+            jobs.push((label, runner, (&pair.0, &pair.1), &[]));
+        }
+    }
+    // A trajectory table from the archive's resources/ (the controller finds it through the
+    // resource location the importer passes, a file: URI of a Windows path under wine), 30 s
+    // of gait.csv, through FMI 2.0, where the test master can set a parameter.
+    for runner in RUNNERS.iter().filter(|r| r.fmi2) {
+        let label = format!("{}-fmi2-gait", runner.platform);
+        jobs.push((label, runner, (&archives[0].0, &archives[0].1), &table));
+    }
+    let mut outputs = run_all(&root, &work, &jobs).into_iter();
+    let paper_runs = jobs.len() - RUNNERS.iter().filter(|r| r.fmi2).count();
+
     let mut failures = Vec::new();
     let mut reference: Option<Digest> = None;
-    for (version, (controller, leg)) in ["fmi2", "fmi3"].iter().zip(&archives) {
-        for runner in &RUNNERS {
-            if *version == "fmi2" && !runner.fmi2 {
-                continue;
-            }
-            let label = format!("{}-{version}", runner.platform);
-            let started = std::time::Instant::now();
-            let digest = parse(&run(&root, &work, runner, (controller, leg), &[], &label));
-            let took = started.elapsed().as_secs_f64();
-            assert!(
-                digest.platform.starts_with(runner.platform),
-                "{label}: {}",
-                digest.platform
+    for (label, runner, _, _) in &jobs[..paper_runs] {
+        let (text, took) = outputs.next().expect("one output per run");
+        let digest = parse(&text);
+        assert!(
+            digest.platform.starts_with(runner.platform),
+            "{label}: {}",
+            digest.platform
+        );
+        let Some(reference) = &reference else {
+            assert_eq!(runner.how, How::Native, "the reference runs first");
+            assert!(digest.modes.len() > 4, "{label}: the paper's switches");
+            println!(
+                "{label}: the reference, {} steps, {} switches ({took:.1} s)",
+                digest.end,
+                digest.modes.len() - 1
             );
-            let Some(reference) = &reference else {
-                assert_eq!(runner.how, How::Native, "the reference runs first");
-                assert!(digest.modes.len() > 4, "{label}: the paper's switches");
-                println!(
-                    "{label}: the reference, {} steps, {} switches ({took:.1} s)",
-                    digest.end,
-                    digest.modes.len() - 1
-                );
-                reference = Some(digest);
-                continue;
-            };
-            assert_eq!(digest.columns, reference.columns, "{label}: the columns");
-            if digest.modes != reference.modes {
-                failures.push(format!(
-                    "{label}: the mode timeline differs: {:?} against {:?}",
-                    digest.modes, reference.modes
-                ));
-            }
-            if digest.end != reference.end {
-                failures.push(format!(
-                    "{label}: steps and warnings {} against {}",
-                    digest.end, reference.end
-                ));
-            }
-            let far = distance(reference, &digest);
-            if far.is_empty() {
-                println!("{label}: bit for bit the reference ({took:.1} s)");
-            } else {
-                println!(
-                    "{label}: {} columns differ from the reference ({took:.1} s): {far:?}",
-                    far.len()
-                );
-                if bit_for_bit {
-                    failures.push(format!("{label}: not bit for bit: {far:?}"));
-                }
+            reference = Some(digest);
+            continue;
+        };
+        assert_eq!(digest.columns, reference.columns, "{label}: the columns");
+        if digest.modes != reference.modes {
+            failures.push(format!(
+                "{label}: the mode timeline differs: {:?} against {:?}",
+                digest.modes, reference.modes
+            ));
+        }
+        if digest.end != reference.end {
+            failures.push(format!(
+                "{label}: steps and warnings {} against {}",
+                digest.end, reference.end
+            ));
+        }
+        let far = distance(reference, &digest);
+        if far.is_empty() {
+            println!("{label}: bit for bit the reference ({took:.1} s)");
+        } else {
+            println!(
+                "{label}: {} columns differ from the reference ({took:.1} s): {far:?}",
+                far.len()
+            );
+            if bit_for_bit {
+                failures.push(format!("{label}: not bit for bit: {far:?}"));
             }
         }
     }
 
-    // A trajectory table from the archive's resources/ (the controller finds it through the
-    // resource location the importer passes, a file: URI of a Windows path under wine), 30 s
-    // of gait.csv, through FMI 2.0, where the test master can set a parameter.
-    let table = ["--stop", "30", "--set", "trajectory=gait.csv"];
     let mut reference: Option<Digest> = None;
-    for runner in RUNNERS.iter().filter(|r| r.fmi2) {
-        let label = format!("{}-fmi2-gait", runner.platform);
-        let (controller, leg) = &archives[0];
-        let digest = parse(&run(
-            &root,
-            &work,
-            runner,
-            (controller, leg),
-            &table,
-            &label,
-        ));
+    for (label, _, _, _) in &jobs[paper_runs..] {
+        let (text, _) = outputs.next().expect("one output per run");
+        let digest = parse(&text);
         let Some(reference) = &reference else {
             // gait.csv's initial stop ends at 1.004 s, Eq 56's at 4.436 s: the table is in force
             let exit = digest.modes.get(1).map_or(0, |m| m.0);
