@@ -274,12 +274,13 @@ impl<M: FmuModel> Instance<M> {
         Status::Ok
     }
 
-    /// [`Instance::may_set`]'s rule, for the fast path of [`Instance::set_float64s`].
+    /// [`Instance::may_set`]'s rule, also for the fast path of [`Instance::set_float64s`].
     #[inline]
     fn may_set_ok(&self, var: &Variable<M>) -> bool {
         var.variability != Variability::Constant
             && match self.state {
                 State::Instantiated | State::InitializationMode => var.has_start(),
+                // Only structural parameters, and this FMU has none.
                 State::ConfigurationMode => false,
                 _ => {
                     var.causality == Causality::Input
@@ -337,21 +338,11 @@ impl<M: FmuModel> Instance<M> {
 
     /// Whether the current state lets the master set `var`.
     fn may_set(&self, var: &Variable<M>, vr: u32) -> Result<(), String> {
+        if self.may_set_ok(var) {
+            return Ok(());
+        }
         if var.variability == Variability::Constant {
             return Err(format!("{} is a constant and cannot be set", who(var, vr)));
-        }
-        let ok = match self.state {
-            State::Instantiated | State::InitializationMode => var.has_start(),
-            // Only structural parameters, and this FMU has none.
-            State::ConfigurationMode => false,
-            _ => {
-                var.causality == Causality::Input
-                    || (var.causality == Causality::Parameter
-                        && var.variability == Variability::Tunable)
-            }
-        };
-        if ok {
-            return Ok(());
         }
         Err(match self.state {
             State::Instantiated | State::InitializationMode => format!(
