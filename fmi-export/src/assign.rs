@@ -23,6 +23,15 @@ pub(crate) trait CBoolean: Copy {
 }
 
 impl<B> SetValues<'_, B> {
+    pub(crate) fn len(&self) -> usize {
+        match self {
+            SetValues::Real(v) => v.len(),
+            SetValues::Integer(v) => v.len(),
+            SetValues::Boolean(v) => v.len(),
+            SetValues::String(v) => v.len(),
+        }
+    }
+
     pub(crate) fn var_type(&self) -> VarType {
         match self {
             SetValues::Real(_) => VarType::Real,

@@ -34,7 +34,7 @@ pub(crate) enum StatusOut<'a> {
 /// `fmu_state_api.rs` and `instance_core.rs`. Slices and references stand for the master's
 /// arrays and out-parameters; `None` means the master passed NULL where something was needed,
 /// which the instance reports after its state check.
-pub(crate) trait AnyInstance: Values + FmuStates + LifeCycle<Call = Call> {
+pub(crate) trait AnyInstance: Values<FmiState> + FmuStates + LifeCycle<Call = Call> {
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status;
     fn enter_initialization_mode(&mut self) -> Status;
     /// Directional derivatives, input/output derivatives, asynchronous steps.

@@ -10,8 +10,10 @@
 //! them is a handful of states and one lookup. A superset would carry every call and column
 //! of both versions in each face's matrix and make the tests translate between them.
 
+use crate::assign::CBoolean;
 use crate::fmu_state_bytes::{self, LayerState, StateCode};
 use crate::model::FmuModel;
+use crate::variables::VarType;
 use std::borrow::Cow;
 
 /// A calling-sequence matrix: states, calls, their names and which call each state allows.
@@ -44,8 +46,32 @@ pub(crate) trait Machine: Table + StateCode {
     /// The call that sets the stop time, for the message of a step past it.
     const STOP_TIME_FROM: &'static str;
 
-    /// Whether a state saved here is restored with `FmuModel::restore_before_initialization`.
+    /// Whether this is a state before initialization ends (instantiated, initialization
+    /// mode), where a value is set if it has a start value; a state saved here is restored
+    /// with `FmuModel::restore_before_initialization`.
     fn before_initialization(self) -> bool;
+
+    /// Whether this is configuration mode (FMI 3.0), where only structural parameters can be
+    /// set.
+    #[inline(always)]
+    fn configuring(self) -> bool {
+        false
+    }
+
+    /// The version's C boolean as its getters write it and as its setters receive it.
+    type GetBoolean: From<bool>;
+    type SetBoolean: CBoolean;
+    /// Whether the version adds the independent variable `time`, its value reference one past
+    /// the table's last row (FMI 3.0).
+    const TIME: bool;
+    /// Whether the value calls pass one count for both arrays (FMI 2.0's `nvr`), so that
+    /// there is no count to check.
+    const ONE_COUNT: bool;
+    /// The value calls' messages for a NULL array of value references, and of values.
+    const NULL_VALUE_REFERENCES: &'static str;
+    const NULL_VALUES: &'static str;
+    /// The version's name of a variable type of the table.
+    fn type_name(t: VarType) -> &'static str;
 
     /// What the FMU-state bytes store as their owner; it tells the versions' states apart.
     fn identity<M: FmuModel>() -> Cow<'static, str>;

@@ -14,10 +14,13 @@
 //!   "formerly stored, non-erroneous" state the standard lets a master go back to.
 //! * `Fatal`, entered on a panic: only fmi2FreeInstance.
 
+use crate::assign::CBoolean;
 use crate::fmu_state_bytes::StateCode;
 use crate::guid::guid;
 use crate::machine::{state_machine, Calls, Machine};
 use crate::model::FmuModel;
+use crate::types::{fmi2Boolean, fmi2False, fmi2True};
+use crate::variables::VarType;
 use std::borrow::Cow;
 
 state_machine! {
@@ -119,14 +122,42 @@ impl Machine for FmiState {
     const TERMINATED: Self = FmiState::Terminated;
     const STOP_TIME_FROM: &'static str = "fmi2SetupExperiment";
 
+    #[inline(always)]
     fn before_initialization(self) -> bool {
         matches!(self, FmiState::Instantiated | FmiState::InitializationMode)
+    }
+
+    type GetBoolean = fmi2Boolean;
+    type SetBoolean = fmi2Boolean;
+    const ONE_COUNT: bool = true;
+    const TIME: bool = false;
+    const NULL_VALUE_REFERENCES: &'static str = "vr[] is NULL but nvr > 0";
+    const NULL_VALUES: &'static str = "value[] is NULL but nvr > 0";
+
+    fn type_name(t: VarType) -> &'static str {
+        t.xml_name()
     }
 
     /// The GUID alone: FMI 2.0 states predate the version tag FMI 3.0 adds, and an FMI 3.0
     /// state is refused here as a state of another model.
     fn identity<M: FmuModel>() -> Cow<'static, str> {
         Cow::Borrowed(guid::<M>())
+    }
+}
+
+impl CBoolean for fmi2Boolean {
+    fn truth(self) -> Option<bool> {
+        if self == fmi2True {
+            Some(true)
+        } else if self == fmi2False {
+            Some(false)
+        } else {
+            None
+        }
+    }
+
+    fn refusal(self) -> String {
+        format!("{self} is not an fmi2Boolean (fmi2False = 0, fmi2True = 1)")
     }
 }
 

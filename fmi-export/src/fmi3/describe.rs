@@ -7,10 +7,12 @@
 //! with the value reference one past the table's last row so that every other variable keeps
 //! its FMI 2.0 value reference; `ModelStructure` names variables by value reference.
 
-use super::values::{time_vr, type_name, TIME_DESCRIPTION, TIME_NAME};
+use super::state_machine::State;
 use crate::guid::guid;
+use crate::machine::Machine;
 use crate::model::FmuModel;
 use crate::table_check::check_variables;
+use crate::values::{time_vr, TIME_DESCRIPTION, TIME_NAME};
 use crate::variables::{Causality, VarType, Variable};
 use crate::xml::{
     flag, format_real, is_initial_unknown, start_values, write_units_categories_experiment,
@@ -121,7 +123,7 @@ pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
         if let Some(max) = var.max.filter(|v| v.is_finite()) {
             attrs.push(("max", bound(max)));
         }
-        let element = type_name(var.var_type());
+        let element = State::type_name(var.var_type());
         match (var.var_type(), start) {
             (VarType::String, Some(start)) => {
                 x.open(element, &attrs)?;

@@ -236,12 +236,12 @@ macro_rules! __fmi3_api {
         // The typed families. The tables have Float64, Int32, Boolean and String variables;
         // a call of another type names the variable the master meant and its real type.
         get fmi3GetFloat32(fmi3Float32, "Float32") = GetFloat32;
-        get fmi3GetFloat64(fmi3Float64, Float64) = GetFloat64;
+        get fmi3GetFloat64(fmi3Float64, Real) = GetFloat64;
         get fmi3GetInt8(fmi3Int8, "Int8") = GetInt8;
         get fmi3GetUInt8(fmi3UInt8, "UInt8") = GetUInt8;
         get fmi3GetInt16(fmi3Int16, "Int16") = GetInt16;
         get fmi3GetUInt16(fmi3UInt16, "UInt16") = GetUInt16;
-        get fmi3GetInt32(fmi3Int32, Int32) = GetInt32;
+        get fmi3GetInt32(fmi3Int32, Integer) = GetInt32;
         get fmi3GetUInt32(fmi3UInt32, "UInt32") = GetUInt32;
         get fmi3GetInt64(fmi3Int64, "Int64") = GetInt64;
         get fmi3GetUInt64(fmi3UInt64, "UInt64") = GetUInt64;
@@ -257,12 +257,12 @@ macro_rules! __fmi3_api {
             |i, call| i.other_type(call, "Clock", slice(value_references, n_value_references))
         };
         set fmi3SetFloat32(fmi3Float32, "Float32") = SetFloat32;
-        set fmi3SetFloat64(fmi3Float64, Float64) = SetFloat64;
+        set fmi3SetFloat64(fmi3Float64, Real) = SetFloat64;
         set fmi3SetInt8(fmi3Int8, "Int8") = SetInt8;
         set fmi3SetUInt8(fmi3UInt8, "UInt8") = SetUInt8;
         set fmi3SetInt16(fmi3Int16, "Int16") = SetInt16;
         set fmi3SetUInt16(fmi3UInt16, "UInt16") = SetUInt16;
-        set fmi3SetInt32(fmi3Int32, Int32) = SetInt32;
+        set fmi3SetInt32(fmi3Int32, Integer) = SetInt32;
         set fmi3SetUInt32(fmi3UInt32, "UInt32") = SetUInt32;
         set fmi3SetInt64(fmi3Int64, "Int64") = SetInt64;
         set fmi3SetUInt64(fmi3UInt64, "UInt64") = SetUInt64;
@@ -271,7 +271,7 @@ macro_rules! __fmi3_api {
         with fmi3SetString(instance: fmi3Instance, value_references: *const fmi3ValueReference,
             n_value_references: usize, values: *const fmi3String, n_values: usize) = SetString {
             |i, call| i.set_values(call, slice(value_references, n_value_references),
-                c_strings(values, n_values).as_deref().map(Set::String))
+                c_strings(values, n_values).as_deref().map(SetValues::String))
         };
         with fmi3SetBinary(instance: fmi3Instance, value_references: *const fmi3ValueReference,
             n_value_references: usize, value_sizes: *const usize, values: *const fmi3Binary,

@@ -21,12 +21,14 @@
 
 use super::instance::{AnyInstance, StepOut};
 use super::state_machine::Call;
-use super::values::{Dependencies, Get, Set};
+use super::values::Dependencies;
 use super::*;
+use crate::assign::SetValues;
 use crate::boundary::{self, c_str, c_strings, panic_message, slice, slice_mut};
 use crate::log::{LogSink, Logger};
 use crate::registry::{self, ModelEntry};
 use crate::status::Status;
+use crate::values::GetValues;
 use libc::c_char;
 use std::ffi::CStr;
 use std::panic::catch_unwind;
@@ -72,7 +74,7 @@ macro_rules! __fmi3_body {
             value_references: *const fmi3ValueReference, n_value_references: usize,
             values: *mut $t, n_values: usize) = $call {
             |i, call| i.get_values(call, slice(value_references, n_value_references),
-                slice_mut(values, n_values).map(Get::$kind))
+                slice_mut(values, n_values).map(GetValues::$kind))
         });
     };
     (set $name:ident ($t:ty, $kind:ident) = $call:ident) => {
@@ -81,7 +83,7 @@ macro_rules! __fmi3_body {
             values: *const $t, n_values: usize) = $call {
             // The cast is the identity but for Boolean, read as bytes.
             |i, call| i.set_values(call, slice(value_references, n_value_references),
-                slice(values.cast(), n_values).map(Set::$kind))
+                slice(values.cast(), n_values).map(SetValues::$kind))
         });
     };
     (get $name:ident ($t:ty, $type_name:literal) = $call:ident) => {

@@ -8,11 +8,12 @@
 //! and no refused call changes a value, the time or the model.
 
 use super::state_machine::{Call, State};
-use super::values::{Dependencies, Get, Set};
+use super::values::Dependencies;
 use crate::fmu_state_api::FmuStates;
 use crate::instance_core::LifeCycle;
 use crate::model::FmuModel;
 use crate::status::Status;
+use crate::values::Values;
 
 /// The out-arguments of fmi3DoStep.
 pub(crate) struct StepOut<'a> {
@@ -26,12 +27,10 @@ pub(crate) struct StepOut<'a> {
 /// life-cycle functions are its supertraits. `None` and `Err` arguments stand for NULL
 /// pointers the master passed where something was needed, which the instance reports after
 /// its state check.
-pub(crate) trait AnyInstance: FmuStates + LifeCycle<Call = Call> {
+pub(crate) trait AnyInstance: Values<State> + FmuStates + LifeCycle<Call = Call> {
     fn enter_initialization_mode(&mut self, start_time: f64, stop_time: Option<f64>) -> Status;
     fn enter_configuration_mode(&mut self) -> Status;
     fn exit_configuration_mode(&mut self) -> Status;
-    fn get_values(&mut self, call: Call, vr: Option<&[u32]>, out: Option<Get<'_>>) -> Status;
-    fn set_values(&mut self, call: Call, vr: Option<&[u32]>, values: Option<Set<'_>>) -> Status;
     /// A getter or setter of a type no variable of this FMU has (Float32, Int8 … UInt64 but
     /// Int32, Binary, Clock): fmi3Error naming the type and the variables asked for.
     fn other_type(&mut self, call: Call, type_name: &str, vr: Option<&[u32]>) -> Status;
@@ -72,14 +71,6 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
         }
         self.state = State::Instantiated;
         Status::Ok
-    }
-
-    fn get_values(&mut self, call: Call, vr: Option<&[u32]>, out: Option<Get<'_>>) -> Status {
-        Instance::get_values(self, call, vr, out)
-    }
-
-    fn set_values(&mut self, call: Call, vr: Option<&[u32]>, values: Option<Set<'_>>) -> Status {
-        Instance::set_values(self, call, vr, values)
     }
 
     fn other_type(&mut self, call: Call, type_name: &str, vr: Option<&[u32]>) -> Status {

@@ -11,10 +11,12 @@
 //! Functions of Model Exchange, Scheduled Execution, clocks and event mode are refused in
 //! every state with the reason, and the XML declares the capabilities they need absent.
 
+use crate::assign::CBoolean;
 use crate::fmu_state_bytes::{self, LayerState, StateCode};
 use crate::guid::guid;
 use crate::machine::{state_machine, Calls, Machine};
 use crate::model::FmuModel;
+use crate::variables::VarType;
 use std::borrow::Cow;
 
 state_machine! {
@@ -202,8 +204,36 @@ impl Machine for State {
     const TERMINATED: Self = State::Terminated;
     const STOP_TIME_FROM: &'static str = "fmi3EnterInitializationMode";
 
+    #[inline(always)]
     fn before_initialization(self) -> bool {
         matches!(self, State::Instantiated | State::InitializationMode)
+    }
+
+    #[inline(always)]
+    fn configuring(self) -> bool {
+        self == State::ConfigurationMode
+    }
+
+    type GetBoolean = bool;
+    /// Booleans arrive as the bytes of C `bool`s, read as `u8` so that a byte other than 0
+    /// or 1 is a value, not undefined behaviour.
+    type SetBoolean = u8;
+    const ONE_COUNT: bool = false;
+    const TIME: bool = true;
+    const NULL_VALUE_REFERENCES: &'static str =
+        "valueReferences[] is NULL but nValueReferences > 0";
+    const NULL_VALUES: &'static str = "values[] is NULL but nValues > 0";
+
+    /// FMI 3.0 names the types differently (Real → Float64, Integer → Int32).
+    fn type_name(t: VarType) -> &'static str {
+        match t {
+            VarType::Real => "Float64",
+            VarType::Integer => "Int32",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+            // No table row has this type (`Access` has no such variant).
+            VarType::Enumeration => "Enumeration",
+        }
     }
 
     /// The FMI version is part of the identity the bytes store in place of the GUID, so an
@@ -224,5 +254,16 @@ impl Machine for State {
             ),
             Err(e) => Err(e.to_string()),
         }
+    }
+}
+
+/// FMI 3.0's `bool`, read as its byte: any byte but 0 is true, as C reads it.
+impl CBoolean for u8 {
+    fn truth(self) -> Option<bool> {
+        Some(self != 0)
+    }
+
+    fn refusal(self) -> String {
+        format!("{self} is not a Boolean")
     }
 }
