@@ -41,42 +41,7 @@ macro_rules! export_fmi2 {
 
             /// The exported functions, as the importer's function table.
             pub fn fmi2_functions() -> Functions {
-                Functions {
-                    get_types_platform: fmi2GetTypesPlatform,
-                    get_version: fmi2GetVersion,
-                    set_debug_logging: fmi2SetDebugLogging,
-                    instantiate: fmi2Instantiate,
-                    free_instance: fmi2FreeInstance,
-                    setup_experiment: fmi2SetupExperiment,
-                    enter_initialization_mode: fmi2EnterInitializationMode,
-                    exit_initialization_mode: fmi2ExitInitializationMode,
-                    terminate: fmi2Terminate,
-                    reset: fmi2Reset,
-                    get_real: fmi2GetReal,
-                    get_integer: fmi2GetInteger,
-                    get_boolean: fmi2GetBoolean,
-                    get_string: fmi2GetString,
-                    set_real: fmi2SetReal,
-                    set_integer: fmi2SetInteger,
-                    set_boolean: fmi2SetBoolean,
-                    set_string: fmi2SetString,
-                    get_fmu_state: fmi2GetFMUstate,
-                    set_fmu_state: fmi2SetFMUstate,
-                    free_fmu_state: fmi2FreeFMUstate,
-                    serialized_fmu_state_size: fmi2SerializedFMUstateSize,
-                    serialize_fmu_state: fmi2SerializeFMUstate,
-                    deserialize_fmu_state: fmi2DeSerializeFMUstate,
-                    get_directional_derivative: fmi2GetDirectionalDerivative,
-                    set_real_input_derivatives: fmi2SetRealInputDerivatives,
-                    get_real_output_derivatives: fmi2GetRealOutputDerivatives,
-                    do_step: fmi2DoStep,
-                    cancel_step: fmi2CancelStep,
-                    get_status: fmi2GetStatus,
-                    get_real_status: fmi2GetRealStatus,
-                    get_integer_status: fmi2GetIntegerStatus,
-                    get_boolean_status: fmi2GetBooleanStatus,
-                    get_string_status: fmi2GetStringStatus,
-                }
+                $crate::fmi2_table!()
             }
         }
         pub use __fmi2_exports::*;

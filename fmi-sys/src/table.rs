@@ -1,11 +1,14 @@
 //! The function table of one FMI version, declared once for both: the struct of typed function
 //! pointers, the list of their C names and the lookup that fills the one from a library.
 
-/// `function_table!("FMI 2.0", "the FMI 2.0 common and Co-Simulation API"; field: TYPE =
-/// "name", …)` declares `Functions`, `FUNCTION_NAMES` and `Functions::resolve` in the module
-/// that invokes it, for the version the first literal names.
+/// `function_table!("FMI 2.0", "the FMI 2.0 common and Co-Simulation API", fmi2_table;
+/// field: TYPE = name, …)` declares `Functions`, `FUNCTION_NAMES` and `Functions::resolve` in
+/// the module that invokes it, for the version the first literal names, and the exported
+/// macro `fmi2_table!()`, the `Functions` of the functions of those names where it is
+/// invoked (an exporter's own, so that their signatures are checked against the standard's).
 macro_rules! function_table {
-    ($version:literal, $api:literal; $($field:ident: $ty:ident = $name:literal,)*) => {
+    ($version:literal, $api:literal, $table:ident;
+        $($field:ident: $ty:ident = $name:ident,)*) => {
         #[doc = concat!("Every function of ", $api, ", resolved from one shared library.")]
         ///
         /// Calling any of them is `unsafe`: the pointers are only as good as the FMU behind
@@ -13,13 +16,22 @@ macro_rules! function_table {
         #[derive(Debug, Clone, Copy)]
         pub struct Functions {
             $(
-                #[doc = concat!("`", $name, "`")]
+                #[doc = concat!("`", stringify!($name), "`")]
                 pub $field: $ty,
             )*
         }
 
         /// The C names of every function in [`Functions`], in declaration order.
-        pub const FUNCTION_NAMES: &[&str] = &[$($name),*];
+        pub const FUNCTION_NAMES: &[&str] = &[$(stringify!($name)),*];
+
+        #[doc = concat!("The ", $version, " [`Functions`] of the functions of the standard's")]
+        /// names in the invoker's scope: an exporter's own table, its signatures checked.
+        #[macro_export]
+        macro_rules! $table {
+            () => {
+                Functions { $($field: $name,)* }
+            };
+        }
 
         impl Functions {
             /// Builds the table from `lookup`, which maps a symbol name to its address or to
@@ -36,12 +48,12 @@ macro_rules! function_table {
             ) -> Result<Self, Vec<&'static str>> {
                 let mut missing = Vec::new();
                 $(
-                    let name = concat!($name, "\0").as_bytes();
+                    let name = concat!(stringify!($name), "\0").as_bytes();
                     let name = ::std::ffi::CStr::from_bytes_with_nul(name)
                         .expect("FMI function names contain no NUL");
                     let $field = lookup(name);
                     if $field.is_null() {
-                        missing.push($name);
+                        missing.push(stringify!($name));
                     }
                 )*
                 if !missing.is_empty() {

@@ -13,12 +13,15 @@
 //!   `functions::with_instance` (NULL instance → Error, panic → Fatal);
 //! * `get`/`set name(C type, kind) = Call`: a typed value family with the standard's
 //!   `(instance, valueReferences, nValueReferences, values, nValues)` arguments; `kind` is the
-//!   `Get`/`Set` variant that carries the values, or the type's name in quotes when this FMU
+//!   `GetValues`/`SetValues` variant that carries the values, or the type's name in quotes when this FMU
 //!   has no variables of it (the instance says which variable the master meant);
 //! * `unsupported name(args) = Call`: answers Error with the reason the instance logs for that
 //!   `Call` (the functions of a capability this FMU declares absent);
 //! * `safe`/`plain`/`models name(args) [-> T]`: forwarded to the hand-written body of the same
-//!   name (`models` adds the models the invoker named, for the instantiation functions).
+//!   name (`models` adds the models the invoker named, for the instantiation functions);
+//! * `refused name(args) -> fmi3Instance { name, environment, logger, logging }`: an
+//!   instantiation function of an interface this FMU does not implement: NULL, and the
+//!   logger told why.
 
 /// Exports the FMI 3.0 API from the crate that invokes it, serving the given models (an
 /// expression of type `&'static [fmi_export::ModelEntry]`) as Co-Simulation FMUs.
@@ -50,83 +53,7 @@ macro_rules! export_fmi3 {
 
             /// The exported FMI 3.0 functions, as the importer's function table.
             pub fn fmi3_functions() -> Functions {
-                Functions {
-                    get_version: fmi3GetVersion,
-                    set_debug_logging: fmi3SetDebugLogging,
-                    instantiate_model_exchange: fmi3InstantiateModelExchange,
-                    instantiate_co_simulation: fmi3InstantiateCoSimulation,
-                    instantiate_scheduled_execution: fmi3InstantiateScheduledExecution,
-                    free_instance: fmi3FreeInstance,
-                    enter_initialization_mode: fmi3EnterInitializationMode,
-                    exit_initialization_mode: fmi3ExitInitializationMode,
-                    enter_event_mode: fmi3EnterEventMode,
-                    terminate: fmi3Terminate,
-                    reset: fmi3Reset,
-                    get_float32: fmi3GetFloat32,
-                    get_float64: fmi3GetFloat64,
-                    get_int8: fmi3GetInt8,
-                    get_uint8: fmi3GetUInt8,
-                    get_int16: fmi3GetInt16,
-                    get_uint16: fmi3GetUInt16,
-                    get_int32: fmi3GetInt32,
-                    get_uint32: fmi3GetUInt32,
-                    get_int64: fmi3GetInt64,
-                    get_uint64: fmi3GetUInt64,
-                    get_boolean: fmi3GetBoolean,
-                    get_string: fmi3GetString,
-                    get_binary: fmi3GetBinary,
-                    get_clock: fmi3GetClock,
-                    set_float32: fmi3SetFloat32,
-                    set_float64: fmi3SetFloat64,
-                    set_int8: fmi3SetInt8,
-                    set_uint8: fmi3SetUInt8,
-                    set_int16: fmi3SetInt16,
-                    set_uint16: fmi3SetUInt16,
-                    set_int32: fmi3SetInt32,
-                    set_uint32: fmi3SetUInt32,
-                    set_int64: fmi3SetInt64,
-                    set_uint64: fmi3SetUInt64,
-                    set_boolean: fmi3SetBoolean,
-                    set_string: fmi3SetString,
-                    set_binary: fmi3SetBinary,
-                    set_clock: fmi3SetClock,
-                    get_number_of_variable_dependencies: fmi3GetNumberOfVariableDependencies,
-                    get_variable_dependencies: fmi3GetVariableDependencies,
-                    get_fmu_state: fmi3GetFMUState,
-                    set_fmu_state: fmi3SetFMUState,
-                    free_fmu_state: fmi3FreeFMUState,
-                    serialized_fmu_state_size: fmi3SerializedFMUStateSize,
-                    serialize_fmu_state: fmi3SerializeFMUState,
-                    deserialize_fmu_state: fmi3DeserializeFMUState,
-                    get_directional_derivative: fmi3GetDirectionalDerivative,
-                    get_adjoint_derivative: fmi3GetAdjointDerivative,
-                    enter_configuration_mode: fmi3EnterConfigurationMode,
-                    exit_configuration_mode: fmi3ExitConfigurationMode,
-                    get_interval_decimal: fmi3GetIntervalDecimal,
-                    get_interval_fraction: fmi3GetIntervalFraction,
-                    get_shift_decimal: fmi3GetShiftDecimal,
-                    get_shift_fraction: fmi3GetShiftFraction,
-                    set_interval_decimal: fmi3SetIntervalDecimal,
-                    set_interval_fraction: fmi3SetIntervalFraction,
-                    set_shift_decimal: fmi3SetShiftDecimal,
-                    set_shift_fraction: fmi3SetShiftFraction,
-                    evaluate_discrete_states: fmi3EvaluateDiscreteStates,
-                    update_discrete_states: fmi3UpdateDiscreteStates,
-                    enter_continuous_time_mode: fmi3EnterContinuousTimeMode,
-                    completed_integrator_step: fmi3CompletedIntegratorStep,
-                    set_time: fmi3SetTime,
-                    set_continuous_states: fmi3SetContinuousStates,
-                    get_continuous_state_derivatives: fmi3GetContinuousStateDerivatives,
-                    get_event_indicators: fmi3GetEventIndicators,
-                    get_continuous_states: fmi3GetContinuousStates,
-                    get_nominals_of_continuous_states: fmi3GetNominalsOfContinuousStates,
-                    get_number_of_event_indicators: fmi3GetNumberOfEventIndicators,
-                    get_number_of_continuous_states: fmi3GetNumberOfContinuousStates,
-                    enter_step_mode: fmi3EnterStepMode,
-                    get_output_derivatives: fmi3GetOutputDerivatives,
-                    do_step: fmi3DoStep,
-                    activate_model_partition: fmi3ActivateModelPartition,
-                }
+                $crate::fmi3_table!()
             }
         }
         pub use __fmi3_exports::*;
@@ -147,6 +74,13 @@ macro_rules! __fmi3_extern {
     (plain $name:ident ($($arg:ident: $ty:ty),*)) => {
         #[no_mangle]
         pub unsafe extern "C" fn $name($($arg: $ty),*) {
+            // SAFETY: forwarded; the importer keeps the FMI contract.
+            unsafe { $crate::fmi3::functions::$name($($arg),*) }
+        }
+    };
+    (refused $name:ident ($($arg:ident: $ty:ty),*) -> $ret:ty { $($pass:tt)* }) => {
+        #[no_mangle]
+        pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
             // SAFETY: forwarded; the importer keeps the FMI contract.
             unsafe { $crate::fmi3::functions::$name($($arg),*) }
         }
@@ -198,10 +132,12 @@ macro_rules! __fmi3_api {
             |i, _| i.set_debug_logging(logging_on, c_strings(categories, n_categories).as_deref())
         };
         // This FMU implements Co-Simulation only: the others answer NULL and say why.
-        models fmi3InstantiateModelExchange(instance_name: fmi3String,
+        refused fmi3InstantiateModelExchange(instance_name: fmi3String,
             instantiation_token: fmi3String, resource_path: fmi3String, visible: fmi3Boolean,
             logging_on: fmi3Boolean, instance_environment: fmi3InstanceEnvironment,
-            log_message: Option<fmi3LogMessageCallback>) -> fmi3Instance;
+            log_message: Option<fmi3LogMessageCallback>) -> fmi3Instance {
+            instance_name, instance_environment, log_message, logging_on
+        };
         models fmi3InstantiateCoSimulation(instance_name: fmi3String,
             instantiation_token: fmi3String, resource_path: fmi3String, visible: fmi3Boolean,
             logging_on: fmi3Boolean, event_mode_used: fmi3Boolean,
@@ -211,13 +147,15 @@ macro_rules! __fmi3_api {
             instance_environment: fmi3InstanceEnvironment,
             log_message: Option<fmi3LogMessageCallback>,
             intermediate_update: Option<fmi3IntermediateUpdateCallback>) -> fmi3Instance;
-        models fmi3InstantiateScheduledExecution(instance_name: fmi3String,
+        refused fmi3InstantiateScheduledExecution(instance_name: fmi3String,
             instantiation_token: fmi3String, resource_path: fmi3String, visible: fmi3Boolean,
             logging_on: fmi3Boolean, instance_environment: fmi3InstanceEnvironment,
             log_message: Option<fmi3LogMessageCallback>,
             clock_update: Option<fmi3ClockUpdateCallback>,
             lock_preemption: Option<fmi3LockPreemptionCallback>,
-            unlock_preemption: Option<fmi3UnlockPreemptionCallback>) -> fmi3Instance;
+            unlock_preemption: Option<fmi3UnlockPreemptionCallback>) -> fmi3Instance {
+            instance_name, instance_environment, log_message, logging_on
+        };
         plain fmi3FreeInstance(instance: fmi3Instance);
         with fmi3EnterInitializationMode(instance: fmi3Instance, tolerance_defined: fmi3Boolean,
             tolerance: fmi3Float64, start_time: fmi3Float64, stop_time_defined: fmi3Boolean,

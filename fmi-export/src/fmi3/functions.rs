@@ -69,6 +69,13 @@ macro_rules! __fmi3_body {
     (safe $($row:tt)*) => {};
     (plain $($row:tt)*) => {};
     (models $($row:tt)*) => {};
+    (refused $name:ident ($($arg:ident: $ty:ty),*) -> $ret:ty { $($pass:ident),* }) => {
+        #[allow(unused_variables)]
+        pub unsafe fn $name($($arg: $ty),*) -> $ret {
+            // SAFETY: the module contract: the name is NULL or NUL-terminated.
+            unsafe { refuse_interface(stringify!($name), $($pass),*) }
+        }
+    };
     (get $name:ident ($t:ty, $kind:ident) = $call:ident) => {
         $crate::__fmi3_body!(with $name(instance: fmi3Instance,
             value_references: *const fmi3ValueReference, n_value_references: usize,
@@ -357,53 +364,6 @@ unsafe fn refuse_interface(
         ));
     });
     ptr::null_mut()
-}
-
-pub unsafe fn fmi3InstantiateModelExchange(
-    instance_name: fmi3String,
-    _instantiation_token: fmi3String,
-    _resource_path: fmi3String,
-    _visible: fmi3Boolean,
-    logging_on: fmi3Boolean,
-    instance_environment: fmi3InstanceEnvironment,
-    log_message: Option<fmi3LogMessageCallback>,
-    _models: &'static [ModelEntry],
-) -> fmi3Instance {
-    // SAFETY: forwarded contract.
-    unsafe {
-        refuse_interface(
-            "fmi3InstantiateModelExchange",
-            instance_name,
-            instance_environment,
-            log_message,
-            logging_on,
-        )
-    }
-}
-
-pub unsafe fn fmi3InstantiateScheduledExecution(
-    instance_name: fmi3String,
-    _instantiation_token: fmi3String,
-    _resource_path: fmi3String,
-    _visible: fmi3Boolean,
-    logging_on: fmi3Boolean,
-    instance_environment: fmi3InstanceEnvironment,
-    log_message: Option<fmi3LogMessageCallback>,
-    _clock_update: Option<fmi3ClockUpdateCallback>,
-    _lock_preemption: Option<fmi3LockPreemptionCallback>,
-    _unlock_preemption: Option<fmi3UnlockPreemptionCallback>,
-    _models: &'static [ModelEntry],
-) -> fmi3Instance {
-    // SAFETY: forwarded contract.
-    unsafe {
-        refuse_interface(
-            "fmi3InstantiateScheduledExecution",
-            instance_name,
-            instance_environment,
-            log_message,
-            logging_on,
-        )
-    }
 }
 
 pub unsafe fn fmi3FreeInstance(instance: fmi3Instance) {

@@ -85,7 +85,6 @@ fn instantiation_refuses_what_it_cannot_serve_and_says_why() {
             false,
             env,
             Some(record),
-            models,
         );
         assert!(me.is_null());
         let se = fmi3InstantiateScheduledExecution(
@@ -99,7 +98,6 @@ fn instantiation_refuses_what_it_cannot_serve_and_says_why() {
             None,
             None,
             None,
-            models,
         );
         assert!(se.is_null());
         // No logger at all is allowed in FMI 3.0: the instance just cannot tell anything.
