@@ -135,6 +135,22 @@ impl<M> Variable<M> {
         }
     }
 
+    /// The positions in `vars` (the variable's table) of the inputs it lists in `depends_on`,
+    /// ascending and once each, as the standards order them; `None` when it lists none.
+    pub(crate) fn depends_on_inputs(&self, vars: &[Variable<M>]) -> Option<Vec<usize>> {
+        let mut positions: Vec<usize> = self
+            .depends_on?
+            .iter()
+            .filter_map(|n| {
+                vars.iter()
+                    .position(|v| v.name == *n && v.causality == Causality::Input)
+            })
+            .collect();
+        positions.sort_unstable();
+        positions.dedup();
+        Some(positions)
+    }
+
     /// Does the variable carry a start value (`start` in the XML, settable before
     /// initialization)? Inputs always do; otherwise `initial` exact or approx.
     pub fn has_start(&self) -> bool {

@@ -6,9 +6,9 @@
 
 use super::model::{FmuModel, ModelError, ModelInfo};
 use super::table_check::VariableProblems;
-use super::variables::{Access, Causality, Initial, LogCategory, Variable};
+use super::variables::{Access, Causality, Initial, LogCategory, VarType, Variable};
 use quick_xml::events::attributes::Attribute;
-use quick_xml::events::{BytesEnd, BytesStart, Event};
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::name::QName;
 use quick_xml::Writer;
 use std::borrow::Cow;
@@ -120,6 +120,22 @@ pub(crate) fn flag(b: bool) -> String {
 pub(crate) struct Xml(pub(crate) Writer<Vec<u8>>);
 
 impl Xml {
+    /// A new document, its XML declaration written.
+    pub(crate) fn new() -> Result<Xml, DescribeError> {
+        let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+        x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+        Ok(x)
+    }
+
+    /// The document's text, with a final newline.
+    pub(crate) fn finish(self) -> Result<String, DescribeError> {
+        let mut text = String::from_utf8(self.0.into_inner()).map_err(|e| DescribeError::Xml {
+            message: format!("modelDescription.xml is not UTF-8: {e}"),
+        })?;
+        text.push('\n');
+        Ok(text)
+    }
+
     pub(crate) fn event(&mut self, e: Event<'_>) -> Result<(), DescribeError> {
         self.0.write_event(e).map_err(|e| DescribeError::Xml {
             message: format!("writing modelDescription.xml: {e}"),
@@ -144,6 +160,58 @@ impl Xml {
 
     pub(crate) fn close(&mut self, name: &str) -> Result<(), DescribeError> {
         self.event(Event::End(BytesEnd::new(name)))
+    }
+}
+
+/// The attributes of a variable both versions write first: its name, value reference,
+/// description, causality, variability and initial.
+pub(crate) fn variable_attributes<M>(var: &Variable<M>, vr: usize) -> Vec<(&'static str, String)> {
+    let mut attrs = vec![
+        ("name", var.name.to_string()),
+        ("valueReference", vr.to_string()),
+    ];
+    if !var.description.is_empty() {
+        attrs.push(("description", var.description.to_string()));
+    }
+    attrs.push(("causality", var.causality.xml_name().into()));
+    attrs.push(("variability", var.variability.xml_name().into()));
+    if let Some(initial) = var.initial {
+        attrs.push(("initial", initial.xml_name().into()));
+    }
+    attrs
+}
+
+/// The unit and the finite bounds of a variable (an Integer's written as integers).
+pub(crate) fn unit_and_bounds<M>(var: &Variable<M>, attrs: &mut Vec<(&'static str, String)>) {
+    let bound = |v: f64| match var.var_type() {
+        VarType::Integer => format!("{}", v as i64),
+        _ => format_real(v),
+    };
+    if let Some(unit) = var.unit {
+        attrs.push(("unit", unit.to_string()));
+    }
+    if let Some(min) = var.min.filter(|v| v.is_finite()) {
+        attrs.push(("min", bound(min)));
+    }
+    if let Some(max) = var.max.filter(|v| v.is_finite()) {
+        attrs.push(("max", bound(max)));
+    }
+}
+
+/// The `dependencies` (and `dependenciesKind`) of an output that lists them, as the numbers
+/// `number` gives the positions (`Variable::depends_on_inputs`) of its inputs.
+pub(crate) fn dependency_attributes<M>(
+    vars: &[Variable<M>],
+    var: &Variable<M>,
+    number: impl Fn(usize) -> usize,
+    attrs: &mut Vec<(&'static str, String)>,
+) {
+    if let Some(deps) = var.depends_on_inputs(vars) {
+        let list: Vec<String> = deps.iter().map(|&d| number(d).to_string()).collect();
+        attrs.push(("dependencies", list.join(" ")));
+        if !deps.is_empty() {
+            attrs.push(("dependenciesKind", vec!["dependent"; deps.len()].join(" ")));
+        }
     }
 }
 

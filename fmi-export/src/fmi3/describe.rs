@@ -13,27 +13,11 @@ use crate::machine::Machine;
 use crate::model::FmuModel;
 use crate::table_check::check_variables;
 use crate::values::{time_vr, TIME_DESCRIPTION, TIME_NAME};
-use crate::variables::{Causality, VarType, Variable};
+use crate::variables::{Causality, VarType};
 use crate::xml::{
-    flag, format_real, is_initial_unknown, start_values, write_units_categories_experiment,
-    DescribeError, Xml,
+    dependency_attributes, flag, is_initial_unknown, start_values, unit_and_bounds,
+    variable_attributes, write_units_categories_experiment, DescribeError, Xml,
 };
-use quick_xml::events::{BytesDecl, Event};
-use quick_xml::Writer;
-
-/// The value references of the inputs an output depends on, ascending.
-fn dependency_vrs<M>(vars: &[Variable<M>], names: &[&str]) -> Vec<usize> {
-    let mut vrs: Vec<usize> = names
-        .iter()
-        .filter_map(|n| {
-            vars.iter()
-                .position(|v| v.name == *n && v.causality == Causality::Input)
-        })
-        .collect();
-    vrs.sort_unstable();
-    vrs.dedup();
-    vrs
-}
 
 /// The FMI 3.0 modelDescription.xml of `M`. `Err` when the variable table fails
 /// [`check_variables`] or the model cannot be instantiated to read its start values.
@@ -51,8 +35,7 @@ pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
         });
     }
     let starts = start_values::<M>()?;
-    let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
-    x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    let mut x = Xml::new()?;
     x.open(
         "fmiModelDescription",
         &[
@@ -98,31 +81,8 @@ pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
         ],
     )?;
     for (vr, (var, start)) in vars.iter().zip(&starts).enumerate() {
-        let mut attrs = vec![
-            ("name", var.name.to_string()),
-            ("valueReference", vr.to_string()),
-        ];
-        if !var.description.is_empty() {
-            attrs.push(("description", var.description.to_string()));
-        }
-        attrs.push(("causality", var.causality.xml_name().into()));
-        attrs.push(("variability", var.variability.xml_name().into()));
-        if let Some(initial) = var.initial {
-            attrs.push(("initial", initial.xml_name().into()));
-        }
-        let bound = |v: f64| match var.var_type() {
-            VarType::Integer => format!("{}", v as i64),
-            _ => format_real(v),
-        };
-        if let Some(unit) = var.unit {
-            attrs.push(("unit", unit.to_string()));
-        }
-        if let Some(min) = var.min.filter(|v| v.is_finite()) {
-            attrs.push(("min", bound(min)));
-        }
-        if let Some(max) = var.max.filter(|v| v.is_finite()) {
-            attrs.push(("max", bound(max)));
-        }
+        let mut attrs = variable_attributes(var, vr);
+        unit_and_bounds(var, &mut attrs);
         let element = State::type_name(var.var_type());
         match (var.var_type(), start) {
             (VarType::String, Some(start)) => {
@@ -145,14 +105,7 @@ pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
             continue;
         }
         let mut attrs = vec![("valueReference", vr.to_string())];
-        if let Some(names) = var.depends_on {
-            let deps = dependency_vrs(vars, names);
-            let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
-            attrs.push(("dependencies", list.join(" ")));
-            if !deps.is_empty() {
-                attrs.push(("dependenciesKind", vec!["dependent"; deps.len()].join(" ")));
-            }
-        }
+        dependency_attributes(vars, var, |d| d, &mut attrs);
         x.empty("Output", &attrs)?;
     }
     for (vr, var) in vars.iter().enumerate() {
@@ -162,9 +115,5 @@ pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
     }
     x.close("ModelStructure")?;
     x.close("fmiModelDescription")?;
-    let mut text = String::from_utf8(x.0.into_inner()).map_err(|e| DescribeError::Xml {
-        message: format!("modelDescription.xml is not UTF-8: {e}"),
-    })?;
-    text.push('\n');
-    Ok(text)
+    x.finish()
 }

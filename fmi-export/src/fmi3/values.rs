@@ -8,7 +8,7 @@ use crate::machine::Machine;
 use crate::model::FmuModel;
 use crate::status::Status;
 use crate::values::{time_vr, unknown, TIME_NAME};
-use crate::variables::{Causality, Variable};
+use crate::variables::Causality;
 use libc::c_int;
 
 /// The out-arrays of fmi3GetVariableDependencies, `nDependencies` elements each.
@@ -67,23 +67,14 @@ impl<M: FmuModel> Instance<M> {
                 var.causality.xml_name()
             ));
         }
-        let is_input = |v: &Variable<M>| v.causality == Causality::Input;
-        let mut list: Vec<u32> = match var.depends_on {
-            // Not declared: on every input, which is what modelDescription.xml says by
-            // leaving `dependencies` out.
-            None => (0..table.len())
-                .filter(|&i| is_input(&table[i]))
-                .map(|i| i as u32)
-                .collect(),
-            Some(names) => names
-                .iter()
-                .filter_map(|n| table.iter().position(|v| v.name == *n && is_input(v)))
-                .map(|i| i as u32)
-                .collect(),
-        };
-        list.sort_unstable();
-        list.dedup();
-        Ok(list)
+        // Not declared: on every input, which is what modelDescription.xml says by leaving
+        // `dependencies` out.
+        let list = var.depends_on_inputs(table).unwrap_or_else(|| {
+            (0..table.len())
+                .filter(|&i| table[i].causality == Causality::Input)
+                .collect()
+        });
+        Ok(list.into_iter().map(|i| i as u32).collect())
     }
 
     pub(crate) fn dependency_count(&mut self, vr: u32, out: Option<&mut usize>) -> Status {
