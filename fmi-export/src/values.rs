@@ -140,7 +140,7 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
     /// The common checks of a getter or setter: state, NULL arrays, and one value per value
     /// reference (every variable of these FMUs is a scalar). The value references and the values, when they pass: the call's arrays are
     /// taken apart once, here. Inlined into every get and set, the refusals kept out of line.
-    #[inline]
+    #[inline(always)]
     fn enter_values<'a, V>(
         &mut self,
         call: S::Call,
@@ -151,15 +151,15 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
         if !self.enter(call) {
             return None;
         }
-        match (vr, values) {
-            (Some(vr), Some(values)) if S::ONE_COUNT || len(&values) == vr.len() => {
-                Some((vr, values))
-            }
-            (vr, values) => {
-                self.refuse_values(call, vr, values.as_ref().map(len));
-                None
-            }
+        let (Some(vr), Some(values)) = (vr, values) else {
+            self.refuse_values(call, vr, None);
+            return None;
+        };
+        if !S::ONE_COUNT && len(&values) != vr.len() {
+            self.refuse_values(call, Some(vr), Some(len(&values)));
+            return None;
         }
+        Some((vr, values))
     }
 
     #[cold]
