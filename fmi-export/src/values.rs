@@ -138,8 +138,10 @@ pub(crate) fn unknown<S: Machine>(len: usize, vr: u32) -> String {
 
 impl<M: FmuModel, S: Machine> Instance<M, S> {
     /// The common checks of a getter or setter: state, NULL arrays, and one value per value
-    /// reference (every variable of these FMUs is a scalar). The value references and the values, when they pass: the call's arrays are
-    /// taken apart once, here. Inlined into every get and set, the refusals kept out of line.
+    /// reference (every variable of these FMUs is a scalar). The value references and the
+    /// values, when they pass: the call's arrays are taken apart once, here. Inlined always
+    /// into every get and set (written as one match and only hinted `#[inline]`, it cost the
+    /// step's get and set about 10 instructions each), the refusals kept out of line.
     #[inline(always)]
     fn enter_values<'a, V>(
         &mut self,
