@@ -117,13 +117,7 @@ impl CoSimFmu for Fmu {
 
     fn lookup(&self, name: &str) -> Option<(u32, Kind)> {
         let (vr, var_type) = self.model_description().vr(name)?;
-        let kind = match var_type {
-            VarType::Real => Kind::Float64,
-            VarType::Integer | VarType::Enumeration => Kind::Int32,
-            VarType::Boolean => Kind::Boolean,
-            VarType::String => Kind::String,
-        };
-        Some((vr, kind))
+        Some((vr, var_type.into()))
     }
 
     fn type_name(&self, name: &str) -> Option<String> {
@@ -235,14 +229,7 @@ impl CoSimFmu for Fmu3 {
 
     fn lookup(&self, name: &str) -> Option<(u32, Kind)> {
         let (vr, var_type) = self.model_description().vr(name)?;
-        let kind = match var_type {
-            VarType3::Float64 => Kind::Float64,
-            VarType3::Int32 => Kind::Int32,
-            VarType3::Boolean => Kind::Boolean,
-            VarType3::String => Kind::String,
-            VarType3::Other(_) => Kind::Other,
-        };
-        Some((vr, kind))
+        Some((vr, (&var_type).into()))
     }
 
     fn type_name(&self, name: &str) -> Option<String> {

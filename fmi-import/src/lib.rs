@@ -27,13 +27,16 @@
 //! [`Instance::component`] give the raw function table and component.
 //!
 //! [`CoSimFmu`] and [`CoSimInstance`] are the one face both versions wear for a master of
-//! fixed steps, so that a master is written once for FMI 2.0 and FMI 3.0.
+//! fixed steps, so that a master is written once for FMI 2.0 and FMI 3.0; [`Description`] is
+//! the one view of both versions' model descriptions (names, causality, variability, type,
+//! value reference, start), and [`AnyFmu`] unpacks an archive of either version.
 //!
 //! Every message the FMU logs is recorded per instance
 //! ([`Instance::log_lines`]); setting the environment variable named by
 //! [`ECHO_ENV_VAR`] also echoes them to stderr.
 
 mod cosim;
+mod description;
 mod dynlib;
 mod error;
 pub mod fmi3;
@@ -49,6 +52,7 @@ mod model_description;
 mod status;
 
 pub use cosim::{Calls, CoSimFmu, CoSimInstance, Kind};
+pub use description::{archive_fmi_version, AnyFmu, Description, ValueType, VariableView};
 pub use error::Error;
 pub use fmu::{Fmu, Unpacked, LIBRARY_EXTENSION, PLATFORM};
 pub use fmu_state::{FmuStateCalls, State};

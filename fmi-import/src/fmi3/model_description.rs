@@ -44,6 +44,14 @@ pub struct Variable3 {
     pub var_type: VarType3,
     /// `causality`, as written (`local` when absent, as the standard defaults it).
     pub causality: String,
+    /// `variability`, as written (when absent, as the standard defaults it: `continuous` for
+    /// `Float32` and `Float64`, `discrete` for every other type).
+    pub variability: String,
+    /// `description`.
+    pub description: Option<String>,
+    /// The `start` attribute, verbatim; for a `String` or `Binary`, which give theirs in
+    /// `<Start value="…"/>` elements, the first one's value.
+    pub start: Option<String>,
 }
 
 /// What an importer needs from an FMI 3.0 Co-Simulation `modelDescription.xml`.
@@ -174,9 +182,26 @@ impl ModelDescription3 {
                             .ok_or_else(|| bad(format!("<{element}> lacks valueReference")))?,
                         var_type: VarType3::from_element(element),
                         causality: find(&attrs, "causality").unwrap_or("local").to_owned(),
+                        variability: find(&attrs, "variability")
+                            .unwrap_or(match element {
+                                "Float32" | "Float64" => "continuous",
+                                _ => "discrete",
+                            })
+                            .to_owned(),
+                        description: find(&attrs, "description").map(str::to_owned),
+                        start: find(&attrs, "start").map(str::to_owned),
                     };
                     if let Some(md) = md.as_mut() {
                         md.variables.push(variable);
+                    }
+                }
+                // A String's or a Binary's start: `<Start value>` inside the variable.
+                (Some(_), "Start")
+                    if open.len() >= 2 && open[open.len() - 2] == "ModelVariables" =>
+                {
+                    let last = md.as_mut().and_then(|md| md.variables.last_mut());
+                    if let Some(v) = last.filter(|v| v.start.is_none()) {
+                        v.start = find(&attrs, "value").map(str::to_owned);
                     }
                 }
                 _ => {}
@@ -242,6 +267,18 @@ mod tests {
         assert_eq!(md.variable("b").unwrap().causality, "local");
         assert_eq!(md.variable("time").unwrap().causality, "independent");
         assert_eq!(md.vr("nope"), None);
+        let x = md.variable("x").unwrap();
+        assert_eq!(
+            (x.variability.as_str(), x.start.as_deref()),
+            ("continuous", Some("1"))
+        );
+        let s = md.variable("s").unwrap();
+        assert_eq!(
+            (s.variability.as_str(), s.start.as_deref()),
+            ("discrete", Some("a&b"))
+        );
+        assert_eq!(md.variable("time").unwrap().description, None);
+        assert_eq!(md.variable("n").unwrap().start, None);
     }
 
     #[test]
