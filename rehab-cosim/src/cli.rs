@@ -134,8 +134,9 @@ pub fn main(args: impl IntoIterator<Item = String>) -> Result<(), Failure> {
     match parse(args)? {
         Command::Help => writeln!(stdout, "{USAGE}").map_err(io),
         Command::List(cfg) => {
-            let (c, l) = run::load(&cfg)?;
-            for line in run::settable_list(c.model_description(), l.model_description()) {
+            let pair = run::load(&cfg)?;
+            let (c, l) = pair.descriptions();
+            for line in run::settable_list(c, l) {
                 writeln!(stdout, "{line}").map_err(io)?;
             }
             Ok(())

@@ -1,8 +1,10 @@
 //! The interface contract both FMUs must follow (README, "Interface contract"), checked on the
 //! model descriptions before anything is loaded, so a wrong FMU, or the two swapped, is refused
-//! with every missing or mis-declared variable listed.
+//! with every missing or mis-declared variable listed. The check reads either FMI version's
+//! description through the importer's one view of both ([`Description`]), and names types in
+//! the description's own words (an FMI 2.0 `Real` is an FMI 3.0 `Float64`).
 
-use fmi_import::{Causality, ModelDescription, VarType};
+use fmi_import::{Causality, Description, ValueType};
 
 /// Plant outputs that feed controller inputs of the same name: the coupling's one list, for
 /// the masters, the SSP, the contract's check and the tests.
@@ -29,10 +31,10 @@ pub fn role(c: Causality) -> &'static str {
 }
 
 fn need(
-    md: &ModelDescription,
+    md: &dyn Description,
     name: &str,
     causality: Causality,
-    types: &[VarType],
+    types: &[ValueType],
     problems: &mut Vec<String>,
 ) {
     match md.variable(name) {
@@ -45,13 +47,13 @@ fn need(
                     role(causality)
                 ));
             }
-            if !types.contains(&v.var_type) {
+            if !types.contains(&v.value_type) {
                 problems.push(format!(
-                    "{name} is {:?}; the contract needs {}",
-                    v.var_type,
+                    "{name} is {}; the contract needs {}",
+                    v.type_name,
                     types
                         .iter()
-                        .map(|t| format!("{t:?}"))
+                        .filter_map(|&t| md.type_word(t))
                         .collect::<Vec<_>>()
                         .join(" or ")
                 ));
@@ -60,11 +62,11 @@ fn need(
     }
 }
 
-const REAL: &[VarType] = &[VarType::Real];
-const NUMBER: &[VarType] = &[VarType::Integer, VarType::Enumeration, VarType::Real];
+const REAL: &[ValueType] = &[ValueType::Float64];
+const NUMBER: &[ValueType] = &[ValueType::Int32, ValueType::Enumeration, ValueType::Float64];
 
 /// What keeps `md` from being the controller of a coupling (empty: nothing).
-pub fn controller_problems(md: &ModelDescription) -> Vec<String> {
+pub fn controller_problems(md: &dyn Description) -> Vec<String> {
     let mut p = Vec::new();
     for name in PLANT_TO_CONTROLLER {
         need(md, name, Causality::Input, REAL, &mut p);
@@ -80,7 +82,7 @@ pub fn controller_problems(md: &ModelDescription) -> Vec<String> {
             md,
             SUPERVISOR_STOP,
             Causality::Output,
-            &[VarType::Boolean, VarType::Integer, VarType::Real],
+            &[ValueType::Boolean, ValueType::Int32, ValueType::Float64],
             &mut p,
         );
     }
@@ -88,7 +90,7 @@ pub fn controller_problems(md: &ModelDescription) -> Vec<String> {
 }
 
 /// What keeps `md` from being the leg of a coupling (empty: nothing).
-pub fn leg_problems(md: &ModelDescription) -> Vec<String> {
+pub fn leg_problems(md: &dyn Description) -> Vec<String> {
     let mut p = Vec::new();
     for name in PLANT_TO_CONTROLLER {
         need(md, name, Causality::Output, REAL, &mut p);
@@ -99,19 +101,19 @@ pub fn leg_problems(md: &ModelDescription) -> Vec<String> {
     p
 }
 
-fn report(flag: &str, path: &str, md: &ModelDescription, side: &str, p: &[String]) -> String {
+fn report(flag: &str, path: &str, md: &dyn Description, side: &str, p: &[String]) -> String {
     format!(
         "{flag} {path} ({}) does not follow the {side} side of the interface contract:\n  - {}",
-        md.model_name,
+        md.model_name(),
         p.join("\n  - ")
     )
 }
 
 /// Both FMUs checked; the error lists every problem and says when the two look swapped.
 pub fn check(
-    controller: &ModelDescription,
+    controller: &dyn Description,
     controller_path: &str,
-    leg: &ModelDescription,
+    leg: &dyn Description,
     leg_path: &str,
 ) -> Result<(), String> {
     let cp = controller_problems(controller);

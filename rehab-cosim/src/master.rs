@@ -24,17 +24,12 @@ pub enum Value {
 impl Value {
     /// Parse `text` as the type the FMI 2.0 variable declares.
     pub fn parse(var_type: VarType, text: &str) -> Result<Value, String> {
-        let kind = match var_type {
-            VarType::Real => Kind::Float64,
-            VarType::Integer | VarType::Enumeration => Kind::Int32,
-            VarType::Boolean => Kind::Boolean,
-            VarType::String => Kind::String,
-        };
-        Value::parse_kind(kind, &format!("{var_type:?}"), text)
+        Value::parse_kind(var_type.into(), &format!("{var_type:?}"), text)
     }
 
-    /// Parse `text` as a value of `kind`; `type_name` is the declared type, for the message.
-    fn parse_kind(kind: Kind, type_name: &str, text: &str) -> Result<Value, String> {
+    /// Parse `text` as a value of `kind` (either FMI version's); `type_name` is the declared
+    /// type, for the message.
+    pub fn parse_kind(kind: Kind, type_name: &str, text: &str) -> Result<Value, String> {
         let bad = |e: &dyn std::fmt::Display| format!("`{text}` is not a valid {type_name}: {e}");
         Ok(match kind {
             Kind::Float64 => Value::Real(text.trim().parse().map_err(|e| bad(&e))?),

@@ -5,10 +5,12 @@
 //!
 //! Names may be qualified (`controller.a`, `leg.scenario`). A bare name goes to whichever FMU
 //! has a variable of that name, and is an error naming both if both do (`m1` is a parameter of
-//! the controller's reference model and of the leg).
+//! the controller's reference model and of the leg). A name both have that neither lets a user
+//! set (FMI 3.0's independent variable `time`) is refused as such, not as ambiguous. Either
+//! FMI version's descriptions are read through the importer's one view of both.
 
 use crate::master::Value;
-use fmi_import::{Causality, ModelDescription, Variability};
+use fmi_import::{Causality, Description, Variability};
 use std::path::Path;
 
 /// Which FMU an assignment is for.
@@ -197,7 +199,7 @@ pub fn parse_text(text: &str, json: bool, origin: &str) -> Result<Vec<Assignment
     Ok(out)
 }
 
-fn settable(md: &ModelDescription, name: &str) -> Result<(), String> {
+fn settable(md: &dyn Description, name: &str) -> Result<(), String> {
     let v = md
         .variable(name)
         .expect("only called for a variable that exists");
@@ -210,7 +212,7 @@ fn settable(md: &ModelDescription, name: &str) -> Result<(), String> {
         };
         return Err(format!(
             "{}'s {name} is {what} and cannot be set; parameters and inputs can",
-            md.model_name
+            md.model_name()
         ));
     }
     Ok(())
@@ -222,8 +224,8 @@ pub type Resolved = (Vec<(String, String)>, Vec<(String, String)>);
 
 pub fn resolve(
     assignments: &[Assignment],
-    controller: &ModelDescription,
-    leg: &ModelDescription,
+    controller: &dyn Description,
+    leg: &dyn Description,
 ) -> Result<Resolved, String> {
     let mut out: Resolved = (Vec::new(), Vec::new());
     for a in assignments {
@@ -236,15 +238,28 @@ pub fn resolve(
                 (true, false) => Target::Controller,
                 (false, true) => Target::Leg,
                 (true, true) => {
+                    if let (Err(e), Err(_)) =
+                        (settable(controller, &a.name), settable(leg, &a.name))
+                    {
+                        return Err(format!("{}: {e}", a.origin));
+                    }
                     return Err(format!(
                         "{}: both {} and {} have a variable {}; write controller.{} or leg.{}",
-                        a.origin, controller.model_name, leg.model_name, a.name, a.name, a.name
-                    ))
+                        a.origin,
+                        controller.model_name(),
+                        leg.model_name(),
+                        a.name,
+                        a.name,
+                        a.name
+                    ));
                 }
                 (false, false) => {
                     return Err(format!(
                         "{}: neither {} nor {} has a variable {}",
-                        a.origin, controller.model_name, leg.model_name, a.name
+                        a.origin,
+                        controller.model_name(),
+                        leg.model_name(),
+                        a.name
                     ))
                 }
             },
@@ -258,13 +273,13 @@ pub fn resolve(
                 "{}: the {} ({}) has no variable {}",
                 a.origin,
                 target.name(),
-                md.model_name,
+                md.model_name(),
                 a.name
             ));
         };
         settable(md, &a.name).map_err(|e| format!("{}: {e}", a.origin))?;
-        Value::parse(var.var_type, &a.value)
-            .map_err(|e| format!("{}: {}.{}: {e}", a.origin, md.model_name, a.name))?;
+        Value::parse_kind(var.kind, var.type_name, &a.value)
+            .map_err(|e| format!("{}: {}.{}: {e}", a.origin, md.model_name(), a.name))?;
         let list = match target {
             Target::Controller => &mut out.0,
             Target::Leg => &mut out.1,

@@ -1,12 +1,21 @@
 //! One co-simulation: unpack and check both FMUs, resolve the parameters, couple them with the
 //! importer's [`Master`] (Gauss–Seidel, or Jacobi) and gather the CSV and the summary.
+//!
+//! Each archive's FMI version is read from its `modelDescription.xml` (`fmiVersion`); the
+//! contract, the parameters and the columns are read through the importer's one view of both
+//! versions' descriptions ([`Description`]), and one run, generic over the version
+//! ([`CoSimFmu`]), drives either pair. The two FMUs must be of one version: a pair of mixed
+//! versions is refused as bad input (exit status 2) before anything is instantiated, because
+//! the master couples two instances of one version (one [`CoSimInstance`] type), and each FMU
+//! is packaged in both versions, so that the user can take the other archive.
 
 use crate::contract::PLANT_TO_CONTROLLER;
 use crate::contract::{self, SUPERVISOR_STOP};
 use crate::master::{Coupling, Master, Options};
 use crate::params::{self, Assignment};
 use crate::summary::{Report, Sample, Summary};
-use fmi_import::{Causality, Fmu, Instance, ModelDescription, Status, VarType};
+use fmi_import::fmi3::Fmu3;
+use fmi_import::{AnyFmu, Causality, CoSimFmu, CoSimInstance, Description, Fmu, Status, ValueType};
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::PathBuf;
@@ -69,22 +78,22 @@ pub struct Config {
 /// The recorded columns: the controller's outputs, then the leg's outputs the controller does
 /// not already show (its contract outputs arrive as the controller's inputs of the same name).
 /// String variables are left out.
-pub fn columns(controller: &ModelDescription, leg: &ModelDescription) -> Vec<String> {
+pub fn columns(controller: &dyn Description, leg: &dyn Description) -> Vec<String> {
     let mut out: Vec<String> = controller
-        .variables
+        .variables()
         .iter()
-        .filter(|v| v.causality == Causality::Output && v.var_type != VarType::String)
-        .map(|v| v.name.clone())
+        .filter(|v| v.causality == Causality::Output && v.value_type != ValueType::String)
+        .map(|v| v.name.to_string())
         .collect();
-    for v in &leg.variables {
-        if v.causality != Causality::Output || v.var_type == VarType::String {
+    for v in leg.variables() {
+        if v.causality != Causality::Output || v.value_type == ValueType::String {
             continue;
         }
-        let coupled = PLANT_TO_CONTROLLER.contains(&v.name.as_str());
+        let coupled = PLANT_TO_CONTROLLER.contains(&v.name);
         // A name the controller also has would be read from the controller: keep only the
         // coupled ones (equal by construction) and names the controller does not know.
-        if coupled || controller.variable(&v.name).is_none() {
-            out.push(v.name.clone());
+        if coupled || controller.variable(v.name).is_none() {
+            out.push(v.name.to_string());
         }
     }
     out
@@ -96,7 +105,7 @@ fn index(columns: &[String], name: &str) -> Option<usize> {
 
 /// Drain an instance's log: event lines to the summary (controller only), warnings and errors
 /// to stderr (at most `budget` of them, then one line saying how many more there were).
-fn drain(inst: &Instance, summary: Option<&mut Summary>, who: &str, budget: &mut i64) {
+fn drain(inst: &impl CoSimInstance, summary: Option<&mut Summary>, who: &str, budget: &mut i64) {
     let lines = inst.take_log();
     if lines.is_empty() {
         return;
@@ -118,7 +127,7 @@ fn drain(inst: &Instance, summary: Option<&mut Summary>, who: &str, budget: &mut
     }
 }
 
-fn log_text(inst: &Instance) -> String {
+fn log_text(inst: &impl CoSimInstance) -> String {
     let lines: Vec<String> = inst
         .take_log()
         .into_iter()
@@ -132,34 +141,64 @@ fn log_text(inst: &Instance) -> String {
     }
 }
 
-fn unpack(flag: &str, path: &std::path::Path) -> Result<Fmu, Failure> {
+fn unpack(flag: &str, path: &std::path::Path) -> Result<AnyFmu, Failure> {
     if !path.is_file() {
         return Err(Failure::input(format!(
             "{flag} {}: no such file",
             path.display()
         )));
     }
-    Fmu::unpack(path)
+    AnyFmu::unpack(path)
         .map_err(|e| Failure::input(format!("{flag} {}: not a usable FMU: {e}", path.display())))
 }
 
-/// Unpack both FMUs and check them against the contract.
-pub fn load(cfg: &Config) -> Result<(Fmu, Fmu), Failure> {
+/// The controller and the leg, unpacked, checked against the contract, of one FMI version.
+#[derive(Debug)]
+pub enum Pair {
+    Fmi2(Fmu, Fmu),
+    Fmi3(Fmu3, Fmu3),
+}
+
+impl Pair {
+    /// The controller's and the leg's model descriptions.
+    pub fn descriptions(&self) -> (&dyn Description, &dyn Description) {
+        match self {
+            Pair::Fmi2(c, l) => (c.model_description(), l.model_description()),
+            Pair::Fmi3(c, l) => (c.model_description(), l.model_description()),
+        }
+    }
+}
+
+/// Unpack both FMUs, each by the FMI version its description declares, check them against
+/// the contract, and refuse a pair of two versions (see the module's documentation).
+pub fn load(cfg: &Config) -> Result<Pair, Failure> {
     let c = unpack("--controller", &cfg.controller)?;
     let l = unpack("--leg", &cfg.leg)?;
     contract::check(
-        c.model_description(),
+        c.description(),
         &cfg.controller.display().to_string(),
-        l.model_description(),
+        l.description(),
         &cfg.leg.display().to_string(),
     )
     .map_err(Failure::input)?;
-    Ok((c, l))
+    match (c, l) {
+        (AnyFmu::Fmi2(c), AnyFmu::Fmi2(l)) => Ok(Pair::Fmi2(c, l)),
+        (AnyFmu::Fmi3(c), AnyFmu::Fmi3(l)) => Ok(Pair::Fmi3(c, l)),
+        (c, l) => Err(Failure::input(format!(
+            "--controller {} is an FMI {} FMU and --leg {} an FMI {} one: the two must be of \
+             one FMI version (rehab-cosim couples two instances of one version); the packager \
+             writes each FMU in both (FMI 2.0 in target/fmu/, FMI 3.0 in target/fmu/fmi3/)",
+            cfg.controller.display(),
+            c.description().fmi_version(),
+            cfg.leg.display(),
+            l.description().fmi_version(),
+        ))),
+    }
 }
 
 /// The start, stop and step of the run: the config's, else the controller's DefaultExperiment.
-pub fn experiment(cfg: &Config, controller: &ModelDescription) -> Result<Options, Failure> {
-    let exp = controller.default_experiment.unwrap_or_default();
+pub fn experiment(cfg: &Config, controller: &dyn Description) -> Result<Options, Failure> {
+    let exp = controller.default_experiment().unwrap_or_default();
     let start = cfg.start.or(exp.start_time).unwrap_or(0.0);
     let stop = cfg.stop.or(exp.stop_time).unwrap_or(280.0);
     let step = cfg.step.or(exp.step_size).unwrap_or(1e-3);
@@ -190,8 +229,22 @@ pub fn experiment(cfg: &Config, controller: &ModelDescription) -> Result<Options
 /// Run the co-simulation `cfg` describes and return its summary.
 pub fn run(cfg: &Config) -> Result<Report, Failure> {
     let wall = Instant::now();
-    let (c, l) = load(cfg)?;
-    let (cmd, lmd) = (c.model_description(), l.model_description());
+    let pair = load(cfg)?;
+    let descriptions = pair.descriptions();
+    match &pair {
+        Pair::Fmi2(c, l) => drive(cfg, c, l, descriptions, wall),
+        Pair::Fmi3(c, l) => drive(cfg, c, l, descriptions, wall),
+    }
+}
+
+/// The run of a pair of one FMI version, `F`; `cmd` and `lmd` are their descriptions.
+fn drive<F: CoSimFmu>(
+    cfg: &Config,
+    c: &F,
+    l: &F,
+    (cmd, lmd): (&dyn Description, &dyn Description),
+    wall: Instant,
+) -> Result<Report, Failure> {
     let mut options = experiment(cfg, cmd)?;
     let (cp, lp) = params::resolve(&cfg.assignments, cmd, lmd).map_err(Failure::input)?;
     options.controller_params = cp.clone();
@@ -211,10 +264,10 @@ pub fn run(cfg: &Config) -> Result<Report, Failure> {
             let t = cmd
                 .variable(n)
                 .or_else(|| lmd.variable(n))
-                .map(|v| v.var_type);
+                .map(|v| v.value_type);
             matches!(
                 t,
-                Some(VarType::Integer | VarType::Enumeration | VarType::Boolean)
+                Some(ValueType::Int32 | ValueType::Enumeration | ValueType::Boolean)
             )
         })
         .collect();
@@ -237,7 +290,7 @@ pub fn run(cfg: &Config) -> Result<Report, Failure> {
     let every = cfg.every.max(1);
 
     let names: Vec<&str> = cols.iter().map(String::as_str).collect();
-    let mut m = Master::new(&c, &l, options, &names).map_err(|e| {
+    let mut m = Master::new(c, l, options, &names).map_err(|e| {
         // Parameters were checked above, so what is left is the FMUs refusing them or failing
         // to initialise: that is about the input too.
         Failure::input(format!("setting up the co-simulation: {e}"))
@@ -307,8 +360,8 @@ pub fn run(cfg: &Config) -> Result<Report, Failure> {
     }
 
     let mut report = summary.finish();
-    report.controller = cmd.model_name.clone();
-    report.leg = lmd.model_name.clone();
+    report.controller = cmd.model_name().to_string();
+    report.leg = lmd.model_name().to_string();
     report.start = start;
     report.stop = stop;
     report.step = step;
@@ -322,23 +375,22 @@ pub fn run(cfg: &Config) -> Result<Report, Failure> {
 }
 
 /// The variables either FMU lets a user set, for `--list`: (qualified name, type, causality,
-/// start, description).
-pub fn settable_list(controller: &ModelDescription, leg: &ModelDescription) -> Vec<String> {
+/// start, description). FMI 3.0's independent variable `time` is not one of them.
+pub fn settable_list(controller: &dyn Description, leg: &dyn Description) -> Vec<String> {
     let mut out = Vec::new();
     for (who, md) in [("controller", controller), ("leg", leg)] {
-        for v in &md.variables {
+        for v in md.variables() {
             if matches!(v.causality, Causality::Parameter | Causality::Input)
                 && v.variability != fmi_import::Variability::Constant
             {
-                let both =
-                    controller.variable(&v.name).is_some() && leg.variable(&v.name).is_some();
+                let both = controller.variable(v.name).is_some() && leg.variable(v.name).is_some();
                 out.push(format!(
                     "{who}.{:<24} {:<8} {:<10} start {:<14} {}{}",
                     v.name,
-                    format!("{:?}", v.var_type),
+                    v.type_name,
                     format!("{:?}", v.causality),
-                    v.start.as_deref().unwrap_or("-"),
-                    v.description.as_deref().unwrap_or(""),
+                    v.start.unwrap_or("-"),
+                    v.description.unwrap_or(""),
                     if both { " [in both: qualify it]" } else { "" }
                 ));
             }
