@@ -13,7 +13,7 @@ use std::process::{Command, Output};
 use std::sync::atomic::{AtomicU32, Ordering};
 
 mod common;
-use common::fmu;
+use common::{fmu, fmu3};
 
 /// A fresh scratch directory for one test.
 fn scratch(tag: &str) -> PathBuf {
@@ -35,9 +35,13 @@ fn cosim(args: &[&str]) -> Output {
         .expect("rehab-cosim runs")
 }
 
-/// Run with the two packaged FMUs and `extra`; the summary, or a panic with stderr.
+/// Run with the two packaged FMI 2.0 FMUs and `extra`; the summary, or a panic with stderr.
 fn summary(extra: &[&str]) -> Value {
-    let (c, l) = (fmu("RehabController"), fmu("Leg2Dof"));
+    summary_of(&fmu("RehabController"), &fmu("Leg2Dof"), extra)
+}
+
+/// Run the controller `c` with the leg `l` and `extra`; the summary, or a panic with stderr.
+fn summary_of(c: &Path, l: &Path, extra: &[&str]) -> Value {
     let mut args = vec![
         "--controller",
         c.to_str().unwrap(),
@@ -793,4 +797,214 @@ fn an_unknown_coupling_is_refused_with_the_choices() {
         help.contains("--coupling C") && help.contains("libcosim"),
         "{help}"
     );
+}
+
+/// The summary of `c` with `l` and `extra`, without what differs between two runs of one
+/// course (the wall time, the CSV's path).
+fn figures(c: &Path, l: &Path, extra: &[&str]) -> serde_json::Map<String, Value> {
+    let Value::Object(mut s) = summary_of(c, l, extra) else {
+        panic!("the summary is not an object")
+    };
+    s.remove("wall_s").expect("a wall time");
+    s.remove("csv").expect("a csv entry");
+    s
+}
+
+/// The FMI 3.0 archives through rehab-cosim are the FMI 2.0 ones: the same summary, figure
+/// for figure, and the same CSV, byte for byte, Gauss–Seidel and Jacobi, with a controller
+/// parameter, a leg parameter and the leg's String parameter set (each of which changes the
+/// run: the sets reach the FMI 3.0 FMUs).
+#[test]
+fn the_fmi3_pair_runs_as_the_fmi2_pair_bit_for_bit() {
+    let dir = scratch("fmi3");
+    let (c2, l2) = (fmu("RehabController"), fmu("Leg2Dof"));
+    let (c3, l3) = (fmu3("RehabController"), fmu3("Leg2Dof"));
+    let sets = [
+        "--set",
+        "a=0.3",
+        "--set",
+        "leg.m1=8.4",
+        "--set",
+        "leg.scenario=weak",
+    ];
+    for coupling in ["gauss-seidel", "jacobi"] {
+        let (csv2, csv3) = (
+            dir.join(format!("{coupling}-2.csv")),
+            dir.join(format!("{coupling}-3.csv")),
+        );
+        let run = |c: &Path, l: &Path, csv: &Path| {
+            let mut args = vec!["--stop", "20", "--coupling", coupling, "--every", "1"];
+            args.extend(["--out", csv.to_str().unwrap()]);
+            args.extend_from_slice(&sets);
+            figures(c, l, &args)
+        };
+        let s2 = run(&c2, &l2, &csv2);
+        let s3 = run(&c3, &l3, &csv3);
+        assert_eq!(s3, s2, "{coupling}");
+        assert_eq!(s3["coupling"], coupling);
+        assert_eq!(s3["steps"], 20000);
+        assert_eq!(s3["set"]["controller"]["a"], "0.3");
+        assert_eq!(s3["set"]["leg"]["m1"], "8.4");
+        let (b2, b3) = (std::fs::read(&csv2).unwrap(), std::fs::read(&csv3).unwrap());
+        assert_eq!(b2.len(), b3.len(), "{coupling}: the CSVs' sizes");
+        assert!(b2 == b3, "{coupling}: the CSVs differ");
+        assert_eq!(b3.iter().filter(|&&b| b == b'\n').count(), 20001);
+        // Each set changes the FMI 3.0 run: the run without it differs.
+        for i in (1..sets.len()).step_by(2) {
+            let mut args = vec!["--stop", "20", "--coupling", coupling];
+            for j in (1..sets.len()).step_by(2).filter(|&j| j != i) {
+                args.extend(["--set", sets[j]]);
+            }
+            let without = figures(&c3, &l3, &args);
+            assert_ne!(
+                without["rms_e_per_cycle"], s3["rms_e_per_cycle"],
+                "{coupling}: {} changes nothing",
+                sets[i]
+            );
+        }
+    }
+}
+
+/// `--list` on the FMI 3.0 archives: the FMI 2.0 list line for line, each type in FMI 3.0's
+/// words, and not the independent variable `time` (which both FMI 3.0 FMUs declare).
+#[test]
+fn list_works_for_fmi3_and_leaves_out_time() {
+    let list = |c: &Path, l: &Path| {
+        let out = cosim(&[
+            "--controller",
+            c.to_str().unwrap(),
+            "--leg",
+            l.to_str().unwrap(),
+            "--list",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let two = list(&fmu("RehabController"), &fmu("Leg2Dof"));
+    let three = list(&fmu3("RehabController"), &fmu3("Leg2Dof"));
+    assert!(three.contains("controller.a "), "{three}");
+    assert!(three.contains("leg.scenario "), "{three}");
+    assert!(three.contains("[in both: qualify it]"), "{three}");
+    assert!(
+        three
+            .lines()
+            .all(|l| !l.starts_with("controller.time ") && !l.starts_with("leg.time ")),
+        "{three}"
+    );
+    let in_fmi3_words = |line: &str| {
+        line.replacen(" Real     ", " Float64  ", 1)
+            .replacen(" Integer  ", " Int32    ", 1)
+    };
+    let want: Vec<String> = two.lines().map(in_fmi3_words).collect();
+    let got: Vec<&str> = three.lines().collect();
+    assert_eq!(got, want);
+    assert!(got.len() > 100, "{three}");
+}
+
+/// The refusals on FMI 3.0 archives, exit status 2: the two swapped, the controller given
+/// twice, a controller and a leg that lack or mis-declare contract variables (named in FMI 3.0's
+/// types), names neither FMU has, and the independent variable `time`, bare or qualified.
+#[test]
+fn fmi3_archives_are_refused_as_fmi2_ones_are() {
+    let (c, l) = (fmu3("RehabController"), fmu3("Leg2Dof"));
+    let (cs, ls) = (c.to_str().unwrap(), l.to_str().unwrap());
+    let (code, e) = failure(&["--controller", ls, "--leg", cs]);
+    assert_eq!(code, 2);
+    assert!(e.contains("swapped"), "{e}");
+    assert!(
+        e.contains("tau1 is an input; the contract needs an output"),
+        "{e}"
+    );
+    let (code, e) = failure(&["--controller", cs, "--leg", cs]);
+    assert_eq!(code, 2);
+    assert!(
+        e.contains("--leg") && e.contains("looks like a controller FMU"),
+        "{e}"
+    );
+
+    let dir = scratch("wrong3");
+    let lacking = dir.join("Lacking.fmu");
+    edited_fmu(&c, &lacking, |xml| {
+        xml.replace("name=\"mode\"", "name=\"op_mode\"")
+            .replace("name=\"e_norm\"", "name=\"err\"")
+    });
+    let (code, e) = failure(&["--controller", lacking.to_str().unwrap(), "--leg", ls]);
+    assert_eq!(code, 2);
+    assert!(
+        e.contains("mode is missing") && e.contains("e_norm is missing"),
+        "{e}"
+    );
+    let odd = dir.join("Odd.fmu");
+    edited_fmu(&l, &odd, |xml| {
+        let at = xml.find("<Float64 name=\"Fh_x\"").unwrap();
+        format!("{}<Int32{}", &xml[..at], &xml[at + "<Float64".len()..])
+    });
+    let (code, e) = failure(&["--controller", cs, "--leg", odd.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        e.contains("Fh_x is Int32; the contract needs Float64"),
+        "{e}"
+    );
+
+    let run = |set: &str| failure(&["--controller", cs, "--leg", ls, "--stop", "1", "--set", set]);
+    let (code, e) = run("no_such=1");
+    assert_eq!(code, 2);
+    assert!(
+        e.contains("neither RehabController nor Leg2Dof has a variable no_such"),
+        "{e}"
+    );
+    let (code, e) = run("leg.a=0.3");
+    assert_eq!(code, 2);
+    assert!(e.contains("leg (Leg2Dof) has no variable a"), "{e}");
+    let (code, e) = run("m1=4");
+    assert_eq!(code, 2);
+    assert!(
+        e.contains("both RehabController and Leg2Dof") && e.contains("controller.m1"),
+        "{e}"
+    );
+    let (code, e) = run("a=steep");
+    assert_eq!(code, 2);
+    assert!(e.contains("`steep` is not a valid Float64"), "{e}");
+    for (set, model) in [
+        ("time=1", "RehabController"),
+        ("controller.time=1", "RehabController"),
+        ("leg.time=1", "Leg2Dof"),
+    ] {
+        let (code, e) = run(set);
+        assert_eq!(code, 2, "{set}");
+        assert!(
+            e.contains(&format!(
+                "{model}'s time is the independent variable and cannot be set"
+            )) && !e.contains("write controller.time"),
+            "{set}: {e}"
+        );
+    }
+}
+
+/// A controller and a leg of two FMI versions are refused, exit status 2, for a run and for
+/// `--list`, either way round, naming both versions (README, "One run from the command line").
+#[test]
+fn a_pair_of_two_fmi_versions_is_refused() {
+    for (c, l, cv, lv) in [
+        (fmu3("RehabController"), fmu("Leg2Dof"), "3.0", "2.0"),
+        (fmu("RehabController"), fmu3("Leg2Dof"), "2.0", "3.0"),
+    ] {
+        let (cs, ls) = (c.to_str().unwrap(), l.to_str().unwrap());
+        for extra in [&["--stop", "1"][..], &["--list"][..]] {
+            let mut args = vec!["--controller", cs, "--leg", ls];
+            args.extend_from_slice(extra);
+            let (code, e) = failure(&args);
+            assert_eq!(code, 2, "{args:?}: {e}");
+            assert!(
+                e.contains(&format!("--controller {cs} is an FMI {cv} FMU"))
+                    && e.contains(&format!("--leg {ls} an FMI {lv} one"))
+                    && e.contains("must be of one FMI version"),
+                "{args:?}: {e}"
+            );
+        }
+    }
 }

@@ -1,19 +1,34 @@
 //! rehab-cosim against the importer's own Master loop: the same numbers, about the same speed,
 //! and no per-call trace logging left on (which once made a 280 s run four times slower).
 
-use fmi_import::Fmu;
+use fmi_import::fmi3::Fmu3;
+use fmi_import::{CoSimFmu, CoSimInstance, Description, Fmu, Unpacked};
 use rehab_cosim::master::{Master, Options};
+use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
 mod common;
-use common::fmu;
+use common::{fmu, fmu3};
 
-/// The bare harness: the Master stepping the paper run, recording what the CLI records.
+/// The bare harness: the Master stepping the paper run, recording what the CLI records, on
+/// the FMI 2.0 archives.
 fn harness(stop: f64) -> (Duration, f64, Vec<fmi_import::LogLine>) {
+    harness_of(stop, fmu, |p| Fmu::unpack(p))
+}
+
+/// The bare harness on the archives `path` names, of the version `unpack` reads.
+fn harness_of<D: Description>(
+    stop: f64,
+    path: fn(&str) -> PathBuf,
+    unpack: fn(&Path) -> Result<Unpacked<D>, fmi_import::Error>,
+) -> (Duration, f64, Vec<fmi_import::LogLine>)
+where
+    Unpacked<D>: CoSimFmu,
+{
     let t0 = Instant::now();
-    let c = Fmu::unpack(fmu("RehabController")).unwrap();
-    let l = Fmu::unpack(fmu("Leg2Dof")).unwrap();
+    let c = unpack(&path("RehabController")).unwrap();
+    let l = unpack(&path("Leg2Dof")).unwrap();
     let cols = rehab_cosim::run::columns(c.model_description(), l.model_description());
     let names: Vec<&str> = cols.iter().map(String::as_str).collect();
     let options = Options {
@@ -37,10 +52,14 @@ fn harness(stop: f64) -> (Duration, f64, Vec<fmi_import::LogLine>) {
 }
 
 fn cli(stop: f64) -> (Duration, serde_json::Value) {
+    cli_of(stop, fmu)
+}
+
+fn cli_of(stop: f64, path: fn(&str) -> PathBuf) -> (Duration, serde_json::Value) {
     let t0 = Instant::now();
     let out = Command::new(env!("CARGO_BIN_EXE_rehab-cosim"))
-        .args(["--controller", fmu("RehabController").to_str().unwrap()])
-        .args(["--leg", fmu("Leg2Dof").to_str().unwrap()])
+        .args(["--controller", path("RehabController").to_str().unwrap()])
+        .args(["--leg", path("Leg2Dof").to_str().unwrap()])
         .args(["--stop", &stop.to_string()])
         .output()
         .unwrap();
@@ -81,4 +100,14 @@ fn a_280_s_run_agrees_with_the_bare_harness() {
         "280 s run: harness {h:?}, rehab-cosim {c:?} (process, unpacking and summary included)"
     );
     assert_eq!(s["rms_e"].as_f64().unwrap(), rms);
+}
+
+/// The FMI 3.0 archives through rehab-cosim and through the bare harness of the same version
+/// (the master's `Master3`): the same RMS ‖e‖, and no call traces logged.
+#[test]
+fn an_fmi3_run_agrees_with_the_bare_harness() {
+    let (_, rms, log) = harness_of(30.0, fmu3, |p| Fmu3::unpack(p));
+    let (_, s) = cli_of(30.0, fmu3);
+    assert_eq!(s["rms_e"].as_f64().unwrap(), rms);
+    assert!(log.iter().all(|l| l.category != "logAll"), "{log:?}");
 }
