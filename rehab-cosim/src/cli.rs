@@ -11,9 +11,10 @@ usage: rehab-cosim --controller C.fmu --leg L.fmu [--start T] [--stop S] [--step
                    [--out run.csv] [--every N]
        rehab-cosim --controller C.fmu --leg L.fmu --list
 
-Couples a controller FMU and a leg FMU that follow the rehab-fmu interface contract at
-communication step H (default: the controller's DefaultExperiment, 0 to 280 s at 1 ms), and
-prints a one-line JSON summary on stdout.
+Couples a controller FMU and a leg FMU that follow the rehab-fmu interface contract, both
+FMI 2.0 or both FMI 3.0 (read from each one's fmiVersion), at communication step H (default:
+the controller's DefaultExperiment, 0 to 280 s at 1 ms), and prints a one-line JSON summary on
+stdout.
 
   --coupling C      how the two pass values at each communication point t:
                     gauss-seidel (default): the leg's outputs at t go to the controller, it

@@ -1,7 +1,8 @@
 //! `rehab-cosim`: co-simulates any controller FMU with any leg FMU that follows the rehab-fmu
 //! interface contract (README, "Interface contract"), Gauss–Seidel or Jacobi at step h
 //! through the workspace's FMI importer, with parameters of either model set from the command
-//! line or a TOML/JSON file; writes a CSV of the run and prints a one-line JSON summary.
+//! line or a TOML/JSON file; writes a CSV of the run and prints a one-line JSON summary. Both
+//! FMUs are FMI 2.0 or both FMI 3.0, each one's version read from its description ([`run`]).
 //!
 //! The library is the binary's engine, public so tests and other tools can drive a run
 //! without a process: [`cli::parse`] reads the arguments, [`run::run`] co-simulates. It is
