@@ -74,25 +74,6 @@ fn args() -> Result<Args, String> {
     })
 }
 
-/// The `fmiVersion` attribute of an archive's description, read without a full parse.
-fn fmi_version(fmu: &Path) -> Result<String, String> {
-    let file = std::fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", fmu.display()))?;
-    let mut text = String::new();
-    std::io::Read::read_to_string(
-        &mut zip
-            .by_name("modelDescription.xml")
-            .map_err(|e| format!("{}: {e}", fmu.display()))?,
-        &mut text,
-    )
-    .map_err(|e| format!("{}: {e}", fmu.display()))?;
-    let at = text
-        .find("fmiVersion=\"")
-        .ok_or_else(|| format!("{}: no fmiVersion", fmu.display()))?;
-    let rest = &text[at + 12..];
-    Ok(rest[..rest.find('"').unwrap_or(0)].to_string())
-}
-
 /// What a run records, of either FMI version.
 struct Record {
     columns: Vec<String>,
@@ -201,7 +182,9 @@ fn run<F: CoSimFmu>(
 fn main() -> ExitCode {
     let run = || -> Result<(), String> {
         let a = args()?;
-        let text = match fmi_version(&a.controller)?.as_str() {
+        let version = fmi_import::archive_fmi_version(&a.controller)
+            .map_err(|e| format!("{}: {e}", a.controller.display()))?;
+        let text = match version.as_str() {
             "2.0" => run(&a, "2.0", |path| Fmu::unpack(path))?,
             v if v.starts_with("3.") => run(&a, "3.0", |path| Fmu3::unpack(path))?,
             v => return Err(format!("fmiVersion {v}: neither 2.0 nor 3.x")),
