@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The programs that run the FMUs' Windows and aarch64 Linux binaries on this x86_64 Linux
-# machine, for tests/platform_runs.rs: Debian's wine (64-bit, and 32-bit from the i386
+# machine, for tests/fmus/platform_runs.rs: Debian's wine (64-bit, and 32-bit from the i386
 # architecture), qemu-user and the aarch64 glibc qemu loads programs with. Installs what is
 # missing, as root with apt-get; where it cannot, it fails and prints the command that does.
 # Never a silent skip: the test command always runs every platform it can.

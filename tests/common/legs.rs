@@ -1,5 +1,6 @@
-//! The population of legs that are not the controller's model (tests/any_leg.rs,
-//! tests/slow_loops.rs): each property at its extreme alone, then seeded combinations of all.
+//! The population of legs that are not the controller's model (tests/closed_loop/any_leg.rs,
+//! tests/closed_loop/slow_loops.rs): each property at its extreme alone, then seeded
+//! combinations of all.
 
 use rehab_fmu::dynamics::Robot;
 use rehab_fmu::plant::joints::Joints;

@@ -1,7 +1,7 @@
-"""The stop at the slow loops users run, through the FMUs (the Rust side's tests/slow_loops.rs
-runs the same loops in one process): the paper's leg and a leg 20 % heavier (Leg2Dof `m1`,
-`m2` = 9.6 kg), the `weak` patient, 30 s each, the controller at its defaults and told nothing
-of the loop,
+"""The stop at the slow loops users run, through the FMUs (the Rust side's
+tests/closed_loop/slow_loops.rs runs the same loops in one process): the paper's leg and a leg
+20 % heavier (Leg2Dof `m1`, `m2` = 9.6 kg), the `weak` patient, 30 s each, the controller at its
+defaults and told nothing of the loop,
 
 - fmpy's FMU2Slave coupled Jacobi (both FMUs step on the previous point's values, as in
   test_jacobi.py: at t = 0 the leg gets the controller's outputs after initialization) at

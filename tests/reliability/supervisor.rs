@@ -4,7 +4,7 @@
 //! ‖e‖ ≤ b; the commanded torque never exceeds tau_max; `resume` brings the robot back to the
 //! path after the push-stop of the paper's run.
 
-mod common;
+use crate::common;
 
 use common::reliability::*;
 use fmi_import::{Instance, LogLine, Status};

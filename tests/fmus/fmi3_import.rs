@@ -3,7 +3,7 @@
 //! fmi3DoStep with its out-arguments, FMU states (get, set, serialize, deserialize), terminate,
 //! reset and free.
 
-mod common;
+use crate::common;
 
 use fmi_import::fmi3::{Fmu3, Instance3, VarType3, PLATFORM3};
 use fmi_import::{Error, Status};

@@ -10,7 +10,7 @@
 //! depends on others (trajectory_period, the joint limits, dq_max, ts), so the first moment
 //! the check is sound is the exit, where every other parameter rule is checked too.
 
-mod common;
+use crate::common;
 
 use common::reliability::*;
 use fmi_import::{Instance, Status};
@@ -397,7 +397,10 @@ fn a_state_on_a_table_resumes_in_another_process_without_the_file() {
     let child = std::process::Command::new(std::env::current_exe().unwrap())
         .args([
             "--exact",
-            "a_state_on_a_table_resumes_in_another_process_without_the_file",
+            &common::test_name(
+                module_path!(),
+                "a_state_on_a_table_resumes_in_another_process_without_the_file",
+            ),
             "--test-threads=1",
         ])
         .env(CHILD_ENV, &d.0)

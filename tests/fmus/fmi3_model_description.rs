@@ -1,6 +1,6 @@
 //! The committed modelDescription/fmi3/ files are the generated FMI 3.0 descriptions, from the
 //! same variable tables as the FMI 2.0 ones. Regenerate with
-//! `UPDATE_MODEL_DESCRIPTIONS=1 cargo test --test fmi3_model_description`.
+//! `UPDATE_MODEL_DESCRIPTIONS=1 cargo test --test fmus committed_fmi3_model_descriptions`.
 
 use rehab_fmu::models::REGISTRY;
 use std::path::Path;
@@ -28,7 +28,7 @@ fn committed_fmi3_model_descriptions_are_the_generated_ones() {
     }
     assert!(
         stale.is_empty(),
-        "out of date: {stale:?}; regenerate with UPDATE_MODEL_DESCRIPTIONS=1 cargo test --test fmi3_model_description"
+        "out of date: {stale:?}; regenerate with UPDATE_MODEL_DESCRIPTIONS=1 cargo test --test fmus committed_fmi3_model_descriptions"
     );
 }
 

@@ -4,7 +4,7 @@
 //! what they should; forbidden ones answer fmi2Error with an "illegal call sequence" line and
 //! leave an instance that can still be read, reset and freed. fmi2Reset restores the defaults.
 
-mod common;
+use crate::common;
 
 use common::reliability::*;
 use fmi_import::{ffi, Causality, Instance, Status, VarType};

@@ -1,5 +1,5 @@
 //! The controller at the slow loops users run, on the paper's leg and on the population of
-//! tests/any_leg.rs, with its defaults (nothing told of the loop): a sensor delay of 0–20 ms
+//! any_leg.rs, with its defaults (nothing told of the loop): a sensor delay of 0–20 ms
 //! under Gauss–Seidel at 1 ms, Jacobi coupling (the leg applies each command one step late, as
 //! libcosim's fixed-step algorithm and a parallel container do) at 1–20 ms, and Gauss–Seidel at
 //! 10 and 20 ms. In each, the initial stop ends, the supervisor never stops the robot and the
@@ -10,7 +10,7 @@
 //! Whatever else a run shows, it fails if a joint ever passes 3·dq_max, or if the leg still
 //! moves faster than 0.05 rad/s 5 s into a stop whose cause has gone (see [`Watch`]).
 
-mod common;
+use crate::common;
 
 use common::legs::{leg, nominal, population, LegSpec};
 use rehab_fmu::controller::events::EventKind;
@@ -335,7 +335,7 @@ fn the_papers_leg_keeps_every_row_on_every_loop() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The population of tests/any_leg.rs on every loop: the weak patient for 120 s.
+/// The population of any_leg.rs on every loop: the weak patient for 120 s.
 #[test]
 fn every_leg_of_the_population_keeps_every_row_on_every_loop() {
     let p = Params::default();

@@ -2,7 +2,7 @@
 //! on is saved (rollback and resume are bit-identical), the format is versioned and checked,
 //! and damaged or foreign bytes are refused without touching the instance.
 
-mod common;
+use crate::common;
 
 use common::reliability::*;
 use fmi_import::{ffi, Status};
@@ -158,7 +158,10 @@ fn a_session_serialized_at_140_s_resumes_in_another_process_bit_for_bit() {
     let child = std::process::Command::new(std::env::current_exe().unwrap())
         .args([
             "--exact",
-            "a_session_serialized_at_140_s_resumes_in_another_process_bit_for_bit",
+            &common::test_name(
+                module_path!(),
+                "a_session_serialized_at_140_s_resumes_in_another_process_bit_for_bit",
+            ),
             "--test-threads=1",
         ])
         .env(CHILD_ENV, &dir)

@@ -11,7 +11,7 @@
 //! bits, and a `--stop` run compares as far as it goes. A CSV from a run with `--set` is a
 //! different run and fails the comparison; run `fmu-build` without `--set` again.
 
-mod common;
+use crate::common;
 
 use fmi_import::fmi3::Fmu3;
 use fmi_import::{CoSimFmu, CoSimInstance, Fmu, Status};

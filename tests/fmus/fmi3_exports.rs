@@ -4,7 +4,7 @@
 //! FMI 2.0 functions, and nothing else; it is the same file as the FMI 2.0 archive's. The
 //! archives are built first when missing or stale (`tests/common/packaged.rs`).
 
-mod common;
+use crate::common;
 
 use object::{Object, ObjectSymbol};
 use std::collections::BTreeSet;

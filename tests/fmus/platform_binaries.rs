@@ -17,7 +17,7 @@
 //! The archives are built first when missing or stale (`tests/common/packaged.rs`). Nothing
 //! here runs a binary: `platform_runs.rs` runs the Windows and aarch64 Linux ones.
 
-mod common;
+use crate::common;
 
 use fmi_sys::platform::{self, Os, Platform, PLATFORMS};
 use object::read::macho::{FatArch, MachOFatFile32, MachOFile64};

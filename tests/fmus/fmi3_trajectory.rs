@@ -3,7 +3,7 @@
 //! refused again after fmi3Reset, and a good table after it works; and `weak` on the shipped
 //! gait.csv (read from the FMI 3.0 archive's resources) is the FMI 2.0 run, bit for bit.
 
-mod common;
+use crate::common;
 
 use fmi_import::fmi3::{Fmu3, Instance3, VarType3};
 use fmi_import::{Fmu, Instance, Status};

@@ -5,7 +5,7 @@
 //! caught), every fmi2Error comes with a logged reason, nothing hangs, and afterwards the
 //! instance resets to a working one and frees.
 
-mod common;
+use crate::common;
 
 use common::reliability::*;
 use fmi_import::{ffi, Instance, LogLine, Status};

@@ -1,6 +1,6 @@
 //! The paper's run through the packaged shared libraries equals the in-process simulator's.
 
-mod common;
+use crate::common;
 
 use rehab_cosim::master::{Master, Options};
 use rehab_fmu::controller::params::Params;

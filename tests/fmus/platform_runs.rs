@@ -23,7 +23,7 @@
 //! Where wine and qemu are not Windows and an ARM machine:
 //! - wine 8 has no `bcryptprimitives.dll` (`ProcessPrng`, in every Windows 10), which Rust's
 //!   standard library imports; the runs put a test-only stand-in beside the test master
-//!   (`tests/platform_runs/bcryptprimitives.c`, built here with `zig cc`, never shipped). On
+//!   (`tests/fmus/platform_runs/bcryptprimitives.c`, built here with `zig cc`, never shipped). On
 //!   32-bit wine's own stub of that DLL lacks the function and would win, so the run says
 //!   `WINEDLLOVERRIDES=bcryptprimitives=n`. The product's DLLs import it as on Windows: the
 //!   test changes the machine, never the binaries.
@@ -36,7 +36,7 @@
 //! command runs it first) and this test fails, naming that script's command, where one is
 //! missing.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -400,7 +400,7 @@ fn the_paper_runs_on_every_platform_this_machine_runs_as_on_x86_64_linux() {
     }
     tool(&root, &root, "cargo-zigbuild", &args);
     // The stand-in for wine, beside each Windows test master.
-    let fixture = root.join("tests").join("platform_runs");
+    let fixture = root.join("tests").join("fmus").join("platform_runs");
     for (platform, zig) in [
         ("x86_64-windows", "x86_64-windows-gnu"),
         ("x86-windows", "x86-windows-gnu"),

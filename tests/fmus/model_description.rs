@@ -4,7 +4,7 @@
 //! Regenerate after changing a variable table:
 //!
 //! ```sh
-//! UPDATE_MODEL_DESCRIPTIONS=1 cargo test --release --test model_description
+//! UPDATE_MODEL_DESCRIPTIONS=1 cargo test --release --test fmus committed_model_descriptions
 //! ```
 //!
 //! With `UPDATE_MODEL_DESCRIPTIONS` set the test writes every stale file and then fails all the
@@ -43,8 +43,8 @@ fn committed_model_descriptions_are_the_generated_ones() {
     }
     assert!(
         stale.is_empty(),
-        "out of date: {stale:?}; regenerate with UPDATE_MODEL_DESCRIPTIONS=1 cargo test --test \
-         model_description (which rewrites them and fails), then run it again without the variable"
+        "out of date: {stale:?}; regenerate with UPDATE_MODEL_DESCRIPTIONS=1 cargo test --test fmus \
+         committed_model_descriptions (which rewrites them and fails), then run it again without the variable"
     );
 }
 

@@ -2,7 +2,7 @@
 //! loop: after the paper run's push-stop, a resume at 281 s is robot-dominant at once, the
 //! homing target peaks at 0.48 rad/s, the leg catches up faster than it, and it is back on the
 //! path within the cycle. (The bounds ‖τ‖ ≤ 120 N·m and ‖q̇‖ ≤ 0.62 rad/s are in
-//! tests/recovery.rs; the paper run's own figures in tests/paper_behaviour.rs.)
+//! recovery.rs; the paper run's own figures in paper_behaviour.rs.)
 
 use rehab_fmu::controller::modes::Mode;
 use rehab_fmu::controller::params::Params;

@@ -1,7 +1,7 @@
 //! Instances are independent: eight co-simulations on eight threads through one loaded shared
 //! library give, step for step and bit for bit, what the same eight give one after another.
 
-mod common;
+use crate::common;
 
 use common::reliability::*;
 use fmi_import::Instance;

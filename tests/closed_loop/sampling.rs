@@ -2,7 +2,7 @@
 //! 0.5 ms (the controller and the master's step both 0.5 ms; T = 10 s stays a whole number of
 //! ts), and a 2 ms communication step with `ts` left at 1 ms (the controller samples every 2 ms,
 //! which the FMU allows: it refuses only steps longer than T). Each is compared with the 1 ms
-//! run, whose figures tests/paper_behaviour.rs pins against the README.
+//! run, whose figures paper_behaviour.rs pins against the README.
 //!
 //! `L_max` keeps its default, m_min / (2 · 1 ms), as an FMU whose `ts` is set alone does: at
 //! 2 ms that is the oscillation limit of the sampled speed loop (docs/paper-flaws.md #2) with

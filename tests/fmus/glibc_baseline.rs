@@ -2,7 +2,7 @@
 //! load on glibc 2.17 or newer: no symbol they import asks for a newer symbol version (read from
 //! the ELF's dynamic symbols and their version needs, as the dynamic loader reads them).
 
-mod common;
+use crate::common;
 
 use object::elf;
 use object::read::elf::{ElfFile64, Sym};

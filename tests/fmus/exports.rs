@@ -3,7 +3,7 @@
 //! load, and nothing else an importer could trip on. `platform_binaries.rs` checks the same of
 //! every platform's binary.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeSet;
 use std::process::Command;

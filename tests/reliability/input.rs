@@ -4,7 +4,7 @@
 //! and bad arguments to fmi2Instantiate. Each answers fmi2Error (or NULL) with a message that
 //! names the problem; none crashes, and the instance can be reset and used again.
 
-mod common;
+use crate::common;
 
 use common::reliability::*;
 use fmi_import::{ffi, Causality, Instance, LogSink, Status, VarType};

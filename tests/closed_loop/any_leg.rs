@@ -3,7 +3,7 @@
 //! passive stiffness, sensor noise and delay). A fixed, seeded population of legs, each run on
 //! the weak, strong and paper patients, on Eq 56 and on the shipped gait.csv.
 
-mod common;
+use crate::common;
 
 use common::legs::{leg, nominal, population, LegSpec};
 use rehab_fmu::controller::adaptation;
