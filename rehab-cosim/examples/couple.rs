@@ -6,7 +6,7 @@
 //! versions.
 //!
 //! A test master: it is cross-built for another platform and run there (under wine or qemu,
-//! see the workspace's `tests/platform_runs.rs`), and what it writes to OUT is compared with
+//! see the workspace's `tests/fmus/platform_runs.rs`), and what it writes to OUT is compared with
 //! the same run on x86_64 Linux. OUT is text, one record a line:
 //!
 //! - `platform <FMI 3.0 tuple> fmi<version>`

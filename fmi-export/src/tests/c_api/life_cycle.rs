@@ -11,7 +11,7 @@ use std::ffi::CString;
 use std::ptr;
 
 // The calling-sequence matrix itself is tested once, on the shipped library, in the
-// product's tests/reliability_calls.rs; the layer's own tests here cover what that cannot reach
+// product's tests/reliability/calls.rs; the layer's own tests here cover what that cannot reach
 // (a model that panics, the arguments of fmi2Instantiate, logging).
 
 #[test]
