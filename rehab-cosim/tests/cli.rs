@@ -408,6 +408,22 @@ fn edited_fmu(src: &Path, dst: &Path, edit: impl Fn(&str) -> String) {
     out.finish().unwrap();
 }
 
+/// A copy of controller `c` with `mode` and `e_norm` renamed, run against `leg`: refused with
+/// exit status 2, naming both (either FMI version's archive).
+fn refuses_a_controller_without_mode_and_e_norm(c: &Path, leg: &str, dir: &Path) {
+    let lacking = dir.join("Lacking.fmu");
+    edited_fmu(c, &lacking, |xml| {
+        xml.replace("name=\"mode\"", "name=\"op_mode\"")
+            .replace("name=\"e_norm\"", "name=\"err\"")
+    });
+    let (code, e) = failure(&["--controller", lacking.to_str().unwrap(), "--leg", leg]);
+    assert_eq!(code, 2);
+    assert!(
+        e.contains("mode is missing") && e.contains("e_norm is missing"),
+        "{e}"
+    );
+}
+
 #[test]
 fn a_wrong_fmu_is_refused_with_what_it_lacks() {
     let (c, l) = (fmu("RehabController"), fmu("Leg2Dof"));
@@ -435,17 +451,7 @@ fn a_wrong_fmu_is_refused_with_what_it_lacks() {
     assert!(e.contains("nowhere.fmu: no such file"), "{e}");
 
     // A controller without the outputs the summary needs.
-    let lacking = dir.join("Lacking.fmu");
-    edited_fmu(&c, &lacking, |xml| {
-        xml.replace("name=\"mode\"", "name=\"op_mode\"")
-            .replace("name=\"e_norm\"", "name=\"err\"")
-    });
-    let (code, e) = failure(&["--controller", lacking.to_str().unwrap(), "--leg", ls]);
-    assert_eq!(code, 2);
-    assert!(
-        e.contains("mode is missing") && e.contains("e_norm is missing"),
-        "{e}"
-    );
+    refuses_a_controller_without_mode_and_e_norm(&c, ls, &dir);
     // A leg whose coupling output is declared as an Integer.
     let odd = dir.join("Odd.fmu");
     edited_fmu(&l, &odd, |xml| {
@@ -927,17 +933,7 @@ fn fmi3_archives_are_refused_as_fmi2_ones_are() {
     );
 
     let dir = scratch("wrong3");
-    let lacking = dir.join("Lacking.fmu");
-    edited_fmu(&c, &lacking, |xml| {
-        xml.replace("name=\"mode\"", "name=\"op_mode\"")
-            .replace("name=\"e_norm\"", "name=\"err\"")
-    });
-    let (code, e) = failure(&["--controller", lacking.to_str().unwrap(), "--leg", ls]);
-    assert_eq!(code, 2);
-    assert!(
-        e.contains("mode is missing") && e.contains("e_norm is missing"),
-        "{e}"
-    );
+    refuses_a_controller_without_mode_and_e_norm(&c, ls, &dir);
     let odd = dir.join("Odd.fmu");
     edited_fmu(&l, &odd, |xml| {
         let at = xml.find("<Float64 name=\"Fh_x\"").unwrap();
