@@ -459,7 +459,6 @@ impl Api for Fmi3 {
                             true,
                             ptr::null_mut(),
                             Some(logger),
-                            models,
                         ),
                         4 => fmi3InstantiateScheduledExecution(
                             c"fuzz".as_ptr(),
@@ -472,7 +471,6 @@ impl Api for Fmi3 {
                             None,
                             None,
                             None,
-                            models,
                         ),
                         _ => fmi3InstantiateCoSimulation(
                             c"fuzz".as_ptr(),
