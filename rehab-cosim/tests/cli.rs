@@ -408,6 +408,24 @@ fn edited_fmu(src: &Path, dst: &Path, edit: impl Fn(&str) -> String) {
     out.finish().unwrap();
 }
 
+/// Controller `cs` and leg `ls` given the wrong way round, or the controller given twice:
+/// refused with exit status 2, saying which (either FMI version's archives).
+fn refuses_the_two_swapped_or_the_controller_twice(cs: &str, ls: &str) {
+    let (code, e) = failure(&["--controller", ls, "--leg", cs]);
+    assert_eq!(code, 2);
+    assert!(e.contains("swapped"), "{e}");
+    assert!(
+        e.contains("tau1 is an input; the contract needs an output"),
+        "{e}"
+    );
+    let (code, e) = failure(&["--controller", cs, "--leg", cs]);
+    assert_eq!(code, 2);
+    assert!(
+        e.contains("--leg") && e.contains("looks like a controller FMU"),
+        "{e}"
+    );
+}
+
 /// A copy of controller `c` with `mode` and `e_norm` renamed, run against `leg`: refused with
 /// exit status 2, naming both (either FMI version's archive).
 fn refuses_a_controller_without_mode_and_e_norm(c: &Path, leg: &str, dir: &Path) {
@@ -428,18 +446,7 @@ fn refuses_a_controller_without_mode_and_e_norm(c: &Path, leg: &str, dir: &Path)
 fn a_wrong_fmu_is_refused_with_what_it_lacks() {
     let (c, l) = (fmu("RehabController"), fmu("Leg2Dof"));
     let (cs, ls) = (c.to_str().unwrap(), l.to_str().unwrap());
-    let (code, e) = failure(&["--controller", ls, "--leg", cs]);
-    assert_eq!(code, 2);
-    assert!(e.contains("swapped"), "{e}");
-    assert!(
-        e.contains("tau1 is an input; the contract needs an output"),
-        "{e}"
-    );
-    let (_, e) = failure(&["--controller", cs, "--leg", cs]);
-    assert!(
-        e.contains("--leg") && e.contains("looks like a controller FMU"),
-        "{e}"
-    );
+    refuses_the_two_swapped_or_the_controller_twice(cs, ls);
 
     let dir = scratch("wrong");
     let junk = dir.join("junk.fmu");
@@ -918,19 +925,7 @@ fn list_works_for_fmi3_and_leaves_out_time() {
 fn fmi3_archives_are_refused_as_fmi2_ones_are() {
     let (c, l) = (fmu3("RehabController"), fmu3("Leg2Dof"));
     let (cs, ls) = (c.to_str().unwrap(), l.to_str().unwrap());
-    let (code, e) = failure(&["--controller", ls, "--leg", cs]);
-    assert_eq!(code, 2);
-    assert!(e.contains("swapped"), "{e}");
-    assert!(
-        e.contains("tau1 is an input; the contract needs an output"),
-        "{e}"
-    );
-    let (code, e) = failure(&["--controller", cs, "--leg", cs]);
-    assert_eq!(code, 2);
-    assert!(
-        e.contains("--leg") && e.contains("looks like a controller FMU"),
-        "{e}"
-    );
+    refuses_the_two_swapped_or_the_controller_twice(cs, ls);
 
     let dir = scratch("wrong3");
     refuses_a_controller_without_mode_and_e_norm(&c, ls, &dir);
