@@ -111,3 +111,57 @@ pub(super) unsafe fn c_strings<'a>(
     // is also what makes each `c_str` call below sound).
     unsafe { slice(p, n) }.map(|s| s.iter().map(|&p| unsafe { c_str(p) }).collect())
 }
+
+/// One body generated from a version's list of functions: `$name` with the list's arguments,
+/// the instance first. The other arguments are bound to `$args` (a tuple pattern, in the
+/// list's order) and `$body` runs on the instance as the call of the function's C name,
+/// through the invoking face's `with_instance` and `Call`; it answers the face's status
+/// enum (`Answer`), which the exported function turns into the C value ([`ToC`]).
+macro_rules! on_instance {
+    ($name:ident ($instance:ident: $it:ty $(, $arg:ident: $ty:ty)*) -> $ret:ty,
+        $args:pat => |$i:ident, $call:tt| $body:expr) => {
+        pub unsafe fn $name($instance: $it $(, $arg: $ty)*) -> Answer {
+            const CALL: Call = Call::named(stringify!($name));
+            let $args = ($($arg,)*);
+            // SAFETY: the module contract: the instance and the pointers come from a
+            // conforming master.
+            unsafe { with_instance($instance, CALL, |$i, $call| $body) }
+        }
+    };
+}
+pub(crate) use on_instance;
+
+/// What a body answers, as its exported function answers it: a status enum as its C value,
+/// everything else as it is.
+#[doc(hidden)]
+pub trait ToC {
+    type C;
+    fn to_c(self) -> Self::C;
+}
+
+impl ToC for crate::types::Fmi2Status {
+    type C = fmi_sys::fmi2::fmi2Status;
+    fn to_c(self) -> Self::C {
+        self.raw()
+    }
+}
+
+impl ToC for crate::fmi3::Fmi3Status {
+    type C = fmi_sys::fmi3::fmi3Status;
+    fn to_c(self) -> Self::C {
+        self.raw()
+    }
+}
+
+/// The instances, strings and nothing the other bodies answer.
+macro_rules! as_is {
+    ($($t:ty),*) => {
+        $(impl ToC for $t {
+            type C = $t;
+            fn to_c(self) -> $t {
+                self
+            }
+        })*
+    };
+}
+as_is!((), *mut std::ffi::c_void, *const c_char);

@@ -1,7 +1,7 @@
 //! The Rust bodies of the FMI 2.0 common and Co-Simulation API, with the header's argument
 //! types, each of the name of the C function [`export_fmi2!`](crate::export_fmi2) exports to
-//! forward to it. Most are generated here from the rows of [`__fmi2_api!`](crate::__fmi2_api)
-//! (by `__fmi2_body!` below); the few that do not run on an instance (the platform, the
+//! forward to it. Most are generated here from the rows of the version's list (`fmi2_api!` of `fmi-sys`)
+//! (by `body!` below); the few that do not run on an instance (the platform, the
 //! version, fmi2Instantiate, fmi2FreeInstance) are written out. They only turn C pointers into
 //! Rust references and slices and call the instance; all checks and decisions live in
 //! `instance.rs` and its siblings.
@@ -21,14 +21,15 @@
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
 use super::assign::SetValues;
-use super::boundary::{self, c_strings, panic_message, slice, slice_mut};
+use super::boundary::{self, c_strings, on_instance, panic_message, slice, slice_mut};
 use super::instance::{AnyInstance, StatusOut};
 use super::instantiate::{instantiate, logger_from};
 use super::registry::ModelEntry;
 use super::state_machine::Call;
 use super::status::Status;
-use super::types::*;
+use super::types::Fmi2Status;
 use super::values::GetValues;
+use fmi_sys::fmi2::*;
 use libc::{c_char, c_int};
 use std::panic::catch_unwind;
 use std::ptr;
@@ -46,56 +47,91 @@ unsafe fn with_instance(
 ) -> Fmi2Status {
     // SAFETY: by the module contract `c` is NULL or came from fmi2Instantiate, which made it
     // with Box::into_raw of a Handle, and no other call on this instance is running.
-    unsafe {
+    let status = unsafe {
         boundary::with_instance(
             c.cast::<Handle>(),
             |i| body(i, call),
             |i, message| i.panicked(call, message),
         )
-    }
-    .into()
+    };
+    status.into()
 }
 
-/// The body of one row of [`__fmi2_api!`](crate::__fmi2_api): `with` runs the row's closure
-/// on the instance, `get`/`set` pass the values as the row's `GetValues`/`SetValues` kind,
-/// `unsupported` answers with the reason the instance gives for the call; the other kinds are
-/// written out below.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __fmi2_body {
-    (safe $($row:tt)*) => {};
-    (plain $($row:tt)*) => {};
-    (models $($row:tt)*) => {};
-    (get $name:ident ($t:ty, $kind:ident) = $call:ident) => {
-        $crate::__fmi2_body!(with $name(c: fmi2Component, vr: *const fmi2ValueReference,
-            nvr: usize, value: *mut $t) = $call {
-            |i, call| i.get_values(call, slice(vr, nvr), slice_mut(value, nvr).map(GetValues::$kind))
-        });
+/// What the generated bodies answer, turned into the C status where they are exported.
+type Answer = Fmi2Status;
+
+/// The body of each function of the FMI 2.0 list (`fmi2_api!`), by its C name: its
+/// arguments after the instance bound to a tuple pattern and the core call on the instance
+/// ([`on_instance!`]). A function of a capability this FMU declares absent (directional
+/// derivatives, input interpolation, output derivatives, fmi2CancelStep: the flags say so)
+/// falls to the last arm and answers fmi2Error with the instance's reason. The four that do
+/// not act on an instance are written out below.
+macro_rules! body {
+    (; $($field:ident: $t:ident = $name:ident $sig:tt $(-> $ret:ty)?;)*) => {
+        $(body!($name $sig $(-> $ret)?);)*
     };
-    (set $name:ident ($t:ty, $kind:ident) = $call:ident) => {
-        $crate::__fmi2_body!(with $name(c: fmi2Component, vr: *const fmi2ValueReference,
-            nvr: usize, value: *const $t) = $call {
-            |i, call| i.set_values(call, slice(vr, nvr), slice(value, nvr).map(SetValues::$kind))
-        });
-    };
-    (unsupported $name:ident ($($arg:ident: $ty:ty),*) = $call:ident) => {
-        $crate::__fmi2_body!(with $name($($arg: $ty),*) = $call {
-            |i, call| i.unsupported(call)
-        });
-    };
-    (with $name:ident ($c:ident: $ct:ty $(, $arg:ident: $ty:ty)*) = $call:ident {
-        $body:expr
-    }) => {
-        #[allow(unused_variables)]
-        pub unsafe fn $name($c: $ct $(, $arg: $ty)*) -> Fmi2Status {
-            debug_assert_eq!(Call::$call.name(), stringify!($name), "a row names its Call");
-            // SAFETY: the module contract: `c` and the pointers come from a conforming master.
-            unsafe { with_instance($c, Call::$call, $body) }
-        }
-    };
+    (fmi2GetTypesPlatform $($written_out:tt)*) => {};
+    (fmi2GetVersion $($written_out:tt)*) => {};
+    (fmi2Instantiate $($written_out:tt)*) => {};
+    (fmi2FreeInstance $($written_out:tt)*) => {};
+    (fmi2SetDebugLogging $($f:tt)*) => { on_instance!(fmi2SetDebugLogging $($f)*,
+        (on, n, categories) => |i, _| i.set_debug_logging(on != fmi2False,
+            c_strings(categories, n).as_deref())); };
+    // The tolerance is for the FMU's own integrator; the models step with fixed schemes.
+    (fmi2SetupExperiment $($f:tt)*) => { on_instance!(fmi2SetupExperiment $($f)*,
+        (_, _, start, stop_defined, stop) => |i, _| i.setup_experiment(start,
+            (stop_defined != fmi2False).then_some(stop))); };
+    (fmi2EnterInitializationMode $($f:tt)*) => { on_instance!(fmi2EnterInitializationMode
+        $($f)*, () => |i, _| i.enter_initialization_mode()); };
+    (fmi2ExitInitializationMode $($f:tt)*) => { on_instance!(fmi2ExitInitializationMode
+        $($f)*, () => |i, _| i.exit_initialization_mode()); };
+    (fmi2Terminate $($f:tt)*) => { on_instance!(fmi2Terminate $($f)*, () => |i, _| i.terminate()); };
+    (fmi2Reset $($f:tt)*) => { on_instance!(fmi2Reset $($f)*, () => |i, _| i.reset()); };
+    (fmi2GetReal $($f:tt)*) => { body!(@get fmi2GetReal $($f)*, Real); };
+    (fmi2GetInteger $($f:tt)*) => { body!(@get fmi2GetInteger $($f)*, Integer); };
+    (fmi2GetBoolean $($f:tt)*) => { body!(@get fmi2GetBoolean $($f)*, Boolean); };
+    (fmi2GetString $($f:tt)*) => { body!(@get fmi2GetString $($f)*, String); };
+    (fmi2SetReal $($f:tt)*) => { body!(@set fmi2SetReal $($f)*, Real); };
+    (fmi2SetInteger $($f:tt)*) => { body!(@set fmi2SetInteger $($f)*, Integer); };
+    (fmi2SetBoolean $($f:tt)*) => { body!(@set fmi2SetBoolean $($f)*, Boolean); };
+    (fmi2SetString $($f:tt)*) => { on_instance!(fmi2SetString $($f)*, (vr, n, value) => |i, call|
+        i.set_values(call, slice(vr, n), c_strings(value, n).as_deref().map(SetValues::String))); };
+    (fmi2GetFMUstate $($f:tt)*) => { on_instance!(fmi2GetFMUstate $($f)*,
+        (state,) => |i, _| i.get_fmu_state(state.as_mut())); };
+    (fmi2SetFMUstate $($f:tt)*) => { on_instance!(fmi2SetFMUstate $($f)*,
+        (state,) => |i, _| i.set_fmu_state(state)); };
+    (fmi2FreeFMUstate $($f:tt)*) => { on_instance!(fmi2FreeFMUstate $($f)*,
+        (state,) => |i, _| i.free_fmu_state(state.as_mut())); };
+    (fmi2SerializedFMUstateSize $($f:tt)*) => { on_instance!(fmi2SerializedFMUstateSize $($f)*,
+        (state, size) => |i, _| i.serialized_fmu_state_size(state, size.as_mut())); };
+    (fmi2SerializeFMUstate $($f:tt)*) => { on_instance!(fmi2SerializeFMUstate $($f)*,
+        (state, bytes, size) => |i, _| i.serialize_fmu_state(state,
+            slice_mut(bytes.cast::<u8>(), size))); };
+    (fmi2DeSerializeFMUstate $($f:tt)*) => { on_instance!(fmi2DeSerializeFMUstate $($f)*,
+        (bytes, size, state) => |i, _| i.deserialize_fmu_state(slice(bytes.cast::<u8>(), size),
+            state.as_mut())); };
+    (fmi2DoStep $($f:tt)*) => { on_instance!(fmi2DoStep $($f)*, (t, h, _) => |i, _| i.do_step(t, h)); };
+    (fmi2GetStatus $($f:tt)*) => { on_instance!(fmi2GetStatus $($f)*,
+        (s, value) => |i, call| i.get_status(call, s, StatusOut::Status(value.as_mut()))); };
+    (fmi2GetRealStatus $($f:tt)*) => { on_instance!(fmi2GetRealStatus $($f)*,
+        (s, value) => |i, call| i.get_status(call, s, StatusOut::Real(value.as_mut()))); };
+    (fmi2GetIntegerStatus $($f:tt)*) => { on_instance!(fmi2GetIntegerStatus $($f)*,
+        (s, _) => |i, call| i.get_status(call, s, StatusOut::Integer)); };
+    (fmi2GetBooleanStatus $($f:tt)*) => { on_instance!(fmi2GetBooleanStatus $($f)*,
+        (s, value) => |i, call| i.get_status(call, s, StatusOut::Boolean(value.as_mut()))); };
+    (fmi2GetStringStatus $($f:tt)*) => { on_instance!(fmi2GetStringStatus $($f)*,
+        (s, _) => |i, call| i.get_status(call, s, StatusOut::String)); };
+    (@get $name:ident $sig:tt -> $ret:ty, $kind:ident) => { on_instance!($name $sig -> $ret,
+        (vr, n, value) => |i, call| i.get_values(call, slice(vr, n),
+            slice_mut(value, n).map(GetValues::$kind))); };
+    (@set $name:ident $sig:tt -> $ret:ty, $kind:ident) => { on_instance!($name $sig -> $ret,
+        (vr, n, value) => |i, call| i.set_values(call, slice(vr, n),
+            slice(value, n).map(SetValues::$kind))); };
+    ($name:ident $sig:tt -> $ret:ty) => { on_instance!($name $sig -> $ret,
+        _ => |i, call| i.unsupported(call)); };
 }
 
-crate::__fmi2_api!(__fmi2_body);
+fmi_sys::fmi2_api!(body);
 
 pub fn fmi2GetTypesPlatform() -> *const c_char {
     // Nothing here can panic, so there is nothing to catch.

@@ -54,11 +54,13 @@ mod xml;
 #[cfg(test)]
 mod tests;
 
-/// The FMI 2.0 C types, shared with importers.
-pub use fmi_sys::fmi2;
 /// The function tables of the exported functions, for `export_fmi2!` and `export_fmi3!`.
 #[doc(hidden)]
-pub use fmi_sys::{fmi2_table, fmi3_table};
+pub use boundary::ToC as __ToC;
+/// The FMI 2.0 C types, shared with importers.
+pub use fmi_sys::fmi2;
+#[doc(hidden)]
+pub use fmi_sys::{fmi2_api as __fmi2_api, fmi2_table, fmi3_api as __fmi3_api, fmi3_table};
 
 pub use describe::{check_variables, documentation_html, guid, model_description};
 pub use registry::{entry, ModelEntry};

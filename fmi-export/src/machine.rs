@@ -139,13 +139,26 @@ macro_rules! state_machine {
         }
 
         impl $Call {
-            #[cfg(test)]
             pub(crate) const ALL: [$Call; [$($Call::$call),+].len()] = [$($Call::$call),+];
 
-            pub(crate) fn name(self) -> &'static str {
+            pub(crate) const fn name(self) -> &'static str {
                 match self {
                     $($Call::$call => concat!($prefix, stringify!($call)),)+
                 }
+            }
+
+            /// The call of C name `name`, for the functions generated from the version's
+            /// list, which know their C names only; evaluated at compile time, where a name
+            /// without a call fails the build.
+            pub(crate) const fn named(name: &str) -> $Call {
+                let mut i = 0;
+                while i < Self::ALL.len() {
+                    if $crate::machine::same(Self::ALL[i].name(), name) {
+                        return Self::ALL[i];
+                    }
+                    i += 1;
+                }
+                panic!("a function of the list has no call in the state machine")
             }
 
             // Inlined always, so that a call known where it is checked costs its state
@@ -184,3 +197,19 @@ macro_rules! state_machine {
     };
 }
 pub(crate) use state_machine;
+
+/// `a == b`, in a `const fn`.
+pub(crate) const fn same(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}

@@ -104,219 +104,94 @@ pub struct fmi2CallbackFunctions {
     pub component_environment: fmi2ComponentEnvironment,
 }
 
-/// `fmi2GetTypesPlatform`.
-pub type fmi2GetTypesPlatformTYPE = unsafe extern "C" fn() -> *const c_char;
-/// `fmi2GetVersion`.
-pub type fmi2GetVersionTYPE = unsafe extern "C" fn() -> *const c_char;
-/// `fmi2SetDebugLogging`.
-pub type fmi2SetDebugLoggingTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    logging_on: fmi2Boolean,
-    n_categories: usize,
-    categories: *const fmi2String,
-) -> fmi2Status;
-/// `fmi2Instantiate`.
-pub type fmi2InstantiateTYPE = unsafe extern "C" fn(
-    instance_name: fmi2String,
-    fmu_type: fmi2Type,
-    fmu_guid: fmi2String,
-    fmu_resource_location: fmi2String,
-    functions: *const fmi2CallbackFunctions,
-    visible: fmi2Boolean,
-    logging_on: fmi2Boolean,
-) -> fmi2Component;
-/// `fmi2FreeInstance`.
-pub type fmi2FreeInstanceTYPE = unsafe extern "C" fn(c: fmi2Component);
-/// `fmi2SetupExperiment`.
-pub type fmi2SetupExperimentTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    tolerance_defined: fmi2Boolean,
-    tolerance: fmi2Real,
-    start_time: fmi2Real,
-    stop_time_defined: fmi2Boolean,
-    stop_time: fmi2Real,
-) -> fmi2Status;
-/// `fmi2EnterInitializationMode`.
-pub type fmi2EnterInitializationModeTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
-/// `fmi2ExitInitializationMode`.
-pub type fmi2ExitInitializationModeTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
-/// `fmi2Terminate`.
-pub type fmi2TerminateTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
-/// `fmi2Reset`.
-pub type fmi2ResetTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
-/// `fmi2GetReal`.
-pub type fmi2GetRealTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status;
-/// `fmi2GetInteger`.
-pub type fmi2GetIntegerTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status;
-/// `fmi2GetBoolean`.
-pub type fmi2GetBooleanTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Boolean,
-) -> fmi2Status;
-/// `fmi2GetString`.
-pub type fmi2GetStringTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2String,
-) -> fmi2Status;
-/// `fmi2SetReal`.
-pub type fmi2SetRealTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status;
-/// `fmi2SetInteger`.
-pub type fmi2SetIntegerTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status;
-/// `fmi2SetBoolean`.
-pub type fmi2SetBooleanTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status;
-/// `fmi2SetString`.
-pub type fmi2SetStringTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status;
-/// `fmi2GetFMUstate`.
-pub type fmi2GetFMUstateTYPE =
-    unsafe extern "C" fn(c: fmi2Component, fmu_state: *mut fmi2FMUstate) -> fmi2Status;
-/// `fmi2SetFMUstate`.
-pub type fmi2SetFMUstateTYPE =
-    unsafe extern "C" fn(c: fmi2Component, fmu_state: fmi2FMUstate) -> fmi2Status;
-/// `fmi2FreeFMUstate`.
-pub type fmi2FreeFMUstateTYPE =
-    unsafe extern "C" fn(c: fmi2Component, fmu_state: *mut fmi2FMUstate) -> fmi2Status;
-/// `fmi2SerializedFMUstateSize`.
-pub type fmi2SerializedFMUstateSizeTYPE =
-    unsafe extern "C" fn(c: fmi2Component, fmu_state: fmi2FMUstate, size: *mut usize) -> fmi2Status;
-/// `fmi2SerializeFMUstate`.
-pub type fmi2SerializeFMUstateTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    fmu_state: fmi2FMUstate,
-    serialized_state: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status;
-/// `fmi2DeSerializeFMUstate`.
-pub type fmi2DeSerializeFMUstateTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    serialized_state: *const fmi2Byte,
-    size: usize,
-    fmu_state: *mut fmi2FMUstate,
-) -> fmi2Status;
-/// `fmi2GetDirectionalDerivative`.
-pub type fmi2GetDirectionalDerivativeTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    v_unknown_ref: *const fmi2ValueReference,
-    n_unknown: usize,
-    v_known_ref: *const fmi2ValueReference,
-    n_known: usize,
-    dv_known: *const fmi2Real,
-    dv_unknown: *mut fmi2Real,
-) -> fmi2Status;
-/// `fmi2SetRealInputDerivatives`.
-pub type fmi2SetRealInputDerivativesTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    order: *const fmi2Integer,
-    value: *const fmi2Real,
-) -> fmi2Status;
-/// `fmi2GetRealOutputDerivatives`.
-pub type fmi2GetRealOutputDerivativesTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    order: *const fmi2Integer,
-    value: *mut fmi2Real,
-) -> fmi2Status;
-/// `fmi2DoStep`.
-pub type fmi2DoStepTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    current_communication_point: fmi2Real,
-    communication_step_size: fmi2Real,
-    no_set_fmu_state_prior_to_current_point: fmi2Boolean,
-) -> fmi2Status;
-/// `fmi2CancelStep`.
-pub type fmi2CancelStepTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
-/// `fmi2GetStatus`.
-pub type fmi2GetStatusTYPE =
-    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status;
-/// `fmi2GetRealStatus`.
-pub type fmi2GetRealStatusTYPE =
-    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status;
-/// `fmi2GetIntegerStatus`.
-pub type fmi2GetIntegerStatusTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Integer,
-) -> fmi2Status;
-/// `fmi2GetBooleanStatus`.
-pub type fmi2GetBooleanStatusTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status;
-/// `fmi2GetStringStatus`.
-pub type fmi2GetStringStatusTYPE =
-    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;
-
-function_table! {
-    "FMI 2.0", "the FMI 2.0 common and Co-Simulation API", fmi2_table;
-    get_types_platform: fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform,
-    get_version: fmi2GetVersionTYPE = fmi2GetVersion,
-    set_debug_logging: fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging,
-    instantiate: fmi2InstantiateTYPE = fmi2Instantiate,
-    free_instance: fmi2FreeInstanceTYPE = fmi2FreeInstance,
-    setup_experiment: fmi2SetupExperimentTYPE = fmi2SetupExperiment,
-    enter_initialization_mode: fmi2EnterInitializationModeTYPE = fmi2EnterInitializationMode,
-    exit_initialization_mode: fmi2ExitInitializationModeTYPE = fmi2ExitInitializationMode,
-    terminate: fmi2TerminateTYPE = fmi2Terminate,
-    reset: fmi2ResetTYPE = fmi2Reset,
-    get_real: fmi2GetRealTYPE = fmi2GetReal,
-    get_integer: fmi2GetIntegerTYPE = fmi2GetInteger,
-    get_boolean: fmi2GetBooleanTYPE = fmi2GetBoolean,
-    get_string: fmi2GetStringTYPE = fmi2GetString,
-    set_real: fmi2SetRealTYPE = fmi2SetReal,
-    set_integer: fmi2SetIntegerTYPE = fmi2SetInteger,
-    set_boolean: fmi2SetBooleanTYPE = fmi2SetBoolean,
-    set_string: fmi2SetStringTYPE = fmi2SetString,
-    get_fmu_state: fmi2GetFMUstateTYPE = fmi2GetFMUstate,
-    set_fmu_state: fmi2SetFMUstateTYPE = fmi2SetFMUstate,
-    free_fmu_state: fmi2FreeFMUstateTYPE = fmi2FreeFMUstate,
-    serialized_fmu_state_size: fmi2SerializedFMUstateSizeTYPE = fmi2SerializedFMUstateSize,
-    serialize_fmu_state: fmi2SerializeFMUstateTYPE = fmi2SerializeFMUstate,
-    deserialize_fmu_state: fmi2DeSerializeFMUstateTYPE = fmi2DeSerializeFMUstate,
-    get_directional_derivative: fmi2GetDirectionalDerivativeTYPE = fmi2GetDirectionalDerivative,
-    set_real_input_derivatives: fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives,
-    get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives,
-    do_step: fmi2DoStepTYPE = fmi2DoStep,
-    cancel_step: fmi2CancelStepTYPE = fmi2CancelStep,
-    get_status: fmi2GetStatusTYPE = fmi2GetStatus,
-    get_real_status: fmi2GetRealStatusTYPE = fmi2GetRealStatus,
-    get_integer_status: fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus,
-    get_boolean_status: fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus,
-    get_string_status: fmi2GetStringStatusTYPE = fmi2GetStringStatus,
+/// Every function of the FMI 2.0 common and Co-Simulation API, one row per function of the
+/// header, in its order.
+///
+/// `fmi2_api!(m)` expands to `m! { ; rows }` and `fmi2_api!(m, tokens…)` to
+/// `m! { tokens… ; rows }`, each row `field: nameTYPE = name(arguments) [-> result];`: the
+/// importer's field, the header's type name, the C name and its signature. This crate declares
+/// its `…TYPE` aliases and [`Functions`] from it; an exporter generates its functions from it.
+#[macro_export]
+macro_rules! fmi2_api {
+    ($m:path $(, $($pass:tt)*)?) => { $m! { $($($pass)*)?;
+        get_types_platform: fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform() -> *const c_char;
+        get_version: fmi2GetVersionTYPE = fmi2GetVersion() -> *const c_char;
+        set_debug_logging: fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging(c: fmi2Component,
+            logging_on: fmi2Boolean, n_categories: usize,
+            categories: *const fmi2String) -> fmi2Status;
+        instantiate: fmi2InstantiateTYPE = fmi2Instantiate(instance_name: fmi2String,
+            fmu_type: fmi2Type, fmu_guid: fmi2String, fmu_resource_location: fmi2String,
+            functions: *const fmi2CallbackFunctions, visible: fmi2Boolean,
+            logging_on: fmi2Boolean) -> fmi2Component;
+        free_instance: fmi2FreeInstanceTYPE = fmi2FreeInstance(c: fmi2Component);
+        setup_experiment: fmi2SetupExperimentTYPE = fmi2SetupExperiment(c: fmi2Component,
+            tolerance_defined: fmi2Boolean, tolerance: fmi2Real, start_time: fmi2Real,
+            stop_time_defined: fmi2Boolean, stop_time: fmi2Real) -> fmi2Status;
+        enter_initialization_mode: fmi2EnterInitializationModeTYPE = fmi2EnterInitializationMode(
+            c: fmi2Component) -> fmi2Status;
+        exit_initialization_mode: fmi2ExitInitializationModeTYPE = fmi2ExitInitializationMode(
+            c: fmi2Component) -> fmi2Status;
+        terminate: fmi2TerminateTYPE = fmi2Terminate(c: fmi2Component) -> fmi2Status;
+        reset: fmi2ResetTYPE = fmi2Reset(c: fmi2Component) -> fmi2Status;
+        get_real: fmi2GetRealTYPE = fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference,
+            nvr: usize, value: *mut fmi2Real) -> fmi2Status;
+        get_integer: fmi2GetIntegerTYPE = fmi2GetInteger(c: fmi2Component,
+            vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status;
+        get_boolean: fmi2GetBooleanTYPE = fmi2GetBoolean(c: fmi2Component,
+            vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status;
+        get_string: fmi2GetStringTYPE = fmi2GetString(c: fmi2Component,
+            vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status;
+        set_real: fmi2SetRealTYPE = fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference,
+            nvr: usize, value: *const fmi2Real) -> fmi2Status;
+        set_integer: fmi2SetIntegerTYPE = fmi2SetInteger(c: fmi2Component,
+            vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status;
+        set_boolean: fmi2SetBooleanTYPE = fmi2SetBoolean(c: fmi2Component,
+            vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status;
+        set_string: fmi2SetStringTYPE = fmi2SetString(c: fmi2Component,
+            vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status;
+        get_fmu_state: fmi2GetFMUstateTYPE = fmi2GetFMUstate(c: fmi2Component,
+            fmu_state: *mut fmi2FMUstate) -> fmi2Status;
+        set_fmu_state: fmi2SetFMUstateTYPE = fmi2SetFMUstate(c: fmi2Component,
+            fmu_state: fmi2FMUstate) -> fmi2Status;
+        free_fmu_state: fmi2FreeFMUstateTYPE = fmi2FreeFMUstate(c: fmi2Component,
+            fmu_state: *mut fmi2FMUstate) -> fmi2Status;
+        serialized_fmu_state_size: fmi2SerializedFMUstateSizeTYPE = fmi2SerializedFMUstateSize(
+            c: fmi2Component, fmu_state: fmi2FMUstate, size: *mut usize) -> fmi2Status;
+        serialize_fmu_state: fmi2SerializeFMUstateTYPE = fmi2SerializeFMUstate(c: fmi2Component,
+            fmu_state: fmi2FMUstate, serialized_state: *mut fmi2Byte, size: usize) -> fmi2Status;
+        deserialize_fmu_state: fmi2DeSerializeFMUstateTYPE = fmi2DeSerializeFMUstate(
+            c: fmi2Component, serialized_state: *const fmi2Byte, size: usize,
+            fmu_state: *mut fmi2FMUstate) -> fmi2Status;
+        get_directional_derivative: fmi2GetDirectionalDerivativeTYPE = fmi2GetDirectionalDerivative(
+            c: fmi2Component, v_unknown_ref: *const fmi2ValueReference, n_unknown: usize,
+            v_known_ref: *const fmi2ValueReference, n_known: usize, dv_known: *const fmi2Real,
+            dv_unknown: *mut fmi2Real) -> fmi2Status;
+        set_real_input_derivatives: fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives(
+            c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer,
+            value: *const fmi2Real) -> fmi2Status;
+        get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives(
+            c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer,
+            value: *mut fmi2Real) -> fmi2Status;
+        do_step: fmi2DoStepTYPE = fmi2DoStep(c: fmi2Component,
+            current_communication_point: fmi2Real, communication_step_size: fmi2Real,
+            no_set_fmu_state_prior_to_current_point: fmi2Boolean) -> fmi2Status;
+        cancel_step: fmi2CancelStepTYPE = fmi2CancelStep(c: fmi2Component) -> fmi2Status;
+        get_status: fmi2GetStatusTYPE = fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind,
+            value: *mut fmi2Status) -> fmi2Status;
+        get_real_status: fmi2GetRealStatusTYPE = fmi2GetRealStatus(c: fmi2Component,
+            s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status;
+        get_integer_status: fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus(c: fmi2Component,
+            s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status;
+        get_boolean_status: fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus(c: fmi2Component,
+            s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status;
+        get_string_status: fmi2GetStringStatusTYPE = fmi2GetStringStatus(c: fmi2Component,
+            s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;
+    } };
 }
+
+fmi2_api!(
+    function_table,
+    "FMI 2.0",
+    "the FMI 2.0 common and Co-Simulation API",
+    fmi2_table
+);

@@ -126,676 +126,256 @@ pub type fmi3LockPreemptionCallback = unsafe extern "C" fn();
 /// `fmi3UnlockPreemptionCallback` (Scheduled Execution).
 pub type fmi3UnlockPreemptionCallback = unsafe extern "C" fn();
 
-/// `fmi3GetVersion`.
-pub type fmi3GetVersionTYPE = unsafe extern "C" fn() -> *const c_char;
-
-/// `fmi3SetDebugLogging`.
-pub type fmi3SetDebugLoggingTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    logging_on: fmi3Boolean,
-    n_categories: usize,
-    categories: *const fmi3String,
-) -> fmi3Status;
-
-/// `fmi3InstantiateModelExchange`.
-pub type fmi3InstantiateModelExchangeTYPE = unsafe extern "C" fn(
-    instance_name: fmi3String,
-    instantiation_token: fmi3String,
-    resource_path: fmi3String,
-    visible: fmi3Boolean,
-    logging_on: fmi3Boolean,
-    instance_environment: fmi3InstanceEnvironment,
-    log_message: Option<fmi3LogMessageCallback>,
-) -> fmi3Instance;
-
-/// `fmi3InstantiateCoSimulation`.
-pub type fmi3InstantiateCoSimulationTYPE = unsafe extern "C" fn(
-    instance_name: fmi3String,
-    instantiation_token: fmi3String,
-    resource_path: fmi3String,
-    visible: fmi3Boolean,
-    logging_on: fmi3Boolean,
-    event_mode_used: fmi3Boolean,
-    early_return_allowed: fmi3Boolean,
-    required_intermediate_variables: *const fmi3ValueReference,
-    n_required_intermediate_variables: usize,
-    instance_environment: fmi3InstanceEnvironment,
-    log_message: Option<fmi3LogMessageCallback>,
-    intermediate_update: Option<fmi3IntermediateUpdateCallback>,
-) -> fmi3Instance;
-
-/// `fmi3InstantiateScheduledExecution`.
-pub type fmi3InstantiateScheduledExecutionTYPE = unsafe extern "C" fn(
-    instance_name: fmi3String,
-    instantiation_token: fmi3String,
-    resource_path: fmi3String,
-    visible: fmi3Boolean,
-    logging_on: fmi3Boolean,
-    instance_environment: fmi3InstanceEnvironment,
-    log_message: Option<fmi3LogMessageCallback>,
-    clock_update: Option<fmi3ClockUpdateCallback>,
-    lock_preemption: Option<fmi3LockPreemptionCallback>,
-    unlock_preemption: Option<fmi3UnlockPreemptionCallback>,
-) -> fmi3Instance;
-
-/// `fmi3FreeInstance`.
-pub type fmi3FreeInstanceTYPE = unsafe extern "C" fn(instance: fmi3Instance);
-
-/// `fmi3EnterInitializationMode`.
-pub type fmi3EnterInitializationModeTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    tolerance_defined: fmi3Boolean,
-    tolerance: fmi3Float64,
-    start_time: fmi3Float64,
-    stop_time_defined: fmi3Boolean,
-    stop_time: fmi3Float64,
-) -> fmi3Status;
-
-/// `fmi3ExitInitializationMode`.
-pub type fmi3ExitInitializationModeTYPE =
-    unsafe extern "C" fn(instance: fmi3Instance) -> fmi3Status;
-
-/// `fmi3EnterEventMode`.
-pub type fmi3EnterEventModeTYPE = unsafe extern "C" fn(instance: fmi3Instance) -> fmi3Status;
-
-/// `fmi3Terminate`.
-pub type fmi3TerminateTYPE = unsafe extern "C" fn(instance: fmi3Instance) -> fmi3Status;
-
-/// `fmi3Reset`.
-pub type fmi3ResetTYPE = unsafe extern "C" fn(instance: fmi3Instance) -> fmi3Status;
-
-/// `fmi3GetFloat32`.
-pub type fmi3GetFloat32TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3Float32,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetFloat64`.
-pub type fmi3GetFloat64TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3Float64,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetInt8`.
-pub type fmi3GetInt8TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3Int8,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetUInt8`.
-pub type fmi3GetUInt8TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3UInt8,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetInt16`.
-pub type fmi3GetInt16TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3Int16,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetUInt16`.
-pub type fmi3GetUInt16TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3UInt16,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetInt32`.
-pub type fmi3GetInt32TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3Int32,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetUInt32`.
-pub type fmi3GetUInt32TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3UInt32,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetInt64`.
-pub type fmi3GetInt64TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3Int64,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetUInt64`.
-pub type fmi3GetUInt64TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3UInt64,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetBoolean`.
-pub type fmi3GetBooleanTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3Boolean,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetString`.
-pub type fmi3GetStringTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3String,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetBinary`.
-pub type fmi3GetBinaryTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    value_sizes: *mut usize,
-    values: *mut fmi3Binary,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3GetClock`.
-pub type fmi3GetClockTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *mut fmi3Clock,
-) -> fmi3Status;
-
-/// `fmi3SetFloat32`.
-pub type fmi3SetFloat32TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3Float32,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetFloat64`.
-pub type fmi3SetFloat64TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3Float64,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetInt8`.
-pub type fmi3SetInt8TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3Int8,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetUInt8`.
-pub type fmi3SetUInt8TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3UInt8,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetInt16`.
-pub type fmi3SetInt16TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3Int16,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetUInt16`.
-pub type fmi3SetUInt16TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3UInt16,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetInt32`.
-pub type fmi3SetInt32TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3Int32,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetUInt32`.
-pub type fmi3SetUInt32TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3UInt32,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetInt64`.
-pub type fmi3SetInt64TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3Int64,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetUInt64`.
-pub type fmi3SetUInt64TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3UInt64,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetBoolean`.
-pub type fmi3SetBooleanTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3Boolean,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetString`.
-pub type fmi3SetStringTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3String,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetBinary`.
-pub type fmi3SetBinaryTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    value_sizes: *const usize,
-    values: *const fmi3Binary,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3SetClock`.
-pub type fmi3SetClockTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    values: *const fmi3Clock,
-) -> fmi3Status;
-
-/// `fmi3GetNumberOfVariableDependencies`.
-pub type fmi3GetNumberOfVariableDependenciesTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_reference: fmi3ValueReference,
-    n_dependencies: *mut usize,
-) -> fmi3Status;
-
-/// `fmi3GetVariableDependencies`.
-pub type fmi3GetVariableDependenciesTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    dependent: fmi3ValueReference,
-    element_indices_of_dependent: *mut usize,
-    independents: *mut fmi3ValueReference,
-    element_indices_of_independents: *mut usize,
-    dependency_kinds: *mut fmi3DependencyKind,
-    n_dependencies: usize,
-) -> fmi3Status;
-
-/// `fmi3GetFMUState`.
-pub type fmi3GetFMUStateTYPE =
-    unsafe extern "C" fn(instance: fmi3Instance, fmu_state: *mut fmi3FMUState) -> fmi3Status;
-
-/// `fmi3SetFMUState`.
-pub type fmi3SetFMUStateTYPE =
-    unsafe extern "C" fn(instance: fmi3Instance, fmu_state: fmi3FMUState) -> fmi3Status;
-
-/// `fmi3FreeFMUState`.
-pub type fmi3FreeFMUStateTYPE =
-    unsafe extern "C" fn(instance: fmi3Instance, fmu_state: *mut fmi3FMUState) -> fmi3Status;
-
-/// `fmi3SerializedFMUStateSize`.
-pub type fmi3SerializedFMUStateSizeTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    fmu_state: fmi3FMUState,
-    size: *mut usize,
-) -> fmi3Status;
-
-/// `fmi3SerializeFMUState`.
-pub type fmi3SerializeFMUStateTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    fmu_state: fmi3FMUState,
-    serialized_state: *mut fmi3Byte,
-    size: usize,
-) -> fmi3Status;
-
-/// `fmi3DeserializeFMUState`.
-pub type fmi3DeserializeFMUStateTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    serialized_state: *const fmi3Byte,
-    size: usize,
-    fmu_state: *mut fmi3FMUState,
-) -> fmi3Status;
-
-/// `fmi3GetDirectionalDerivative`.
-pub type fmi3GetDirectionalDerivativeTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    unknowns: *const fmi3ValueReference,
-    n_unknowns: usize,
-    knowns: *const fmi3ValueReference,
-    n_knowns: usize,
-    seed: *const fmi3Float64,
-    n_seed: usize,
-    sensitivity: *mut fmi3Float64,
-    n_sensitivity: usize,
-) -> fmi3Status;
-
-/// `fmi3GetAdjointDerivative`.
-pub type fmi3GetAdjointDerivativeTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    unknowns: *const fmi3ValueReference,
-    n_unknowns: usize,
-    knowns: *const fmi3ValueReference,
-    n_knowns: usize,
-    seed: *const fmi3Float64,
-    n_seed: usize,
-    sensitivity: *mut fmi3Float64,
-    n_sensitivity: usize,
-) -> fmi3Status;
-
-/// `fmi3EnterConfigurationMode`.
-pub type fmi3EnterConfigurationModeTYPE =
-    unsafe extern "C" fn(instance: fmi3Instance) -> fmi3Status;
-
-/// `fmi3ExitConfigurationMode`.
-pub type fmi3ExitConfigurationModeTYPE = unsafe extern "C" fn(instance: fmi3Instance) -> fmi3Status;
-
-/// `fmi3GetIntervalDecimal`.
-pub type fmi3GetIntervalDecimalTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    intervals: *mut fmi3Float64,
-    qualifiers: *mut fmi3IntervalQualifier,
-) -> fmi3Status;
-
-/// `fmi3GetIntervalFraction`.
-pub type fmi3GetIntervalFractionTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    counters: *mut fmi3UInt64,
-    resolutions: *mut fmi3UInt64,
-    qualifiers: *mut fmi3IntervalQualifier,
-) -> fmi3Status;
-
-/// `fmi3GetShiftDecimal`.
-pub type fmi3GetShiftDecimalTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    shifts: *mut fmi3Float64,
-) -> fmi3Status;
-
-/// `fmi3GetShiftFraction`.
-pub type fmi3GetShiftFractionTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    counters: *mut fmi3UInt64,
-    resolutions: *mut fmi3UInt64,
-) -> fmi3Status;
-
-/// `fmi3SetIntervalDecimal`.
-pub type fmi3SetIntervalDecimalTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    intervals: *const fmi3Float64,
-) -> fmi3Status;
-
-/// `fmi3SetIntervalFraction`.
-pub type fmi3SetIntervalFractionTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    counters: *const fmi3UInt64,
-    resolutions: *const fmi3UInt64,
-) -> fmi3Status;
-
-/// `fmi3SetShiftDecimal`.
-pub type fmi3SetShiftDecimalTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    shifts: *const fmi3Float64,
-) -> fmi3Status;
-
-/// `fmi3SetShiftFraction`.
-pub type fmi3SetShiftFractionTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    counters: *const fmi3UInt64,
-    resolutions: *const fmi3UInt64,
-) -> fmi3Status;
-
-/// `fmi3EvaluateDiscreteStates`.
-pub type fmi3EvaluateDiscreteStatesTYPE =
-    unsafe extern "C" fn(instance: fmi3Instance) -> fmi3Status;
-
-/// `fmi3UpdateDiscreteStates`.
-pub type fmi3UpdateDiscreteStatesTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    discrete_states_need_update: *mut fmi3Boolean,
-    terminate_simulation: *mut fmi3Boolean,
-    nominals_of_continuous_states_changed: *mut fmi3Boolean,
-    values_of_continuous_states_changed: *mut fmi3Boolean,
-    next_event_time_defined: *mut fmi3Boolean,
-    next_event_time: *mut fmi3Float64,
-) -> fmi3Status;
-
-/// `fmi3EnterContinuousTimeMode`.
-pub type fmi3EnterContinuousTimeModeTYPE =
-    unsafe extern "C" fn(instance: fmi3Instance) -> fmi3Status;
-
-/// `fmi3CompletedIntegratorStep`.
-pub type fmi3CompletedIntegratorStepTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    no_set_fmu_state_prior_to_current_point: fmi3Boolean,
-    enter_event_mode: *mut fmi3Boolean,
-    terminate_simulation: *mut fmi3Boolean,
-) -> fmi3Status;
-
-/// `fmi3SetTime`.
-pub type fmi3SetTimeTYPE =
-    unsafe extern "C" fn(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status;
-
-/// `fmi3SetContinuousStates`.
-pub type fmi3SetContinuousStatesTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    continuous_states: *const fmi3Float64,
-    n_continuous_states: usize,
-) -> fmi3Status;
-
-/// `fmi3GetContinuousStateDerivatives`.
-pub type fmi3GetContinuousStateDerivativesTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    derivatives: *mut fmi3Float64,
-    n_continuous_states: usize,
-) -> fmi3Status;
-
-/// `fmi3GetEventIndicators`.
-pub type fmi3GetEventIndicatorsTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    event_indicators: *mut fmi3Float64,
-    n_event_indicators: usize,
-) -> fmi3Status;
-
-/// `fmi3GetContinuousStates`.
-pub type fmi3GetContinuousStatesTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    continuous_states: *mut fmi3Float64,
-    n_continuous_states: usize,
-) -> fmi3Status;
-
-/// `fmi3GetNominalsOfContinuousStates`.
-pub type fmi3GetNominalsOfContinuousStatesTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    nominals: *mut fmi3Float64,
-    n_continuous_states: usize,
-) -> fmi3Status;
-
-/// `fmi3GetNumberOfEventIndicators`.
-pub type fmi3GetNumberOfEventIndicatorsTYPE =
-    unsafe extern "C" fn(instance: fmi3Instance, n_event_indicators: *mut usize) -> fmi3Status;
-
-/// `fmi3GetNumberOfContinuousStates`.
-pub type fmi3GetNumberOfContinuousStatesTYPE =
-    unsafe extern "C" fn(instance: fmi3Instance, n_continuous_states: *mut usize) -> fmi3Status;
-
-/// `fmi3EnterStepMode`.
-pub type fmi3EnterStepModeTYPE = unsafe extern "C" fn(instance: fmi3Instance) -> fmi3Status;
-
-/// `fmi3GetOutputDerivatives`.
-pub type fmi3GetOutputDerivativesTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    value_references: *const fmi3ValueReference,
-    n_value_references: usize,
-    orders: *const fmi3Int32,
-    values: *mut fmi3Float64,
-    n_values: usize,
-) -> fmi3Status;
-
-/// `fmi3DoStep`.
-pub type fmi3DoStepTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    current_communication_point: fmi3Float64,
-    communication_step_size: fmi3Float64,
-    no_set_fmu_state_prior_to_current_point: fmi3Boolean,
-    event_handling_needed: *mut fmi3Boolean,
-    terminate_simulation: *mut fmi3Boolean,
-    early_return: *mut fmi3Boolean,
-    last_successful_time: *mut fmi3Float64,
-) -> fmi3Status;
-
-/// `fmi3ActivateModelPartition`.
-pub type fmi3ActivateModelPartitionTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    clock_reference: fmi3ValueReference,
-    activation_time: fmi3Float64,
-) -> fmi3Status;
-
-function_table! {
-    "FMI 3.0", "the FMI 3.0 API (common, Model Exchange, Co-Simulation and Scheduled Execution)", fmi3_table;
-    get_version: fmi3GetVersionTYPE = fmi3GetVersion,
-    set_debug_logging: fmi3SetDebugLoggingTYPE = fmi3SetDebugLogging,
-    instantiate_model_exchange: fmi3InstantiateModelExchangeTYPE = fmi3InstantiateModelExchange,
-    instantiate_co_simulation: fmi3InstantiateCoSimulationTYPE = fmi3InstantiateCoSimulation,
-    instantiate_scheduled_execution: fmi3InstantiateScheduledExecutionTYPE = fmi3InstantiateScheduledExecution,
-    free_instance: fmi3FreeInstanceTYPE = fmi3FreeInstance,
-    enter_initialization_mode: fmi3EnterInitializationModeTYPE = fmi3EnterInitializationMode,
-    exit_initialization_mode: fmi3ExitInitializationModeTYPE = fmi3ExitInitializationMode,
-    enter_event_mode: fmi3EnterEventModeTYPE = fmi3EnterEventMode,
-    terminate: fmi3TerminateTYPE = fmi3Terminate,
-    reset: fmi3ResetTYPE = fmi3Reset,
-    get_float32: fmi3GetFloat32TYPE = fmi3GetFloat32,
-    get_float64: fmi3GetFloat64TYPE = fmi3GetFloat64,
-    get_int8: fmi3GetInt8TYPE = fmi3GetInt8,
-    get_uint8: fmi3GetUInt8TYPE = fmi3GetUInt8,
-    get_int16: fmi3GetInt16TYPE = fmi3GetInt16,
-    get_uint16: fmi3GetUInt16TYPE = fmi3GetUInt16,
-    get_int32: fmi3GetInt32TYPE = fmi3GetInt32,
-    get_uint32: fmi3GetUInt32TYPE = fmi3GetUInt32,
-    get_int64: fmi3GetInt64TYPE = fmi3GetInt64,
-    get_uint64: fmi3GetUInt64TYPE = fmi3GetUInt64,
-    get_boolean: fmi3GetBooleanTYPE = fmi3GetBoolean,
-    get_string: fmi3GetStringTYPE = fmi3GetString,
-    get_binary: fmi3GetBinaryTYPE = fmi3GetBinary,
-    get_clock: fmi3GetClockTYPE = fmi3GetClock,
-    set_float32: fmi3SetFloat32TYPE = fmi3SetFloat32,
-    set_float64: fmi3SetFloat64TYPE = fmi3SetFloat64,
-    set_int8: fmi3SetInt8TYPE = fmi3SetInt8,
-    set_uint8: fmi3SetUInt8TYPE = fmi3SetUInt8,
-    set_int16: fmi3SetInt16TYPE = fmi3SetInt16,
-    set_uint16: fmi3SetUInt16TYPE = fmi3SetUInt16,
-    set_int32: fmi3SetInt32TYPE = fmi3SetInt32,
-    set_uint32: fmi3SetUInt32TYPE = fmi3SetUInt32,
-    set_int64: fmi3SetInt64TYPE = fmi3SetInt64,
-    set_uint64: fmi3SetUInt64TYPE = fmi3SetUInt64,
-    set_boolean: fmi3SetBooleanTYPE = fmi3SetBoolean,
-    set_string: fmi3SetStringTYPE = fmi3SetString,
-    set_binary: fmi3SetBinaryTYPE = fmi3SetBinary,
-    set_clock: fmi3SetClockTYPE = fmi3SetClock,
-    get_number_of_variable_dependencies: fmi3GetNumberOfVariableDependenciesTYPE = fmi3GetNumberOfVariableDependencies,
-    get_variable_dependencies: fmi3GetVariableDependenciesTYPE = fmi3GetVariableDependencies,
-    get_fmu_state: fmi3GetFMUStateTYPE = fmi3GetFMUState,
-    set_fmu_state: fmi3SetFMUStateTYPE = fmi3SetFMUState,
-    free_fmu_state: fmi3FreeFMUStateTYPE = fmi3FreeFMUState,
-    serialized_fmu_state_size: fmi3SerializedFMUStateSizeTYPE = fmi3SerializedFMUStateSize,
-    serialize_fmu_state: fmi3SerializeFMUStateTYPE = fmi3SerializeFMUState,
-    deserialize_fmu_state: fmi3DeserializeFMUStateTYPE = fmi3DeserializeFMUState,
-    get_directional_derivative: fmi3GetDirectionalDerivativeTYPE = fmi3GetDirectionalDerivative,
-    get_adjoint_derivative: fmi3GetAdjointDerivativeTYPE = fmi3GetAdjointDerivative,
-    enter_configuration_mode: fmi3EnterConfigurationModeTYPE = fmi3EnterConfigurationMode,
-    exit_configuration_mode: fmi3ExitConfigurationModeTYPE = fmi3ExitConfigurationMode,
-    get_interval_decimal: fmi3GetIntervalDecimalTYPE = fmi3GetIntervalDecimal,
-    get_interval_fraction: fmi3GetIntervalFractionTYPE = fmi3GetIntervalFraction,
-    get_shift_decimal: fmi3GetShiftDecimalTYPE = fmi3GetShiftDecimal,
-    get_shift_fraction: fmi3GetShiftFractionTYPE = fmi3GetShiftFraction,
-    set_interval_decimal: fmi3SetIntervalDecimalTYPE = fmi3SetIntervalDecimal,
-    set_interval_fraction: fmi3SetIntervalFractionTYPE = fmi3SetIntervalFraction,
-    set_shift_decimal: fmi3SetShiftDecimalTYPE = fmi3SetShiftDecimal,
-    set_shift_fraction: fmi3SetShiftFractionTYPE = fmi3SetShiftFraction,
-    evaluate_discrete_states: fmi3EvaluateDiscreteStatesTYPE = fmi3EvaluateDiscreteStates,
-    update_discrete_states: fmi3UpdateDiscreteStatesTYPE = fmi3UpdateDiscreteStates,
-    enter_continuous_time_mode: fmi3EnterContinuousTimeModeTYPE = fmi3EnterContinuousTimeMode,
-    completed_integrator_step: fmi3CompletedIntegratorStepTYPE = fmi3CompletedIntegratorStep,
-    set_time: fmi3SetTimeTYPE = fmi3SetTime,
-    set_continuous_states: fmi3SetContinuousStatesTYPE = fmi3SetContinuousStates,
-    get_continuous_state_derivatives: fmi3GetContinuousStateDerivativesTYPE = fmi3GetContinuousStateDerivatives,
-    get_event_indicators: fmi3GetEventIndicatorsTYPE = fmi3GetEventIndicators,
-    get_continuous_states: fmi3GetContinuousStatesTYPE = fmi3GetContinuousStates,
-    get_nominals_of_continuous_states: fmi3GetNominalsOfContinuousStatesTYPE = fmi3GetNominalsOfContinuousStates,
-    get_number_of_event_indicators: fmi3GetNumberOfEventIndicatorsTYPE = fmi3GetNumberOfEventIndicators,
-    get_number_of_continuous_states: fmi3GetNumberOfContinuousStatesTYPE = fmi3GetNumberOfContinuousStates,
-    enter_step_mode: fmi3EnterStepModeTYPE = fmi3EnterStepMode,
-    get_output_derivatives: fmi3GetOutputDerivativesTYPE = fmi3GetOutputDerivatives,
-    do_step: fmi3DoStepTYPE = fmi3DoStep,
-    activate_model_partition: fmi3ActivateModelPartitionTYPE = fmi3ActivateModelPartition,
+/// Every function of the FMI 3.0 API (common, Model Exchange, Co-Simulation and Scheduled
+/// Execution), one row per function of the header, in its order.
+///
+/// `fmi3_api!(m)` expands to `m! { ; rows }` and `fmi3_api!(m, tokens…)` to
+/// `m! { tokens… ; rows }`, each row `field: nameTYPE = name(arguments) [-> result];`: the
+/// importer's field, the header's type name, the C name and its signature. This crate declares
+/// its `…TYPE` aliases and [`Functions`] from it; an exporter generates its functions from it.
+#[macro_export]
+macro_rules! fmi3_api {
+    ($m:path $(, $($pass:tt)*)?) => { $m! { $($($pass)*)?;
+        get_version: fmi3GetVersionTYPE = fmi3GetVersion() -> *const c_char;
+        set_debug_logging: fmi3SetDebugLoggingTYPE = fmi3SetDebugLogging(instance: fmi3Instance,
+            logging_on: fmi3Boolean, n_categories: usize,
+            categories: *const fmi3String) -> fmi3Status;
+        instantiate_model_exchange: fmi3InstantiateModelExchangeTYPE = fmi3InstantiateModelExchange(
+            instance_name: fmi3String, instantiation_token: fmi3String, resource_path: fmi3String,
+            visible: fmi3Boolean, logging_on: fmi3Boolean,
+            instance_environment: fmi3InstanceEnvironment,
+            log_message: Option<fmi3LogMessageCallback>) -> fmi3Instance;
+        instantiate_co_simulation: fmi3InstantiateCoSimulationTYPE = fmi3InstantiateCoSimulation(
+            instance_name: fmi3String, instantiation_token: fmi3String, resource_path: fmi3String,
+            visible: fmi3Boolean, logging_on: fmi3Boolean, event_mode_used: fmi3Boolean,
+            early_return_allowed: fmi3Boolean,
+            required_intermediate_variables: *const fmi3ValueReference,
+            n_required_intermediate_variables: usize, instance_environment: fmi3InstanceEnvironment,
+            log_message: Option<fmi3LogMessageCallback>,
+            intermediate_update: Option<fmi3IntermediateUpdateCallback>) -> fmi3Instance;
+        instantiate_scheduled_execution: fmi3InstantiateScheduledExecutionTYPE = fmi3InstantiateScheduledExecution(
+            instance_name: fmi3String, instantiation_token: fmi3String, resource_path: fmi3String,
+            visible: fmi3Boolean, logging_on: fmi3Boolean,
+            instance_environment: fmi3InstanceEnvironment,
+            log_message: Option<fmi3LogMessageCallback>,
+            clock_update: Option<fmi3ClockUpdateCallback>,
+            lock_preemption: Option<fmi3LockPreemptionCallback>,
+            unlock_preemption: Option<fmi3UnlockPreemptionCallback>) -> fmi3Instance;
+        free_instance: fmi3FreeInstanceTYPE = fmi3FreeInstance(instance: fmi3Instance);
+        enter_initialization_mode: fmi3EnterInitializationModeTYPE = fmi3EnterInitializationMode(
+            instance: fmi3Instance, tolerance_defined: fmi3Boolean, tolerance: fmi3Float64,
+            start_time: fmi3Float64, stop_time_defined: fmi3Boolean,
+            stop_time: fmi3Float64) -> fmi3Status;
+        exit_initialization_mode: fmi3ExitInitializationModeTYPE = fmi3ExitInitializationMode(
+            instance: fmi3Instance) -> fmi3Status;
+        enter_event_mode: fmi3EnterEventModeTYPE = fmi3EnterEventMode(
+            instance: fmi3Instance) -> fmi3Status;
+        terminate: fmi3TerminateTYPE = fmi3Terminate(instance: fmi3Instance) -> fmi3Status;
+        reset: fmi3ResetTYPE = fmi3Reset(instance: fmi3Instance) -> fmi3Status;
+        get_float32: fmi3GetFloat32TYPE = fmi3GetFloat32(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3Float32, n_values: usize) -> fmi3Status;
+        get_float64: fmi3GetFloat64TYPE = fmi3GetFloat64(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3Float64, n_values: usize) -> fmi3Status;
+        get_int8: fmi3GetInt8TYPE = fmi3GetInt8(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3Int8, n_values: usize) -> fmi3Status;
+        get_uint8: fmi3GetUInt8TYPE = fmi3GetUInt8(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3UInt8, n_values: usize) -> fmi3Status;
+        get_int16: fmi3GetInt16TYPE = fmi3GetInt16(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3Int16, n_values: usize) -> fmi3Status;
+        get_uint16: fmi3GetUInt16TYPE = fmi3GetUInt16(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3UInt16, n_values: usize) -> fmi3Status;
+        get_int32: fmi3GetInt32TYPE = fmi3GetInt32(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3Int32, n_values: usize) -> fmi3Status;
+        get_uint32: fmi3GetUInt32TYPE = fmi3GetUInt32(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3UInt32, n_values: usize) -> fmi3Status;
+        get_int64: fmi3GetInt64TYPE = fmi3GetInt64(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3Int64, n_values: usize) -> fmi3Status;
+        get_uint64: fmi3GetUInt64TYPE = fmi3GetUInt64(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3UInt64, n_values: usize) -> fmi3Status;
+        get_boolean: fmi3GetBooleanTYPE = fmi3GetBoolean(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3Boolean, n_values: usize) -> fmi3Status;
+        get_string: fmi3GetStringTYPE = fmi3GetString(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3String, n_values: usize) -> fmi3Status;
+        get_binary: fmi3GetBinaryTYPE = fmi3GetBinary(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            value_sizes: *mut usize, values: *mut fmi3Binary, n_values: usize) -> fmi3Status;
+        get_clock: fmi3GetClockTYPE = fmi3GetClock(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *mut fmi3Clock) -> fmi3Status;
+        set_float32: fmi3SetFloat32TYPE = fmi3SetFloat32(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3Float32, n_values: usize) -> fmi3Status;
+        set_float64: fmi3SetFloat64TYPE = fmi3SetFloat64(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3Float64, n_values: usize) -> fmi3Status;
+        set_int8: fmi3SetInt8TYPE = fmi3SetInt8(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3Int8, n_values: usize) -> fmi3Status;
+        set_uint8: fmi3SetUInt8TYPE = fmi3SetUInt8(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3UInt8, n_values: usize) -> fmi3Status;
+        set_int16: fmi3SetInt16TYPE = fmi3SetInt16(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3Int16, n_values: usize) -> fmi3Status;
+        set_uint16: fmi3SetUInt16TYPE = fmi3SetUInt16(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3UInt16, n_values: usize) -> fmi3Status;
+        set_int32: fmi3SetInt32TYPE = fmi3SetInt32(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3Int32, n_values: usize) -> fmi3Status;
+        set_uint32: fmi3SetUInt32TYPE = fmi3SetUInt32(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3UInt32, n_values: usize) -> fmi3Status;
+        set_int64: fmi3SetInt64TYPE = fmi3SetInt64(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3Int64, n_values: usize) -> fmi3Status;
+        set_uint64: fmi3SetUInt64TYPE = fmi3SetUInt64(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3UInt64, n_values: usize) -> fmi3Status;
+        set_boolean: fmi3SetBooleanTYPE = fmi3SetBoolean(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3Boolean, n_values: usize) -> fmi3Status;
+        set_string: fmi3SetStringTYPE = fmi3SetString(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3String, n_values: usize) -> fmi3Status;
+        set_binary: fmi3SetBinaryTYPE = fmi3SetBinary(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            value_sizes: *const usize, values: *const fmi3Binary, n_values: usize) -> fmi3Status;
+        set_clock: fmi3SetClockTYPE = fmi3SetClock(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            values: *const fmi3Clock) -> fmi3Status;
+        get_number_of_variable_dependencies: fmi3GetNumberOfVariableDependenciesTYPE = fmi3GetNumberOfVariableDependencies(
+            instance: fmi3Instance, value_reference: fmi3ValueReference,
+            n_dependencies: *mut usize) -> fmi3Status;
+        get_variable_dependencies: fmi3GetVariableDependenciesTYPE = fmi3GetVariableDependencies(
+            instance: fmi3Instance, dependent: fmi3ValueReference,
+            element_indices_of_dependent: *mut usize, independents: *mut fmi3ValueReference,
+            element_indices_of_independents: *mut usize, dependency_kinds: *mut fmi3DependencyKind,
+            n_dependencies: usize) -> fmi3Status;
+        get_fmu_state: fmi3GetFMUStateTYPE = fmi3GetFMUState(instance: fmi3Instance,
+            fmu_state: *mut fmi3FMUState) -> fmi3Status;
+        set_fmu_state: fmi3SetFMUStateTYPE = fmi3SetFMUState(instance: fmi3Instance,
+            fmu_state: fmi3FMUState) -> fmi3Status;
+        free_fmu_state: fmi3FreeFMUStateTYPE = fmi3FreeFMUState(instance: fmi3Instance,
+            fmu_state: *mut fmi3FMUState) -> fmi3Status;
+        serialized_fmu_state_size: fmi3SerializedFMUStateSizeTYPE = fmi3SerializedFMUStateSize(
+            instance: fmi3Instance, fmu_state: fmi3FMUState, size: *mut usize) -> fmi3Status;
+        serialize_fmu_state: fmi3SerializeFMUStateTYPE = fmi3SerializeFMUState(
+            instance: fmi3Instance, fmu_state: fmi3FMUState, serialized_state: *mut fmi3Byte,
+            size: usize) -> fmi3Status;
+        deserialize_fmu_state: fmi3DeserializeFMUStateTYPE = fmi3DeserializeFMUState(
+            instance: fmi3Instance, serialized_state: *const fmi3Byte, size: usize,
+            fmu_state: *mut fmi3FMUState) -> fmi3Status;
+        get_directional_derivative: fmi3GetDirectionalDerivativeTYPE = fmi3GetDirectionalDerivative(
+            instance: fmi3Instance, unknowns: *const fmi3ValueReference, n_unknowns: usize,
+            knowns: *const fmi3ValueReference, n_knowns: usize, seed: *const fmi3Float64,
+            n_seed: usize, sensitivity: *mut fmi3Float64, n_sensitivity: usize) -> fmi3Status;
+        get_adjoint_derivative: fmi3GetAdjointDerivativeTYPE = fmi3GetAdjointDerivative(
+            instance: fmi3Instance, unknowns: *const fmi3ValueReference, n_unknowns: usize,
+            knowns: *const fmi3ValueReference, n_knowns: usize, seed: *const fmi3Float64,
+            n_seed: usize, sensitivity: *mut fmi3Float64, n_sensitivity: usize) -> fmi3Status;
+        enter_configuration_mode: fmi3EnterConfigurationModeTYPE = fmi3EnterConfigurationMode(
+            instance: fmi3Instance) -> fmi3Status;
+        exit_configuration_mode: fmi3ExitConfigurationModeTYPE = fmi3ExitConfigurationMode(
+            instance: fmi3Instance) -> fmi3Status;
+        get_interval_decimal: fmi3GetIntervalDecimalTYPE = fmi3GetIntervalDecimal(
+            instance: fmi3Instance, value_references: *const fmi3ValueReference,
+            n_value_references: usize, intervals: *mut fmi3Float64,
+            qualifiers: *mut fmi3IntervalQualifier) -> fmi3Status;
+        get_interval_fraction: fmi3GetIntervalFractionTYPE = fmi3GetIntervalFraction(
+            instance: fmi3Instance, value_references: *const fmi3ValueReference,
+            n_value_references: usize, counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64,
+            qualifiers: *mut fmi3IntervalQualifier) -> fmi3Status;
+        get_shift_decimal: fmi3GetShiftDecimalTYPE = fmi3GetShiftDecimal(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            shifts: *mut fmi3Float64) -> fmi3Status;
+        get_shift_fraction: fmi3GetShiftFractionTYPE = fmi3GetShiftFraction(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64) -> fmi3Status;
+        set_interval_decimal: fmi3SetIntervalDecimalTYPE = fmi3SetIntervalDecimal(
+            instance: fmi3Instance, value_references: *const fmi3ValueReference,
+            n_value_references: usize, intervals: *const fmi3Float64) -> fmi3Status;
+        set_interval_fraction: fmi3SetIntervalFractionTYPE = fmi3SetIntervalFraction(
+            instance: fmi3Instance, value_references: *const fmi3ValueReference,
+            n_value_references: usize, counters: *const fmi3UInt64,
+            resolutions: *const fmi3UInt64) -> fmi3Status;
+        set_shift_decimal: fmi3SetShiftDecimalTYPE = fmi3SetShiftDecimal(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            shifts: *const fmi3Float64) -> fmi3Status;
+        set_shift_fraction: fmi3SetShiftFractionTYPE = fmi3SetShiftFraction(instance: fmi3Instance,
+            value_references: *const fmi3ValueReference, n_value_references: usize,
+            counters: *const fmi3UInt64, resolutions: *const fmi3UInt64) -> fmi3Status;
+        evaluate_discrete_states: fmi3EvaluateDiscreteStatesTYPE = fmi3EvaluateDiscreteStates(
+            instance: fmi3Instance) -> fmi3Status;
+        update_discrete_states: fmi3UpdateDiscreteStatesTYPE = fmi3UpdateDiscreteStates(
+            instance: fmi3Instance, discrete_states_need_update: *mut fmi3Boolean,
+            terminate_simulation: *mut fmi3Boolean,
+            nominals_of_continuous_states_changed: *mut fmi3Boolean,
+            values_of_continuous_states_changed: *mut fmi3Boolean,
+            next_event_time_defined: *mut fmi3Boolean,
+            next_event_time: *mut fmi3Float64) -> fmi3Status;
+        enter_continuous_time_mode: fmi3EnterContinuousTimeModeTYPE = fmi3EnterContinuousTimeMode(
+            instance: fmi3Instance) -> fmi3Status;
+        completed_integrator_step: fmi3CompletedIntegratorStepTYPE = fmi3CompletedIntegratorStep(
+            instance: fmi3Instance, no_set_fmu_state_prior_to_current_point: fmi3Boolean,
+            enter_event_mode: *mut fmi3Boolean,
+            terminate_simulation: *mut fmi3Boolean) -> fmi3Status;
+        set_time: fmi3SetTimeTYPE = fmi3SetTime(instance: fmi3Instance,
+            time: fmi3Float64) -> fmi3Status;
+        set_continuous_states: fmi3SetContinuousStatesTYPE = fmi3SetContinuousStates(
+            instance: fmi3Instance, continuous_states: *const fmi3Float64,
+            n_continuous_states: usize) -> fmi3Status;
+        get_continuous_state_derivatives: fmi3GetContinuousStateDerivativesTYPE = fmi3GetContinuousStateDerivatives(
+            instance: fmi3Instance, derivatives: *mut fmi3Float64,
+            n_continuous_states: usize) -> fmi3Status;
+        get_event_indicators: fmi3GetEventIndicatorsTYPE = fmi3GetEventIndicators(
+            instance: fmi3Instance, event_indicators: *mut fmi3Float64,
+            n_event_indicators: usize) -> fmi3Status;
+        get_continuous_states: fmi3GetContinuousStatesTYPE = fmi3GetContinuousStates(
+            instance: fmi3Instance, continuous_states: *mut fmi3Float64,
+            n_continuous_states: usize) -> fmi3Status;
+        get_nominals_of_continuous_states: fmi3GetNominalsOfContinuousStatesTYPE = fmi3GetNominalsOfContinuousStates(
+            instance: fmi3Instance, nominals: *mut fmi3Float64,
+            n_continuous_states: usize) -> fmi3Status;
+        get_number_of_event_indicators: fmi3GetNumberOfEventIndicatorsTYPE = fmi3GetNumberOfEventIndicators(
+            instance: fmi3Instance, n_event_indicators: *mut usize) -> fmi3Status;
+        get_number_of_continuous_states: fmi3GetNumberOfContinuousStatesTYPE = fmi3GetNumberOfContinuousStates(
+            instance: fmi3Instance, n_continuous_states: *mut usize) -> fmi3Status;
+        enter_step_mode: fmi3EnterStepModeTYPE = fmi3EnterStepMode(
+            instance: fmi3Instance) -> fmi3Status;
+        get_output_derivatives: fmi3GetOutputDerivativesTYPE = fmi3GetOutputDerivatives(
+            instance: fmi3Instance, value_references: *const fmi3ValueReference,
+            n_value_references: usize, orders: *const fmi3Int32, values: *mut fmi3Float64,
+            n_values: usize) -> fmi3Status;
+        do_step: fmi3DoStepTYPE = fmi3DoStep(instance: fmi3Instance,
+            current_communication_point: fmi3Float64, communication_step_size: fmi3Float64,
+            no_set_fmu_state_prior_to_current_point: fmi3Boolean,
+            event_handling_needed: *mut fmi3Boolean, terminate_simulation: *mut fmi3Boolean,
+            early_return: *mut fmi3Boolean, last_successful_time: *mut fmi3Float64) -> fmi3Status;
+        activate_model_partition: fmi3ActivateModelPartitionTYPE = fmi3ActivateModelPartition(
+            instance: fmi3Instance, clock_reference: fmi3ValueReference,
+            activation_time: fmi3Float64) -> fmi3Status;
+    } };
 }
+
+fmi3_api!(
+    function_table,
+    "FMI 3.0",
+    "the FMI 3.0 API (common, Model Exchange, Co-Simulation and Scheduled Execution)",
+    fmi3_table
+);
 
 #[cfg(test)]
 mod tests {

@@ -2,13 +2,19 @@
 //! pointers, the list of their C names and the lookup that fills the one from a library.
 
 /// `function_table!("FMI 2.0", "the FMI 2.0 common and Co-Simulation API", fmi2_table;
-/// field: TYPE = name, …)` declares `Functions`, `FUNCTION_NAMES` and `Functions::resolve` in
-/// the module that invokes it, for the version the first literal names, and the exported
-/// macro `fmi2_table!()`, the `Functions` of the functions of those names where it is
-/// invoked (an exporter's own, so that their signatures are checked against the standard's).
+/// rows…)`, given the rows of a version's list (`fmi2_api!`), declares each row's `…TYPE`,
+/// `Functions`, `FUNCTION_NAMES` and `Functions::resolve` in the module that invokes it, for
+/// the version the first literal names, and the exported macro `fmi2_table!()`, the
+/// `Functions` of the functions of those names where it is invoked (an exporter's own, so that
+/// their signatures are checked against the standard's).
 macro_rules! function_table {
     ($version:literal, $api:literal, $table:ident;
-        $($field:ident: $ty:ident = $name:ident,)*) => {
+        $($field:ident: $ty:ident = $name:ident ($($sig:tt)*) $(-> $ret:ty)?;)*) => {
+        $(
+            #[doc = concat!("`", stringify!($name), "`.")]
+            pub type $ty = unsafe extern "C" fn($($sig)*) $(-> $ret)?;
+        )*
+
         #[doc = concat!("Every function of ", $api, ", resolved from one shared library.")]
         ///
         /// Calling any of them is `unsafe`: the pointers are only as good as the FMU behind

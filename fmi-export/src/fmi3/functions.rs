@@ -1,6 +1,6 @@
 //! The Rust bodies of the FMI 3.0 API, with the header's argument types, each of the name
 //! of the C function [`export_fmi3!`](crate::export_fmi3) exports to forward to it. Most are
-//! generated here from the rows of [`__fmi3_api!`](crate::__fmi3_api) (by `__fmi3_body!`
+//! generated here from the rows of the version's list (`fmi3_api!` of `fmi-sys`, by `body!`
 //! below); the few that do not run on an instance (the version, the instantiation functions,
 //! fmi3FreeInstance) are written out. As in the FMI 2.0 layer they only turn C pointers into
 //! references and slices and call the instance, which checks and decides.
@@ -24,7 +24,7 @@ use super::state_machine::Call;
 use super::values::Dependencies;
 use super::*;
 use crate::assign::SetValues;
-use crate::boundary::{self, c_str, c_strings, panic_message, slice, slice_mut};
+use crate::boundary::{self, c_str, c_strings, on_instance, panic_message, slice, slice_mut};
 use crate::log::{LogSink, Logger};
 use crate::registry::{self, ModelEntry};
 use crate::status::Status;
@@ -49,83 +49,110 @@ unsafe fn with_instance(
     // SAFETY: by the module contract `instance` is NULL or came from
     // fmi3InstantiateCoSimulation, which made it with Box::into_raw of a Handle, and no other
     // call on it is running.
-    unsafe {
+    let status = unsafe {
         boundary::with_instance(
             instance.cast::<Handle>(),
             |i| body(i, call),
             |i, message| i.panicked(call, message),
         )
-    }
-    .into()
+    };
+    status.into()
 }
 
-/// The body of one row of [`__fmi3_api!`](crate::__fmi3_api): `with` runs the row's closure
-/// on the instance, `get`/`set` pass the values as the row's `Get`/`Set` kind or, for a type
-/// this FMU has no variables of, report the variable meant, `unsupported` answers with the
-/// reason the instance gives for the call; the other kinds are written out below.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __fmi3_body {
-    (safe $($row:tt)*) => {};
-    (plain $($row:tt)*) => {};
-    (models $($row:tt)*) => {};
-    (refused $name:ident ($($arg:ident: $ty:ty),*) -> $ret:ty { $($pass:ident),* }) => {
-        #[allow(unused_variables)]
+/// What the generated bodies answer, turned into the C status where they are exported.
+type Answer = Fmi3Status;
+
+/// The body of each function of the FMI 3.0 list (`fmi3_api!`), by its C name: its
+/// arguments after the instance bound to a tuple pattern and the core call on the instance
+/// ([`on_instance!`]). The last two arms take every other function on an instance: a getter
+/// or setter of a type this FMU has no variables of (it names the variable the master
+/// meant), or a function of a capability or interface this FMU declares absent (Model
+/// Exchange, Scheduled Execution, clocks, event mode, derivatives), which answers fmi3Error
+/// with the reason ([`AnyInstance::refuse`]). The functions that do not act on an instance
+/// are written out below; the Model Exchange and Scheduled Execution instantiations answer
+/// NULL and say why.
+macro_rules! body {
+    (; $($field:ident: $t:ident = $name:ident $sig:tt $(-> $ret:ty)?;)*) => {
+        $(body!($name $sig $(-> $ret)?);)*
+    };
+    (fmi3GetVersion $($written_out:tt)*) => {};
+    (fmi3InstantiateCoSimulation $($written_out:tt)*) => {};
+    (fmi3FreeInstance $($written_out:tt)*) => {};
+    (fmi3InstantiateModelExchange $($f:tt)*) => { body!(@refused fmi3InstantiateModelExchange $($f)*); };
+    (fmi3InstantiateScheduledExecution $($f:tt)*) => {
+        body!(@refused fmi3InstantiateScheduledExecution $($f)*);
+    };
+    (fmi3SetDebugLogging $($f:tt)*) => { on_instance!(fmi3SetDebugLogging $($f)*,
+        (on, n, categories) => |i, _| i.set_debug_logging(on, c_strings(categories, n).as_deref())); };
+    // The tolerance is for the FMU's own integrator; the models step with fixed schemes.
+    (fmi3EnterInitializationMode $($f:tt)*) => { on_instance!(fmi3EnterInitializationMode $($f)*,
+        (_, _, start, stop_defined, stop) => |i, _| i.enter_initialization_mode(start,
+            stop_defined.then_some(stop))); };
+    (fmi3ExitInitializationMode $($f:tt)*) => { on_instance!(fmi3ExitInitializationMode $($f)*,
+        () => |i, _| i.exit_initialization_mode()); };
+    (fmi3Terminate $($f:tt)*) => { on_instance!(fmi3Terminate $($f)*, () => |i, _| i.terminate()); };
+    (fmi3Reset $($f:tt)*) => { on_instance!(fmi3Reset $($f)*, () => |i, _| i.reset()); };
+    // The typed families of the tables' Float64, Int32, Boolean and String variables.
+    (fmi3GetFloat64 $($f:tt)*) => { body!(@get fmi3GetFloat64 $($f)*, Real); };
+    (fmi3GetInt32 $($f:tt)*) => { body!(@get fmi3GetInt32 $($f)*, Integer); };
+    (fmi3GetBoolean $($f:tt)*) => { body!(@get fmi3GetBoolean $($f)*, Boolean); };
+    (fmi3GetString $($f:tt)*) => { body!(@get fmi3GetString $($f)*, String); };
+    (fmi3SetFloat64 $($f:tt)*) => { body!(@set fmi3SetFloat64 $($f)*, Real); };
+    (fmi3SetInt32 $($f:tt)*) => { body!(@set fmi3SetInt32 $($f)*, Integer); };
+    // Read as bytes, so that any byte the master passes is a value to check, not UB.
+    (fmi3SetBoolean $($f:tt)*) => { body!(@set fmi3SetBoolean $($f)*, Boolean); };
+    (fmi3SetString $($f:tt)*) => { on_instance!(fmi3SetString $($f)*, (vr, nvr, values, n) =>
+        |i, call| i.set_values(call, slice(vr, nvr),
+            c_strings(values, n).as_deref().map(SetValues::String))); };
+    (fmi3GetNumberOfVariableDependencies $($f:tt)*) => {
+        on_instance!(fmi3GetNumberOfVariableDependencies $($f)*,
+            (vr, n) => |i, _| i.dependency_count(vr, n.as_mut()));
+    };
+    (fmi3GetVariableDependencies $($f:tt)*) => { on_instance!(fmi3GetVariableDependencies $($f)*,
+        (vr, a, b, c, d, n) => |i, _| i.dependencies(vr, dependencies(a, b, c, d, n))); };
+    (fmi3GetFMUState $($f:tt)*) => { on_instance!(fmi3GetFMUState $($f)*,
+        (state,) => |i, _| i.get_fmu_state(state.as_mut())); };
+    (fmi3SetFMUState $($f:tt)*) => { on_instance!(fmi3SetFMUState $($f)*,
+        (state,) => |i, _| i.set_fmu_state(state)); };
+    (fmi3FreeFMUState $($f:tt)*) => { on_instance!(fmi3FreeFMUState $($f)*,
+        (state,) => |i, _| i.free_fmu_state(state.as_mut())); };
+    (fmi3SerializedFMUStateSize $($f:tt)*) => { on_instance!(fmi3SerializedFMUStateSize $($f)*,
+        (state, size) => |i, _| i.serialized_fmu_state_size(state, size.as_mut())); };
+    (fmi3SerializeFMUState $($f:tt)*) => { on_instance!(fmi3SerializeFMUState $($f)*,
+        (state, bytes, size) => |i, _| i.serialize_fmu_state(state, slice_mut(bytes, size))); };
+    (fmi3DeserializeFMUState $($f:tt)*) => { on_instance!(fmi3DeserializeFMUState $($f)*,
+        (bytes, size, state) => |i, _| i.deserialize_fmu_state(slice(bytes, size),
+            state.as_mut())); };
+    (fmi3EnterConfigurationMode $($f:tt)*) => { on_instance!(fmi3EnterConfigurationMode $($f)*,
+        () => |i, _| i.enter_configuration_mode()); };
+    (fmi3ExitConfigurationMode $($f:tt)*) => { on_instance!(fmi3ExitConfigurationMode $($f)*,
+        () => |i, _| i.exit_configuration_mode()); };
+    (fmi3DoStep $($f:tt)*) => { on_instance!(fmi3DoStep $($f)*, (t, h, _, a, b, c, d) =>
+        |i, _| i.do_step(t, h, step_out(a, b, c, d))); };
+    (@get $name:ident $sig:tt -> $ret:ty, $kind:ident) => { on_instance!($name $sig -> $ret,
+        (vr, nvr, values, n) => |i, call| i.get_values(call, slice(vr, nvr),
+            slice_mut(values, n).map(GetValues::$kind))); };
+    // The cast is the identity but for Boolean, read as bytes.
+    (@set $name:ident $sig:tt -> $ret:ty, $kind:ident) => { on_instance!($name $sig -> $ret,
+        (vr, nvr, values, n) => |i, call| i.set_values(call, slice(vr, nvr),
+            slice(values.cast(), n).map(SetValues::$kind))); };
+    (@refused $name:ident ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
         pub unsafe fn $name($($arg: $ty),*) -> $ret {
+            let (name, _, _, _, logging_on, environment, logger, ..) = ($($arg,)*);
             // SAFETY: the module contract: the name is NULL or NUL-terminated.
-            unsafe { refuse_interface(stringify!($name), $($pass),*) }
+            unsafe { refuse_interface(stringify!($name), name, environment, logger, logging_on) }
         }
     };
-    (get $name:ident ($t:ty, $kind:ident) = $call:ident) => {
-        $crate::__fmi3_body!(with $name(instance: fmi3Instance,
-            value_references: *const fmi3ValueReference, n_value_references: usize,
-            values: *mut $t, n_values: usize) = $call {
-            |i, call| i.get_values(call, slice(value_references, n_value_references),
-                slice_mut(values, n_values).map(GetValues::$kind))
-        });
+    ($name:ident ($instance:ident: $it:ty, $vr:ident: *const fmi3ValueReference, $n:ident: usize
+        $(, $arg:ident: $ty:ty)*) -> $ret:ty) => {
+        on_instance!($name ($instance: $it, $vr: *const fmi3ValueReference, $n: usize
+            $(, $arg: $ty)*) -> $ret, (vr, n, ..) => |i, call| i.refuse(call, Some(slice(vr, n))));
     };
-    (set $name:ident ($t:ty, $kind:ident) = $call:ident) => {
-        $crate::__fmi3_body!(with $name(instance: fmi3Instance,
-            value_references: *const fmi3ValueReference, n_value_references: usize,
-            values: *const $t, n_values: usize) = $call {
-            // The cast is the identity but for Boolean, read as bytes.
-            |i, call| i.set_values(call, slice(value_references, n_value_references),
-                slice(values.cast(), n_values).map(SetValues::$kind))
-        });
-    };
-    (get $name:ident ($t:ty, $type_name:literal) = $call:ident) => {
-        $crate::__fmi3_body!(with $name(instance: fmi3Instance,
-            value_references: *const fmi3ValueReference, n_value_references: usize,
-            values: *mut $t, n_values: usize) = $call {
-            |i, call| i.other_type(call, $type_name, slice(value_references, n_value_references))
-        });
-    };
-    (set $name:ident ($t:ty, $type_name:literal) = $call:ident) => {
-        $crate::__fmi3_body!(with $name(instance: fmi3Instance,
-            value_references: *const fmi3ValueReference, n_value_references: usize,
-            values: *const $t, n_values: usize) = $call {
-            |i, call| i.other_type(call, $type_name, slice(value_references, n_value_references))
-        });
-    };
-    (unsupported $name:ident ($($arg:ident: $ty:ty),*) = $call:ident) => {
-        $crate::__fmi3_body!(with $name($($arg: $ty),*) = $call {
-            |i, call| i.unsupported(call)
-        });
-    };
-    (with $name:ident ($instance:ident: $it:ty $(, $arg:ident: $ty:ty)*) = $call:ident {
-        $body:expr
-    }) => {
-        #[allow(unused_variables)]
-        pub unsafe fn $name($instance: $it $(, $arg: $ty)*) -> Fmi3Status {
-            debug_assert_eq!(Call::$call.name(), stringify!($name), "a row names its Call");
-            // SAFETY: the module contract: the instance and the pointers come from a
-            // conforming master.
-            unsafe { with_instance($instance, Call::$call, $body) }
-        }
-    };
+    ($name:ident $sig:tt -> $ret:ty) => { on_instance!($name $sig -> $ret,
+        _ => |i, call| i.refuse(call, None)); };
 }
 
-crate::__fmi3_api!(__fmi3_body);
+fmi_sys::fmi3_api!(body);
 
 /// fmi3DoStep's out-arguments, or the name of the first that is NULL.
 #[inline]

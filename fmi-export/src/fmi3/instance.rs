@@ -40,6 +40,30 @@ pub(crate) trait AnyInstance: Values<State> + FmuStates + LifeCycle<Call = Call>
     /// for functions of the Co-Simulation state machine).
     fn unsupported(&mut self, call: Call) -> Status;
     fn do_step(&mut self, t: f64, h: f64, out: Result<StepOut<'_>, &'static str>) -> Status;
+
+    /// A function without a body of its own: a getter or setter of a type no variable of
+    /// this FMU has, given the value references the master passed (`vr`), or else a function
+    /// this FMU declares absent.
+    fn refuse(&mut self, call: Call, vr: Option<Option<&[u32]>>) -> Status {
+        match (vr, other_type(call)) {
+            (Some(vr), Some(type_name)) => self.other_type(call, type_name, vr),
+            _ => self.unsupported(call),
+        }
+    }
+}
+
+/// The type of a getter's or setter's family when no variable of the tables is of it (all
+/// but Float64, Int32, Boolean and String).
+fn other_type(call: Call) -> Option<&'static str> {
+    const OTHER_TYPES: [&str; 10] = [
+        "Float32", "Int8", "UInt8", "Int16", "UInt16", "UInt32", "Int64", "UInt64", "Binary",
+        "Clock",
+    ];
+    let name = call.name();
+    let t = name
+        .strip_prefix("fmi3Get")
+        .or_else(|| name.strip_prefix("fmi3Set"))?;
+    OTHER_TYPES.into_iter().find(|o| *o == t)
 }
 
 /// An FMI 3.0 instance: the core instance over the FMI 3.0 state machine.

@@ -14,7 +14,6 @@
 pub use fmi_sys::fmi3::*;
 
 mod describe;
-mod export;
 pub mod functions;
 mod instance;
 mod state_machine;
