@@ -3,6 +3,7 @@
 //! references and slices. Every function here is `unsafe` with the contract stated in the
 //! faces' `functions` modules: the pointers come from a master that keeps the FMI conventions.
 
+use crate::log::Logger;
 use crate::status::Status;
 use libc::{c_char, size_t};
 use std::any::Any;
@@ -48,6 +49,28 @@ pub(super) fn panic_message(payload: &(dyn Any + Send)) -> String {
         format!("panic: {s}")
     } else {
         "panic".to_string()
+    }
+}
+
+/// Runs an instantiation function's `body` with every panic caught, for either face: a panic
+/// answers NULL and is logged as Fatal to the logger `log` makes, if it makes one (itself
+/// caught: a second panic is dropped).
+pub(super) fn instantiating<T>(
+    function: &str,
+    body: impl FnOnce() -> *mut T,
+    log: impl FnOnce() -> Option<Logger>,
+) -> *mut T {
+    match catch_unwind(AssertUnwindSafe(body)) {
+        Ok(instance) => instance,
+        Err(payload) => {
+            let message = panic_message(payload.as_ref());
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                if let Some(log) = log() {
+                    log.fatal(&format!("{function}: internal error: {message}"));
+                }
+            }));
+            std::ptr::null_mut()
+        }
     }
 }
 
@@ -114,18 +137,28 @@ pub(super) unsafe fn c_strings<'a>(
 
 /// One body generated from a version's list of functions: `$name` with the list's arguments,
 /// the instance first. The other arguments are bound to `$args` (a tuple pattern, in the
-/// list's order) and `$body` runs on the instance as the call of the function's C name,
-/// through the invoking face's `with_instance` and `Call`; it answers the face's status
-/// enum (`Answer`), which the exported function turns into the C value ([`ToC`]).
+/// list's order) and `$body` runs on the instance ([`with_instance`]) as the call of the
+/// function's C name (the invoking face's `Call`, and its `Handle`, what the instance pointer
+/// points to); the exported function turns the status into the C value ([`ToC`]).
 macro_rules! on_instance {
     ($name:ident ($instance:ident: $it:ty $(, $arg:ident: $ty:ty)*) -> $ret:ty,
         $args:pat => |$i:ident, $call:tt| $body:expr) => {
-        pub unsafe fn $name($instance: $it $(, $arg: $ty)*) -> Answer {
+        pub unsafe fn $name($instance: $it $(, $arg: $ty)*) -> Status {
             const CALL: Call = Call::named(stringify!($name));
             let $args = ($($arg,)*);
-            // SAFETY: the module contract: the instance and the pointers come from a
-            // conforming master.
-            unsafe { with_instance($instance, CALL, |$i, $call| $body) }
+            // SAFETY: the module contract: the instance is NULL or was made by the face's
+            // instantiation function with Box::into_raw of a Handle, no other call on it is
+            // running, and the pointers come from a conforming master.
+            unsafe {
+                $crate::boundary::with_instance(
+                    $instance.cast::<Handle>(),
+                    |$i| {
+                        let $call = CALL;
+                        $body
+                    },
+                    |i, message| i.panicked(CALL, message),
+                )
+            }
         }
     };
 }
@@ -139,16 +172,10 @@ pub trait ToC {
     fn to_c(self) -> Self::C;
 }
 
-impl ToC for crate::types::Fmi2Status {
-    type C = fmi_sys::fmi2::fmi2Status;
-    fn to_c(self) -> Self::C {
-        self.raw()
-    }
-}
-
-impl ToC for crate::fmi3::Fmi3Status {
-    type C = fmi_sys::fmi3::fmi3Status;
-    fn to_c(self) -> Self::C {
+/// `fmi2Status` and `fmi3Status` are the same C values.
+impl ToC for Status {
+    type C = libc::c_int;
+    fn to_c(self) -> libc::c_int {
         self.raw()
     }
 }

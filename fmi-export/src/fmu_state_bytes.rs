@@ -24,8 +24,7 @@
 //! same as if they had been encoded at GetFMUstate.
 
 use super::hash::Fnv1a;
-use super::model::{FmuModel, ModelError};
-use std::fmt;
+use super::model::FmuModel;
 
 const MAGIC: &[u8; 8] = b"RHBFMUST";
 
@@ -141,89 +140,8 @@ impl<M: FmuModel, S: StateCode> Saved<M, S> {
     }
 }
 
-/// Why a saved or serialized FMU state is refused. The text (`Display`) is what the layer logs.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) enum StateError {
-    /// The `len` bytes end before the field `before`.
-    Truncated { len: usize, before: &'static str },
-    /// Too short to hold the checksum.
-    NoChecksum,
-    /// The bytes do not start with this format's tag.
-    UnknownTag,
-    /// Another version of the format.
-    Version { found: u32, expected: u32 },
-    /// A state of another model (its GUID).
-    NotThisModel { found: String, expected: String },
-    /// The field `what` is not a finite number.
-    NotFinite { what: &'static str },
-    /// The presence flag of the optional field `what` is neither 0 nor 1.
-    BadFlag { what: &'static str },
-    /// The model data's length does not fit in memory.
-    LengthTooLarge,
-    /// `count` bytes follow the checksum.
-    TrailingBytes { count: usize },
-    /// The checksum does not match the bytes.
-    Checksum,
-    /// The FMI state stored is not one this face saves a state in.
-    FmiStateCode { code: u8 },
-    /// The model refused its part of the state.
-    Model(ModelError),
-}
-
-impl fmt::Display for StateError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            StateError::Truncated { len, before } => {
-                write!(f, "truncated FMU state: {len} bytes end before the {before}")
-            }
-            StateError::NoChecksum => f.write_str("truncated FMU state: no checksum"),
-            StateError::UnknownTag => {
-                f.write_str("not an FMU state of this FMU (unknown format tag)")
-            }
-            StateError::Version { found, expected } => write!(
-                f,
-                "FMU state format version {found} is not supported (this build reads version {expected})"
-            ),
-            StateError::NotThisModel { found, expected } => write!(
-                f,
-                "the FMU state belongs to the model with GUID {found}, not to this model ({expected})"
-            ),
-            StateError::NotFinite { what } => {
-                write!(f, "corrupted FMU state: the {what} is not finite")
-            }
-            StateError::BadFlag { what } => {
-                write!(f, "corrupted FMU state: bad flag for the {what}")
-            }
-            StateError::LengthTooLarge => {
-                f.write_str("corrupted FMU state: model data length too large")
-            }
-            StateError::TrailingBytes { count } => write!(
-                f,
-                "corrupted FMU state: {count} bytes after the end of the state"
-            ),
-            StateError::Checksum => f.write_str("corrupted FMU state: checksum mismatch"),
-            StateError::FmiStateCode { code } => {
-                write!(f, "corrupted FMU state: invalid FMI state code {code}")
-            }
-            StateError::Model(e) => write!(f, "{e}"),
-        }
-    }
-}
-
-impl std::error::Error for StateError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            StateError::Model(e) => Some(e),
-            _ => None,
-        }
-    }
-}
-
-impl From<ModelError> for StateError {
-    fn from(e: ModelError) -> StateError {
-        StateError::Model(e)
-    }
-}
+/// Why a saved or serialized FMU state is refused: the text the layer logs.
+type Refusal = String;
 
 struct Cursor<'a> {
     bytes: &'a [u8],
@@ -231,7 +149,7 @@ struct Cursor<'a> {
 }
 
 impl<'a> Cursor<'a> {
-    fn take(&mut self, n: usize, what: &'static str) -> Result<&'a [u8], StateError> {
+    fn take(&mut self, n: usize, what: &'static str) -> Result<&'a [u8], Refusal> {
         let end = self
             .at
             .checked_add(n)
@@ -242,47 +160,47 @@ impl<'a> Cursor<'a> {
                 self.at = end;
                 Ok(slice)
             }
-            None => Err(StateError::Truncated {
-                len: self.bytes.len(),
-                before: what,
-            }),
+            None => Err(format!(
+                "truncated FMU state: {} bytes end before the {what}",
+                self.bytes.len()
+            )),
         }
     }
 
-    fn array<const N: usize>(&mut self, what: &'static str) -> Result<[u8; N], StateError> {
+    fn array<const N: usize>(&mut self, what: &'static str) -> Result<[u8; N], Refusal> {
         let mut a = [0u8; N];
         a.copy_from_slice(self.take(N, what)?);
         Ok(a)
     }
 
-    fn u8(&mut self, what: &'static str) -> Result<u8, StateError> {
+    fn u8(&mut self, what: &'static str) -> Result<u8, Refusal> {
         Ok(self.array::<1>(what)?[0])
     }
 
-    fn u32(&mut self, what: &'static str) -> Result<u32, StateError> {
+    fn u32(&mut self, what: &'static str) -> Result<u32, Refusal> {
         Ok(u32::from_le_bytes(self.array(what)?))
     }
 
-    fn u64(&mut self, what: &'static str) -> Result<u64, StateError> {
+    fn u64(&mut self, what: &'static str) -> Result<u64, Refusal> {
         Ok(u64::from_le_bytes(self.array(what)?))
     }
 
-    fn f64(&mut self, what: &'static str) -> Result<f64, StateError> {
+    fn f64(&mut self, what: &'static str) -> Result<f64, Refusal> {
         let v = f64::from_le_bytes(self.array(what)?);
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(StateError::NotFinite { what })
+            Err(format!("corrupted FMU state: the {what} is not finite"))
         }
     }
 
-    fn optional_f64(&mut self, what: &'static str) -> Result<Option<f64>, StateError> {
+    fn optional_f64(&mut self, what: &'static str) -> Result<Option<f64>, Refusal> {
         let flag = self.u8(what)?;
         let v = self.f64(what)?;
         match flag {
             0 => Ok(None),
             1 => Ok(Some(v)),
-            _ => Err(StateError::BadFlag { what }),
+            _ => Err(format!("corrupted FMU state: bad flag for the {what}")),
         }
     }
 }
@@ -293,45 +211,47 @@ impl<'a> Cursor<'a> {
 pub(crate) fn decode<'a, S: StateCode>(
     guid: &str,
     bytes: &'a [u8],
-) -> Result<(LayerState<S>, &'a [u8]), StateError> {
+) -> Result<(LayerState<S>, &'a [u8]), Refusal> {
     let mut c = Cursor { bytes, at: 0 };
     if c.take(MAGIC.len(), "format tag")? != MAGIC {
-        return Err(StateError::UnknownTag);
+        return Err("not an FMU state of this FMU (unknown format tag)".into());
     }
     let version = c.u32("format version")?;
     if version != FORMAT_VERSION {
-        return Err(StateError::Version {
-            found: version,
-            expected: FORMAT_VERSION,
-        });
+        return Err(format!(
+            "FMU state format version {version} is not supported (this build reads version \
+             {FORMAT_VERSION})"
+        ));
     }
     let guid_len = c.u32("model GUID")? as usize;
     let stored_guid = c.take(guid_len, "model GUID")?;
     if stored_guid != guid.as_bytes() {
-        return Err(StateError::NotThisModel {
-            found: String::from_utf8_lossy(stored_guid).into_owned(),
-            expected: guid.to_string(),
-        });
+        return Err(format!(
+            "the FMU state belongs to the model with GUID {}, not to this model ({guid})",
+            String::from_utf8_lossy(stored_guid)
+        ));
     }
-    let body_end = bytes.len().checked_sub(8).ok_or(StateError::NoChecksum)?;
+    let body_end = (bytes.len().checked_sub(8)).ok_or("truncated FMU state: no checksum")?;
     let code = c.u8("FMI state")?;
     let start_time = c.f64("start time")?;
     let time = c.f64("current time")?;
     let stop_time = c.optional_f64("stop time")?;
     let step_size = c.optional_f64("step size")?;
-    let model_len =
-        usize::try_from(c.u64("model data length")?).map_err(|_| StateError::LengthTooLarge)?;
+    let model_len = usize::try_from(c.u64("model data length")?)
+        .map_err(|_| "corrupted FMU state: model data length too large")?;
     let model = c.take(model_len, "end of the model data")?;
     let stored_sum = c.u64("checksum")?;
     if c.at != bytes.len() {
-        return Err(StateError::TrailingBytes {
-            count: bytes.len() - c.at,
-        });
+        return Err(format!(
+            "corrupted FMU state: {} bytes after the end of the state",
+            bytes.len() - c.at
+        ));
     }
     if checksum(&bytes[..body_end]) != stored_sum {
-        return Err(StateError::Checksum);
+        return Err("corrupted FMU state: checksum mismatch".into());
     }
-    let fmi_state = S::from_code(code).ok_or(StateError::FmiStateCode { code })?;
+    let fmi_state = S::from_code(code)
+        .ok_or_else(|| format!("corrupted FMU state: invalid FMI state code {code}"))?;
     let layer = LayerState {
         fmi_state,
         start_time,

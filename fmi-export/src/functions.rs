@@ -1,8 +1,8 @@
 //! The Rust bodies of the FMI 2.0 common and Co-Simulation API, with the header's argument
 //! types, each of the name of the C function [`export_fmi2!`](crate::export_fmi2) exports to
-//! forward to it. Most are generated here from the rows of the version's list (`fmi2_api!` of `fmi-sys`)
-//! (by `body!` below); the few that do not run on an instance (the platform, the
-//! version, fmi2Instantiate, fmi2FreeInstance) are written out. They only turn C pointers into
+//! forward to it. Most are generated here from the rows of the version's list (`fmi2_api!`
+//! of `fmi-sys`, by `body!` below); the few that do not run on an instance (the platform,
+//! the version, fmi2Instantiate, fmi2FreeInstance) are written out. They only turn C pointers into
 //! Rust references and slices and call the instance; all checks and decisions live in
 //! `instance.rs` and its siblings.
 //!
@@ -21,44 +21,19 @@
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
 use super::assign::SetValues;
-use super::boundary::{self, c_strings, on_instance, panic_message, slice, slice_mut};
+use super::boundary::{self, c_strings, on_instance, slice, slice_mut};
 use super::instance::{AnyInstance, StatusOut};
 use super::instantiate::{instantiate, logger_from};
 use super::registry::ModelEntry;
 use super::state_machine::Call;
 use super::status::Status;
-use super::types::Fmi2Status;
 use super::values::GetValues;
 use fmi_sys::fmi2::*;
 use libc::{c_char, c_int};
-use std::panic::catch_unwind;
-use std::ptr;
 
 /// What an `fmi2Component` points to: a box of a box, because a `dyn` pointer is two words
 /// and `fmi2Component` is one.
 type Handle = Box<dyn AnyInstance>;
-
-/// Runs `body` on the instance behind `c` ([`boundary::with_instance`]) as `call`, which it is
-/// handed too, and answers an fmi2Status.
-unsafe fn with_instance(
-    c: fmi2Component,
-    call: Call,
-    body: impl FnOnce(&mut dyn AnyInstance, Call) -> Status,
-) -> Fmi2Status {
-    // SAFETY: by the module contract `c` is NULL or came from fmi2Instantiate, which made it
-    // with Box::into_raw of a Handle, and no other call on this instance is running.
-    let status = unsafe {
-        boundary::with_instance(
-            c.cast::<Handle>(),
-            |i| body(i, call),
-            |i, message| i.panicked(call, message),
-        )
-    };
-    status.into()
-}
-
-/// What the generated bodies answer, turned into the C status where they are exported.
-type Answer = Fmi2Status;
 
 /// The body of each function of the FMI 2.0 list (`fmi2_api!`), by its C name: its
 /// arguments after the instance bound to a tuple pattern and the core call on the instance
@@ -85,7 +60,9 @@ macro_rules! body {
         $($f)*, () => |i, _| i.enter_initialization_mode()); };
     (fmi2ExitInitializationMode $($f:tt)*) => { on_instance!(fmi2ExitInitializationMode
         $($f)*, () => |i, _| i.exit_initialization_mode()); };
-    (fmi2Terminate $($f:tt)*) => { on_instance!(fmi2Terminate $($f)*, () => |i, _| i.terminate()); };
+    (fmi2Terminate $($f:tt)*) => {
+        on_instance!(fmi2Terminate $($f)*, () => |i, _| i.terminate());
+    };
     (fmi2Reset $($f:tt)*) => { on_instance!(fmi2Reset $($f)*, () => |i, _| i.reset()); };
     (fmi2GetReal $($f:tt)*) => { body!(@get fmi2GetReal $($f)*, Real); };
     (fmi2GetInteger $($f:tt)*) => { body!(@get fmi2GetInteger $($f)*, Integer); };
@@ -110,7 +87,9 @@ macro_rules! body {
     (fmi2DeSerializeFMUstate $($f:tt)*) => { on_instance!(fmi2DeSerializeFMUstate $($f)*,
         (bytes, size, state) => |i, _| i.deserialize_fmu_state(slice(bytes.cast::<u8>(), size),
             state.as_mut())); };
-    (fmi2DoStep $($f:tt)*) => { on_instance!(fmi2DoStep $($f)*, (t, h, _) => |i, _| i.do_step(t, h)); };
+    (fmi2DoStep $($f:tt)*) => {
+        on_instance!(fmi2DoStep $($f)*, (t, h, _) => |i, _| i.do_step(t, h));
+    };
     (fmi2GetStatus $($f:tt)*) => { on_instance!(fmi2GetStatus $($f)*,
         (s, value) => |i, call| i.get_status(call, s, StatusOut::Status(value.as_mut()))); };
     (fmi2GetRealStatus $($f:tt)*) => { on_instance!(fmi2GetRealStatus $($f)*,
@@ -155,31 +134,23 @@ pub unsafe fn fmi2Instantiate(
     models: &'static [ModelEntry],
 ) -> fmi2Component {
     let logging_on = loggingOn != fmi2False;
-    // SAFETY: the module contract: the strings and the callback struct are NULL or valid.
-    let outcome = catch_unwind(|| unsafe {
-        instantiate(
-            instanceName,
-            fmuType,
-            fmuGUID,
-            fmuResourceLocation,
-            functions,
-            logging_on,
-            models,
-        )
-    });
-    match outcome {
-        Ok(c) => c,
-        Err(payload) => {
-            let message = panic_message(payload.as_ref());
-            let _ = catch_unwind(|| {
-                // SAFETY: as for `instantiate` above.
-                if let Some(log) = unsafe { logger_from(instanceName, functions, logging_on) } {
-                    log.fatal(&format!("fmi2Instantiate: internal error: {message}"));
-                }
-            });
-            ptr::null_mut()
-        }
-    }
+    // SAFETY (both closures): the module contract: the strings and the callback struct are
+    // NULL or valid.
+    boundary::instantiating(
+        "fmi2Instantiate",
+        || unsafe {
+            instantiate(
+                instanceName,
+                fmuType,
+                fmuGUID,
+                fmuResourceLocation,
+                functions,
+                logging_on,
+                models,
+            )
+        },
+        || unsafe { logger_from(instanceName, functions, logging_on) },
+    )
 }
 
 pub unsafe fn fmi2FreeInstance(c: fmi2Component) {

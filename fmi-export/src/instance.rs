@@ -1,7 +1,6 @@
 //! The FMI 2.0 face of an instance: the core instance (`instance_core.rs`) over the FMI 2.0
 //! state machine (`state_machine.rs`), and the calls only FMI 2.0 has or answers its own way
-//! (fmi2SetupExperiment, initialization without arguments, fmi2Get*Status, its unsupported
-//! functions). Value access lives in `values.rs`; the FMU-state calls and the shared life
+//! (fmi2SetupExperiment, initialization without arguments, fmi2Get*Status). Value access lives in `values.rs`; the FMU-state calls and the shared life
 //! cycle are the core's (`fmu_state_api.rs`, `instance_core.rs`).
 //!
 //! Error policy: every call answered fmi2Error puts the instance in the `Error` state (see
@@ -37,8 +36,6 @@ pub(crate) enum StatusOut<'a> {
 pub(crate) trait AnyInstance: Values<FmiState> + FmuStates + LifeCycle<Call = Call> {
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status;
     fn enter_initialization_mode(&mut self) -> Status;
-    /// Directional derivatives, input/output derivatives, asynchronous steps.
-    fn unsupported(&mut self, call: Call) -> Status;
     fn do_step(&mut self, t: f64, h: f64) -> Status;
     fn get_status(&mut self, call: Call, kind: c_int, out: StatusOut<'_>) -> Status;
 }
@@ -60,31 +57,6 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
             return Status::Error;
         }
         self.initialize()
-    }
-
-    fn unsupported(&mut self, call: Call) -> Status {
-        if !self.enter(call) {
-            return Status::Error;
-        }
-        let why = match call {
-            Call::GetDirectionalDerivative => {
-                "not supported: this FMU provides no directional derivatives \
-                 (providesDirectionalDerivative = false)"
-            }
-            Call::SetRealInputDerivatives => {
-                "not supported: this FMU cannot interpolate inputs (canInterpolateInputs = false)"
-            }
-            Call::GetRealOutputDerivatives => {
-                "not supported: this FMU provides no output derivatives \
-                 (maxOutputDerivativeOrder = 0)"
-            }
-            Call::CancelStep => {
-                "not supported: steps are synchronous, there is nothing to cancel \
-                 (canRunAsynchronuously = false)"
-            }
-            _ => "not supported by this FMU",
-        };
-        self.fail(call, why)
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Status {

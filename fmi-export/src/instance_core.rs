@@ -38,6 +38,9 @@ pub(crate) trait LifeCycle {
     fn may_free(&mut self) -> bool;
     /// A panic escaped the model: log it and refuse everything but freeing the instance.
     fn panicked(&mut self, call: Self::Call, message: &str);
+    /// A function this FMU declares absent: an error with the reason the state machine's
+    /// table gives, after the state check if some state allows the call.
+    fn unsupported(&mut self, call: Self::Call) -> Status;
 }
 
 /// One instance of the model `M` under the state machine `S` of one FMI version.
@@ -306,6 +309,17 @@ impl<M: FmuModel, S: Machine> LifeCycle for Instance<M, S> {
 
     fn may_free(&mut self) -> bool {
         self.enter(S::CALLS.free_instance)
+    }
+
+    fn unsupported(&mut self, call: S::Call) -> Status {
+        let why = S::absent(call);
+        if let (Some(why), false) = (why, S::allowed_somewhere(call)) {
+            return self.fail(call, why);
+        }
+        if !self.enter(call) {
+            return Status::Error;
+        }
+        self.fail(call, why.unwrap_or("not supported by this FMU"))
     }
 
     fn panicked(&mut self, call: S::Call, message: &str) {

@@ -28,7 +28,7 @@ impl LogSink for Fmi2Log {
             (self.callback)(
                 self.environment,
                 instance_name.as_ptr(),
-                Fmi2Status::from(status).raw(),
+                status.raw(),
                 category.as_ptr(),
                 c"%s".as_ptr(),
                 message.as_ptr(),
@@ -79,12 +79,6 @@ pub(super) unsafe fn instantiate(
     // SAFETY: logger_from succeeded, so `functions` is non-NULL; the struct is copied, since
     // the importer need not keep it alive.
     let callbacks = unsafe { *functions };
-    // SAFETY: NULL or NUL-terminated (contract), as for every string below.
-    match unsafe { c_str(instance_name) } {
-        None => return refuse("instanceName is NULL"),
-        Some(n) if n.to_string_lossy().trim().is_empty() => return refuse("instanceName is empty"),
-        Some(_) => {}
-    }
     if callbacks.allocate_memory.is_none() || callbacks.free_memory.is_none() {
         return refuse("functions->allocateMemory and functions->freeMemory must not be NULL");
     }
@@ -95,12 +89,8 @@ pub(super) unsafe fn instantiate(
             refuse(&format!("unknown fmuType {fmu_type}"))
         };
     }
-    // SAFETY: as above.
-    let Some(guid) = (unsafe { c_str(guid) }) else {
-        return refuse("fmuGUID is NULL");
-    };
-    let guid = guid.to_string_lossy();
-    let entry = match registry::find(models, "GUID", &guid) {
+    // SAFETY: NULL or NUL-terminated (contract), as for every string below.
+    let entry = match unsafe { registry::pick(models, instance_name, ("fmuGUID", "GUID"), guid) } {
         Ok(entry) => entry,
         Err(message) => return refuse(&message),
     };

@@ -23,6 +23,12 @@ pub(crate) trait Table: Copy + Eq + 'static {
     fn state_name(self) -> &'static str;
     fn call_name(call: Self::Call) -> &'static str;
     fn allowed(call: Self::Call, state: Self) -> bool;
+    /// Why this FMU does not support `call`, for a function of a capability or an interface
+    /// type it declares absent.
+    fn absent(call: Self::Call) -> Option<&'static str>;
+    /// Whether some state allows `call`; a call no state allows and that has a reason
+    /// ([`Table::absent`]) is refused with it in every state, before the state check.
+    fn allowed_somewhere(call: Self::Call) -> bool;
 }
 
 /// What the core needs of a version's state machine; implemented by its state type.
@@ -78,7 +84,7 @@ pub(crate) trait Machine: Table + StateCode {
 
     /// Checks `bytes` as a state of `M` saved by this version.
     fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState<Self>, &[u8]), String> {
-        fmu_state_bytes::decode(&Self::identity::<M>(), bytes).map_err(|e| e.to_string())
+        fmu_state_bytes::decode(&Self::identity::<M>(), bytes)
     }
 }
 
@@ -99,7 +105,9 @@ pub(crate) struct Calls<C> {
 
 /// Declares a version's state machine from its table: the state enum (one bit constant per
 /// state, for the masks), and the call enum with one row per call, the states it is allowed
-/// in. A call's C name is the version's prefix and its variant (`fmi3` + `DoStep`). Both enums
+/// in, and for a function of a capability or an interface type the FMU declares absent
+/// (`Call [REASON] => states`) why it is not supported. A call's C name is the version's
+/// prefix and its variant (`fmi3` + `DoStep`). Both enums
 /// get `ALL` (the tests walk the matrix), `name()`, and `Call::allowed_in`; the state type
 /// implements [`Table`].
 macro_rules! state_machine {
@@ -107,7 +115,7 @@ macro_rules! state_machine {
         $(#[$state_meta:meta])*
         states $State:ident { $($(#[$one_state_meta:meta])* $state:ident = $BIT:ident,)+ }
         $(#[$call_meta:meta])*
-        calls $Call:ident($prefix:literal) { $($call:ident => $mask:expr,)+ }
+        calls $Call:ident($prefix:literal) { $($call:ident $([$why:expr])? => $mask:expr,)+ }
     ) => {
         $(#[$state_meta])*
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -153,7 +161,7 @@ macro_rules! state_machine {
             pub(crate) const fn named(name: &str) -> $Call {
                 let mut i = 0;
                 while i < Self::ALL.len() {
-                    if $crate::machine::same(Self::ALL[i].name(), name) {
+                    if ::fmi_sys::str_eq(Self::ALL[i].name(), name) {
                         return Self::ALL[i];
                     }
                     i += 1;
@@ -175,6 +183,12 @@ macro_rules! state_machine {
             pub(crate) fn allowed_in(self, state: $State) -> bool {
                 self.mask() & state.bit() != 0
             }
+
+            pub(crate) fn absent(self) -> Option<&'static str> {
+                match self {
+                    $($Call::$call => None $(.or(Some($why)))?,)+
+                }
+            }
         }
 
         impl $crate::machine::Table for $State {
@@ -193,23 +207,15 @@ macro_rules! state_machine {
             fn allowed(call: $Call, state: $State) -> bool {
                 call.allowed_in(state)
             }
+
+            fn absent(call: $Call) -> Option<&'static str> {
+                call.absent()
+            }
+
+            fn allowed_somewhere(call: $Call) -> bool {
+                call.mask() != 0
+            }
         }
     };
 }
 pub(crate) use state_machine;
-
-/// `a == b`, in a `const fn`.
-pub(crate) const fn same(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    if a.len() != b.len() {
-        return false;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        if a[i] != b[i] {
-            return false;
-        }
-        i += 1;
-    }
-    true
-}

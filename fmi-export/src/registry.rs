@@ -3,11 +3,13 @@
 //! fmi2Instantiate picks the model by the GUID the importer read from the archive's
 //! modelDescription.xml.
 
+use super::boundary::c_str;
 use super::describe::{self, DescribeError};
 use super::instance::{AnyInstance, Instance};
 use super::log::Logger;
 use super::model::{FmuModel, ModelError};
 use super::terminals::{self, TerminalGroup};
+use libc::c_char;
 use std::path::PathBuf;
 
 type TerminalsAndIcons = fn(&[TerminalGroup]) -> Result<Vec<(String, Vec<u8>)>, String>;
@@ -110,14 +112,33 @@ impl ModelEntry {
     }
 }
 
-/// The model of `models` whose GUID is `guid`; else why not, naming the models there are
-/// (`what` is how the version calls the GUID).
-pub(crate) fn find(
+/// The checks both versions make of an instantiation's instance name and token (the argument
+/// `argument`), and the model the token (`what`: the version's word for the GUID) picks; `Err`
+/// is the message to log.
+///
+/// # Safety
+///
+/// `instance_name` and `token` are NULL or NUL-terminated.
+pub(crate) unsafe fn pick(
     models: &'static [ModelEntry],
-    what: &str,
-    guid: &str,
+    instance_name: *const c_char,
+    (argument, what): (&str, &str),
+    token: *const c_char,
 ) -> Result<&'static ModelEntry, String> {
-    if let Some(entry) = models.iter().find(|m| m.guid() == guid) {
+    // SAFETY: by this function's contract.
+    match unsafe { c_str(instance_name) } {
+        None => return Err("instanceName is NULL".into()),
+        Some(n) if n.to_string_lossy().trim().is_empty() => {
+            return Err("instanceName is empty".into())
+        }
+        Some(_) => {}
+    }
+    // SAFETY: as above.
+    let Some(token) = (unsafe { c_str(token) }) else {
+        return Err(format!("{argument} is NULL"));
+    };
+    let token = token.to_string_lossy();
+    if let Some(entry) = models.iter().find(|m| m.guid() == token) {
         return Ok(entry);
     }
     let known: Vec<String> = models
@@ -130,6 +151,6 @@ pub(crate) fn find(
         known.join(", ")
     };
     Err(format!(
-        "unknown {what} {guid}; the models of this binary are: {known}"
+        "unknown {what} {token}; the models of this binary are: {known}"
     ))
 }

@@ -64,11 +64,11 @@ state_machine! {
         SerializedFMUstateSize => ANY_BUT_BUSY | ERROR,
         SerializeFMUstate => ANY_BUT_BUSY | ERROR,
         DeSerializeFMUstate => ANY_BUT_BUSY | ERROR,
-        GetDirectionalDerivative => GETTABLE,
-        SetRealInputDerivatives => INST | INIT | DONE,
-        GetRealOutputDerivatives => DONE | FAILED | CANCELED | TERM | ERROR,
+        GetDirectionalDerivative [NO_DIRECTIONAL_DERIVATIVES] => GETTABLE,
+        SetRealInputDerivatives [NO_INPUT_INTERPOLATION] => INST | INIT | DONE,
+        GetRealOutputDerivatives [NO_OUTPUT_DERIVATIVES] => DONE | FAILED | CANCELED | TERM | ERROR,
         DoStep => DONE,
-        CancelStep => BUSY,
+        CancelStep [SYNCHRONOUS] => BUSY,
         GetStatus => STATUS,
         GetRealStatus => STATUS,
         GetIntegerStatus => STATUS,
@@ -81,6 +81,16 @@ const ANY_BUT_BUSY: u16 = INST | INIT | DONE | FAILED | CANCELED | TERM;
 /// Where values (and directional derivatives) can be read.
 const GETTABLE: u16 = INIT | DONE | FAILED | CANCELED | TERM | ERROR;
 const STATUS: u16 = DONE | BUSY | FAILED | TERM;
+
+// Why the functions of the capabilities this FMU declares absent are not supported.
+const NO_DIRECTIONAL_DERIVATIVES: &str = "not supported: this FMU provides no directional \
+     derivatives (providesDirectionalDerivative = false)";
+const NO_INPUT_INTERPOLATION: &str =
+    "not supported: this FMU cannot interpolate inputs (canInterpolateInputs = false)";
+const NO_OUTPUT_DERIVATIVES: &str =
+    "not supported: this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)";
+const SYNCHRONOUS: &str = "not supported: steps are synchronous, there is nothing to cancel \
+     (canRunAsynchronuously = false)";
 
 impl StateCode for FmiState {
     /// The state's place in the matrix; the format's table of codes is this one.

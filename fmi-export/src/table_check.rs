@@ -29,14 +29,6 @@ impl VariableProblems {
     pub fn contains(&self, text: &str) -> bool {
         self.problems.iter().any(|p| p.message.contains(text))
     }
-
-    /// The problems that concern `variable`.
-    pub fn of(&self, variable: &str) -> impl Iterator<Item = &Problem> + '_ {
-        let variable = variable.to_string();
-        self.problems
-            .iter()
-            .filter(move |p| p.variable == Some(variable.as_str()))
-    }
 }
 
 impl fmt::Display for VariableProblems {

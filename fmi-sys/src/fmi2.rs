@@ -169,7 +169,8 @@ macro_rules! fmi2_api {
         set_real_input_derivatives: fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives(
             c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer,
             value: *const fmi2Real) -> fmi2Status;
-        get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives(
+        get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE
+            = fmi2GetRealOutputDerivatives(
             c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer,
             value: *mut fmi2Real) -> fmi2Status;
         do_step: fmi2DoStepTYPE = fmi2DoStep(c: fmi2Component,

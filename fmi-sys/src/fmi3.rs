@@ -153,7 +153,8 @@ macro_rules! fmi3_api {
             n_required_intermediate_variables: usize, instance_environment: fmi3InstanceEnvironment,
             log_message: Option<fmi3LogMessageCallback>,
             intermediate_update: Option<fmi3IntermediateUpdateCallback>) -> fmi3Instance;
-        instantiate_scheduled_execution: fmi3InstantiateScheduledExecutionTYPE = fmi3InstantiateScheduledExecution(
+        instantiate_scheduled_execution: fmi3InstantiateScheduledExecutionTYPE
+            = fmi3InstantiateScheduledExecution(
             instance_name: fmi3String, instantiation_token: fmi3String, resource_path: fmi3String,
             visible: fmi3Boolean, logging_on: fmi3Boolean,
             instance_environment: fmi3InstanceEnvironment,
@@ -256,7 +257,8 @@ macro_rules! fmi3_api {
         set_clock: fmi3SetClockTYPE = fmi3SetClock(instance: fmi3Instance,
             value_references: *const fmi3ValueReference, n_value_references: usize,
             values: *const fmi3Clock) -> fmi3Status;
-        get_number_of_variable_dependencies: fmi3GetNumberOfVariableDependenciesTYPE = fmi3GetNumberOfVariableDependencies(
+        get_number_of_variable_dependencies: fmi3GetNumberOfVariableDependenciesTYPE
+            = fmi3GetNumberOfVariableDependencies(
             instance: fmi3Instance, value_reference: fmi3ValueReference,
             n_dependencies: *mut usize) -> fmi3Status;
         get_variable_dependencies: fmi3GetVariableDependenciesTYPE = fmi3GetVariableDependencies(
@@ -337,7 +339,8 @@ macro_rules! fmi3_api {
         set_continuous_states: fmi3SetContinuousStatesTYPE = fmi3SetContinuousStates(
             instance: fmi3Instance, continuous_states: *const fmi3Float64,
             n_continuous_states: usize) -> fmi3Status;
-        get_continuous_state_derivatives: fmi3GetContinuousStateDerivativesTYPE = fmi3GetContinuousStateDerivatives(
+        get_continuous_state_derivatives: fmi3GetContinuousStateDerivativesTYPE
+            = fmi3GetContinuousStateDerivatives(
             instance: fmi3Instance, derivatives: *mut fmi3Float64,
             n_continuous_states: usize) -> fmi3Status;
         get_event_indicators: fmi3GetEventIndicatorsTYPE = fmi3GetEventIndicators(
@@ -346,12 +349,15 @@ macro_rules! fmi3_api {
         get_continuous_states: fmi3GetContinuousStatesTYPE = fmi3GetContinuousStates(
             instance: fmi3Instance, continuous_states: *mut fmi3Float64,
             n_continuous_states: usize) -> fmi3Status;
-        get_nominals_of_continuous_states: fmi3GetNominalsOfContinuousStatesTYPE = fmi3GetNominalsOfContinuousStates(
+        get_nominals_of_continuous_states: fmi3GetNominalsOfContinuousStatesTYPE
+            = fmi3GetNominalsOfContinuousStates(
             instance: fmi3Instance, nominals: *mut fmi3Float64,
             n_continuous_states: usize) -> fmi3Status;
-        get_number_of_event_indicators: fmi3GetNumberOfEventIndicatorsTYPE = fmi3GetNumberOfEventIndicators(
+        get_number_of_event_indicators: fmi3GetNumberOfEventIndicatorsTYPE
+            = fmi3GetNumberOfEventIndicators(
             instance: fmi3Instance, n_event_indicators: *mut usize) -> fmi3Status;
-        get_number_of_continuous_states: fmi3GetNumberOfContinuousStatesTYPE = fmi3GetNumberOfContinuousStates(
+        get_number_of_continuous_states: fmi3GetNumberOfContinuousStatesTYPE
+            = fmi3GetNumberOfContinuousStates(
             instance: fmi3Instance, n_continuous_states: *mut usize) -> fmi3Status;
         enter_step_mode: fmi3EnterStepModeTYPE = fmi3EnterStepMode(
             instance: fmi3Instance) -> fmi3Status;

@@ -15,3 +15,21 @@ mod status;
 
 pub use keywords::{Causality, Initial, UnknownKeyword, VarType, Variability};
 pub use status::Status;
+
+/// `a == b` in a `const fn`, which `str` does not offer: for the tables looked up at compile
+/// time (the platforms here, an exporter's calls by their C names).
+#[doc(hidden)]
+pub const fn str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}

@@ -132,27 +132,14 @@ pub const PLATFORMS: &[Platform] = &[
     },
 ];
 
-const fn same(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    if a.len() != b.len() {
-        return false;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        if a[i] != b[i] {
-            return false;
-        }
-        i += 1;
-    }
-    true
-}
-
 /// The row of the platform this program was built for, if it is one of [`PLATFORMS`].
 pub const fn host() -> Option<&'static Platform> {
     let mut i = 0;
     while i < PLATFORMS.len() {
         let p = &PLATFORMS[i];
-        if same(p.arch, std::env::consts::ARCH) && same(p.os.rust_name(), std::env::consts::OS) {
+        if crate::str_eq(p.arch, std::env::consts::ARCH)
+            && crate::str_eq(p.os.rust_name(), std::env::consts::OS)
+        {
             return Some(p);
         }
         i += 1;

@@ -24,7 +24,7 @@ use super::state_machine::Call;
 use super::values::Dependencies;
 use super::*;
 use crate::assign::SetValues;
-use crate::boundary::{self, c_str, c_strings, on_instance, panic_message, slice, slice_mut};
+use crate::boundary::{self, c_str, c_strings, on_instance, slice, slice_mut};
 use crate::log::{LogSink, Logger};
 use crate::registry::{self, ModelEntry};
 use crate::status::Status;
@@ -38,29 +38,6 @@ use std::rc::Rc;
 
 /// What an `fmi3Instance` points to: a box of a box, as in the FMI 2.0 layer.
 type Handle = Box<dyn AnyInstance>;
-
-/// Runs `body` on the instance behind `instance` ([`boundary::with_instance`]) as `call`,
-/// which it is handed too, and answers an fmi3Status.
-unsafe fn with_instance(
-    instance: fmi3Instance,
-    call: Call,
-    body: impl FnOnce(&mut dyn AnyInstance, Call) -> Status,
-) -> Fmi3Status {
-    // SAFETY: by the module contract `instance` is NULL or came from
-    // fmi3InstantiateCoSimulation, which made it with Box::into_raw of a Handle, and no other
-    // call on it is running.
-    let status = unsafe {
-        boundary::with_instance(
-            instance.cast::<Handle>(),
-            |i| body(i, call),
-            |i, message| i.panicked(call, message),
-        )
-    };
-    status.into()
-}
-
-/// What the generated bodies answer, turned into the C status where they are exported.
-type Answer = Fmi3Status;
 
 /// The body of each function of the FMI 3.0 list (`fmi3_api!`), by its C name: its
 /// arguments after the instance bound to a tuple pattern and the core call on the instance
@@ -78,19 +55,24 @@ macro_rules! body {
     (fmi3GetVersion $($written_out:tt)*) => {};
     (fmi3InstantiateCoSimulation $($written_out:tt)*) => {};
     (fmi3FreeInstance $($written_out:tt)*) => {};
-    (fmi3InstantiateModelExchange $($f:tt)*) => { body!(@refused fmi3InstantiateModelExchange $($f)*); };
+    (fmi3InstantiateModelExchange $($f:tt)*) => {
+        body!(@refused fmi3InstantiateModelExchange $($f)*);
+    };
     (fmi3InstantiateScheduledExecution $($f:tt)*) => {
         body!(@refused fmi3InstantiateScheduledExecution $($f)*);
     };
     (fmi3SetDebugLogging $($f:tt)*) => { on_instance!(fmi3SetDebugLogging $($f)*,
-        (on, n, categories) => |i, _| i.set_debug_logging(on, c_strings(categories, n).as_deref())); };
+        (on, n, categories) => |i, _| i.set_debug_logging(on,
+            c_strings(categories, n).as_deref())); };
     // The tolerance is for the FMU's own integrator; the models step with fixed schemes.
     (fmi3EnterInitializationMode $($f:tt)*) => { on_instance!(fmi3EnterInitializationMode $($f)*,
         (_, _, start, stop_defined, stop) => |i, _| i.enter_initialization_mode(start,
             stop_defined.then_some(stop))); };
     (fmi3ExitInitializationMode $($f:tt)*) => { on_instance!(fmi3ExitInitializationMode $($f)*,
         () => |i, _| i.exit_initialization_mode()); };
-    (fmi3Terminate $($f:tt)*) => { on_instance!(fmi3Terminate $($f)*, () => |i, _| i.terminate()); };
+    (fmi3Terminate $($f:tt)*) => {
+        on_instance!(fmi3Terminate $($f)*, () => |i, _| i.terminate());
+    };
     (fmi3Reset $($f:tt)*) => { on_instance!(fmi3Reset $($f)*, () => |i, _| i.reset()); };
     // The typed families of the tables' Float64, Int32, Boolean and String variables.
     (fmi3GetFloat64 $($f:tt)*) => { body!(@get fmi3GetFloat64 $($f)*, Real); };
@@ -234,7 +216,7 @@ impl LogSink for Fmi3Log {
         unsafe {
             (self.callback)(
                 self.environment,
-                Fmi3Status::from(status).raw(),
+                status.raw(),
                 category.as_ptr(),
                 message.as_ptr(),
             );
@@ -261,26 +243,18 @@ unsafe fn logger(
 }
 
 unsafe fn instantiate(
+    log: Logger,
     instance_name: fmi3String,
     token: fmi3String,
     resource_path: fmi3String,
-    logging_on: bool,
     event_mode_used: bool,
     n_required_intermediate_variables: usize,
-    log: Logger,
     models: &'static [ModelEntry],
 ) -> fmi3Instance {
     let refuse = |message: &str| {
         log.error(&format!("fmi3InstantiateCoSimulation: {message}"));
         ptr::null_mut()
     };
-    let _ = logging_on;
-    // SAFETY: NULL or NUL-terminated (contract), as for every string below.
-    match unsafe { c_str(instance_name) } {
-        None => return refuse("instanceName is NULL"),
-        Some(n) if n.to_string_lossy().trim().is_empty() => return refuse("instanceName is empty"),
-        Some(_) => {}
-    }
     if event_mode_used {
         return refuse(
             "eventModeUsed = true, but this FMU has no event mode (hasEventMode = false)",
@@ -292,12 +266,15 @@ unsafe fn instantiate(
              updates (providesIntermediateUpdate = false)",
         );
     }
-    // SAFETY: as above.
-    let Some(token) = (unsafe { c_str(token) }) else {
-        return refuse("instantiationToken is NULL");
-    };
-    let token = token.to_string_lossy();
-    let entry = match registry::find(models, "instantiationToken", &token) {
+    // SAFETY: NULL or NUL-terminated (contract), as for every string below.
+    let entry = match unsafe {
+        registry::pick(
+            models,
+            instance_name,
+            ("instantiationToken", "instantiationToken"),
+            token,
+        )
+    } {
         Ok(entry) => entry,
         Err(message) => return refuse(&message),
     };
@@ -342,37 +319,23 @@ pub unsafe fn fmi3InstantiateCoSimulation(
     _intermediate_update: Option<fmi3IntermediateUpdateCallback>,
     models: &'static [ModelEntry],
 ) -> fmi3Instance {
-    let outcome = catch_unwind(|| {
-        // SAFETY: the module contract: the strings are NULL or valid.
-        unsafe {
-            let log = logger(instance_name, instance_environment, log_message, logging_on);
+    // SAFETY (all three): the module contract: the strings are NULL or valid.
+    let log = || unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
+    boundary::instantiating(
+        "fmi3InstantiateCoSimulation",
+        || unsafe {
             instantiate(
+                log(),
                 instance_name,
                 instantiation_token,
                 resource_path,
-                logging_on,
                 event_mode_used,
                 n_required_intermediate_variables,
-                log,
                 models,
             )
-        }
-    });
-    match outcome {
-        Ok(instance) => instance,
-        Err(payload) => {
-            let message = panic_message(payload.as_ref());
-            let _ = catch_unwind(|| {
-                // SAFETY: as above.
-                let log =
-                    unsafe { logger(instance_name, instance_environment, log_message, logging_on) };
-                log.fatal(&format!(
-                    "fmi3InstantiateCoSimulation: internal error: {message}"
-                ));
-            });
-            ptr::null_mut()
-        }
-    }
+        },
+        || Some(log()),
+    )
 }
 
 /// fmi3InstantiateModelExchange and fmi3InstantiateScheduledExecution: NULL, and why.

@@ -8,7 +8,7 @@
 //! and no refused call changes a value, the time or the model.
 
 use super::state_machine::{Call, State};
-use super::values::Dependencies;
+use super::values::Fmi3Values;
 use crate::fmu_state_api::FmuStates;
 use crate::instance_core::LifeCycle;
 use crate::model::FmuModel;
@@ -27,18 +27,12 @@ pub(crate) struct StepOut<'a> {
 /// life-cycle functions are its supertraits. `None` and `Err` arguments stand for NULL
 /// pointers the master passed where something was needed, which the instance reports after
 /// its state check.
-pub(crate) trait AnyInstance: Values<State> + FmuStates + LifeCycle<Call = Call> {
+pub(crate) trait AnyInstance:
+    Values<State> + Fmi3Values + FmuStates + LifeCycle<Call = Call>
+{
     fn enter_initialization_mode(&mut self, start_time: f64, stop_time: Option<f64>) -> Status;
     fn enter_configuration_mode(&mut self) -> Status;
     fn exit_configuration_mode(&mut self) -> Status;
-    /// A getter or setter of a type no variable of this FMU has (Float32, Int8 … UInt64 but
-    /// Int32, Binary, Clock): fmi3Error naming the type and the variables asked for.
-    fn other_type(&mut self, call: Call, type_name: &str, vr: Option<&[u32]>) -> Status;
-    fn dependency_count(&mut self, vr: u32, out: Option<&mut usize>) -> Status;
-    fn dependencies(&mut self, vr: u32, out: Result<Dependencies<'_>, &'static str>) -> Status;
-    /// A function this FMU declares absent: fmi3Error with the reason (after the state check
-    /// for functions of the Co-Simulation state machine).
-    fn unsupported(&mut self, call: Call) -> Status;
     fn do_step(&mut self, t: f64, h: f64, out: Result<StepOut<'_>, &'static str>) -> Status;
 
     /// A function without a body of its own: a getter or setter of a type no variable of
@@ -95,46 +89,6 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
         }
         self.state = State::Instantiated;
         Status::Ok
-    }
-
-    fn other_type(&mut self, call: Call, type_name: &str, vr: Option<&[u32]>) -> Status {
-        Instance::other_type(self, call, type_name, vr)
-    }
-
-    fn dependency_count(&mut self, vr: u32, out: Option<&mut usize>) -> Status {
-        Instance::dependency_count(self, vr, out)
-    }
-
-    fn dependencies(&mut self, vr: u32, out: Result<Dependencies<'_>, &'static str>) -> Status {
-        Instance::dependencies(self, vr, out)
-    }
-
-    fn unsupported(&mut self, call: Call) -> Status {
-        if let Some(why) = call.foreign() {
-            return self.fail(call, why);
-        }
-        if !self.enter(call) {
-            return Status::Error;
-        }
-        let why = match call {
-            Call::GetDirectionalDerivative => {
-                "not supported: this FMU provides no directional derivatives \
-                 (providesDirectionalDerivatives = false)"
-            }
-            Call::GetAdjointDerivative => {
-                "not supported: this FMU provides no adjoint derivatives \
-                 (providesAdjointDerivatives = false)"
-            }
-            Call::GetOutputDerivatives => {
-                "not supported: this FMU provides no output derivatives \
-                 (maxOutputDerivativeOrder = 0)"
-            }
-            Call::EnterEventMode => {
-                "not supported: this FMU has no event mode (hasEventMode = false)"
-            }
-            _ => "not supported by this FMU",
-        };
-        self.fail(call, why)
     }
 
     fn do_step(&mut self, t: f64, h: f64, out: Result<StepOut<'_>, &'static str>) -> Status {

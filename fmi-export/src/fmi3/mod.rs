@@ -25,33 +25,6 @@ pub(crate) mod tests;
 pub use describe::model_description;
 pub(crate) use instance::{AnyInstance, Instance};
 
-/// `fmi3Status`, as this face answers: the core's [`Status`](crate::status::Status) at the C
-/// boundary, passed out as its raw value ([`Fmi3Status::raw`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Fmi3Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-}
-
-impl Fmi3Status {
-    /// The C value (`fmi3OK` = 0 … `fmi3Fatal` = 4).
-    pub const fn raw(self) -> fmi3Status {
-        self as fmi3Status
-    }
-}
-
-impl From<crate::status::Status> for Fmi3Status {
-    fn from(status: crate::status::Status) -> Self {
-        use crate::status::Status;
-        match status {
-            Status::Ok => Fmi3Status::Ok,
-            Status::Warning => Fmi3Status::Warning,
-            Status::Discard => Fmi3Status::Discard,
-            Status::Error => Fmi3Status::Error,
-            Status::Fatal => Fmi3Status::Fatal,
-        }
-    }
-}
+/// `fmi3Status` as this face answers: the shared [`Status`](crate::status::Status), whose C
+/// values are FMI 3.0's ([`raw`](crate::status::Status::raw)).
+pub type Fmi3Status = crate::status::Status;

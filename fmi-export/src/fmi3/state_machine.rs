@@ -32,13 +32,13 @@ state_machine! {
     }
 
     /// Every FMI 3.0 function that acts on an instance, with the states it is allowed in
-    /// (none: refused in every state, see [`Call::foreign`]).
+    /// (none: refused in every state, with the reason in brackets where it has one).
     calls Call("fmi3") {
         SetDebugLogging => INST | CONF | INIT | STEP | TERM | ERROR,
         FreeInstance => INST | CONF | INIT | STEP | TERM | ERROR | FATAL,
         EnterInitializationMode => INST,
         ExitInitializationMode => INIT,
-        EnterEventMode => STEP,
+        EnterEventMode [NO_EVENT_MODE] => STEP,
         Terminate => STEP,
         Reset => INST | CONF | INIT | STEP | TERM | ERROR,
         GetFloat32 => GETTABLE,
@@ -77,34 +77,34 @@ state_machine! {
         SerializedFMUStateSize => INST | INIT | STEP | TERM | ERROR,
         SerializeFMUState => INST | INIT | STEP | TERM | ERROR,
         DeserializeFMUState => INST | INIT | STEP | TERM | ERROR,
-        GetDirectionalDerivative => GETTABLE,
-        GetAdjointDerivative => GETTABLE,
+        GetDirectionalDerivative [NO_DIRECTIONAL_DERIVATIVES] => GETTABLE,
+        GetAdjointDerivative [NO_ADJOINT_DERIVATIVES] => GETTABLE,
         EnterConfigurationMode => INST,
         ExitConfigurationMode => CONF,
-        GetIntervalDecimal => 0,
-        GetIntervalFraction => 0,
-        GetShiftDecimal => 0,
-        GetShiftFraction => 0,
-        SetIntervalDecimal => 0,
-        SetIntervalFraction => 0,
-        SetShiftDecimal => 0,
-        SetShiftFraction => 0,
-        EvaluateDiscreteStates => 0,
-        UpdateDiscreteStates => 0,
-        EnterContinuousTimeMode => 0,
-        CompletedIntegratorStep => 0,
-        SetTime => 0,
-        SetContinuousStates => 0,
-        GetContinuousStateDerivatives => 0,
-        GetEventIndicators => 0,
-        GetContinuousStates => 0,
-        GetNominalsOfContinuousStates => 0,
-        GetNumberOfEventIndicators => 0,
-        GetNumberOfContinuousStates => 0,
+        GetIntervalDecimal [NO_CLOCKS] => 0,
+        GetIntervalFraction [NO_CLOCKS] => 0,
+        GetShiftDecimal [NO_CLOCKS] => 0,
+        GetShiftFraction [NO_CLOCKS] => 0,
+        SetIntervalDecimal [NO_CLOCKS] => 0,
+        SetIntervalFraction [NO_CLOCKS] => 0,
+        SetShiftDecimal [NO_CLOCKS] => 0,
+        SetShiftFraction [NO_CLOCKS] => 0,
+        EvaluateDiscreteStates [NO_DISCRETE_STATES] => 0,
+        UpdateDiscreteStates [NO_DISCRETE_STATES] => 0,
+        EnterContinuousTimeMode [MODEL_EXCHANGE] => 0,
+        CompletedIntegratorStep [MODEL_EXCHANGE] => 0,
+        SetTime [MODEL_EXCHANGE] => 0,
+        SetContinuousStates [MODEL_EXCHANGE] => 0,
+        GetContinuousStateDerivatives [MODEL_EXCHANGE] => 0,
+        GetEventIndicators [MODEL_EXCHANGE] => 0,
+        GetContinuousStates [MODEL_EXCHANGE] => 0,
+        GetNominalsOfContinuousStates [MODEL_EXCHANGE] => 0,
+        GetNumberOfEventIndicators [MODEL_EXCHANGE] => 0,
+        GetNumberOfContinuousStates [MODEL_EXCHANGE] => 0,
         EnterStepMode => 0,
-        GetOutputDerivatives => STEP | TERM | ERROR,
+        GetOutputDerivatives [NO_OUTPUT_DERIVATIVES] => STEP | TERM | ERROR,
         DoStep => STEP,
-        ActivateModelPartition => 0,
+        ActivateModelPartition [SCHEDULED_EXECUTION] => 0,
     }
 }
 
@@ -113,45 +113,22 @@ const GETTABLE: u16 = INIT | STEP | TERM | ERROR;
 /// Where values can be set.
 const SETTABLE: u16 = INST | CONF | INIT | STEP;
 
-impl Call {
-    /// Functions of another interface type or of a capability this FMU declares absent
-    /// (clocks, discrete-state updates of event mode, Model Exchange, Scheduled Execution):
-    /// refused in every state, with the reason instead of "illegal call sequence".
-    pub(crate) fn foreign(self) -> Option<&'static str> {
-        match self {
-            Call::EnterContinuousTimeMode
-            | Call::CompletedIntegratorStep
-            | Call::SetTime
-            | Call::SetContinuousStates
-            | Call::GetContinuousStateDerivatives
-            | Call::GetEventIndicators
-            | Call::GetContinuousStates
-            | Call::GetNominalsOfContinuousStates
-            | Call::GetNumberOfEventIndicators
-            | Call::GetNumberOfContinuousStates => Some(
-                "not supported: a Model Exchange function, and this FMU implements \
-                 Co-Simulation only (no <ModelExchange> element)",
-            ),
-            Call::ActivateModelPartition => Some(
-                "not supported: a Scheduled Execution function, and this FMU implements \
-                 Co-Simulation only (no <ScheduledExecution> element)",
-            ),
-            Call::EvaluateDiscreteStates | Call::UpdateDiscreteStates => Some(
-                "not supported: this FMU has no event mode (hasEventMode = false) and no \
-                 clocks, so there are no discrete states to update",
-            ),
-            Call::GetIntervalDecimal
-            | Call::GetIntervalFraction
-            | Call::GetShiftDecimal
-            | Call::GetShiftFraction
-            | Call::SetIntervalDecimal
-            | Call::SetIntervalFraction
-            | Call::SetShiftDecimal
-            | Call::SetShiftFraction => Some("not supported: this FMU has no clocks"),
-            _ => None,
-        }
-    }
-}
+// Why the functions of the capabilities and interface types this FMU declares absent are not
+// supported; those no state allows are refused with it in every state.
+const MODEL_EXCHANGE: &str = "not supported: a Model Exchange function, and this FMU implements \
+     Co-Simulation only (no <ModelExchange> element)";
+const SCHEDULED_EXECUTION: &str = "not supported: a Scheduled Execution function, and this FMU \
+     implements Co-Simulation only (no <ScheduledExecution> element)";
+const NO_DISCRETE_STATES: &str = "not supported: this FMU has no event mode (hasEventMode = \
+     false) and no clocks, so there are no discrete states to update";
+const NO_CLOCKS: &str = "not supported: this FMU has no clocks";
+const NO_EVENT_MODE: &str = "not supported: this FMU has no event mode (hasEventMode = false)";
+const NO_DIRECTIONAL_DERIVATIVES: &str = "not supported: this FMU provides no directional \
+     derivatives (providesDirectionalDerivatives = false)";
+const NO_ADJOINT_DERIVATIVES: &str = "not supported: this FMU provides no adjoint derivatives \
+     (providesAdjointDerivatives = false)";
+const NO_OUTPUT_DERIVATIVES: &str = "not supported: this FMU provides no output derivatives \
+     (maxOutputDerivativeOrder = 0)";
 
 /// The FMU-state bytes store the life-cycle state as one byte from a table both faces share;
 /// FMI 3.0's states take the codes of their FMI 2.0 counterparts: Instantiated,
@@ -245,15 +222,14 @@ impl Machine for State {
 
     /// An FMI 2.0 state of the same model is named as such.
     fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState<State>, &[u8]), String> {
-        match fmu_state_bytes::decode(&Self::identity::<M>(), bytes) {
-            Ok(decoded) => Ok(decoded),
-            Err(_) if fmu_state_bytes::decode::<State>(guid::<M>(), bytes).is_ok() => Err(
-                "this is an FMI 2.0 FMU state of this model; an FMI 3.0 instance restores \
-                 FMI 3.0 states only"
+        fmu_state_bytes::decode(&Self::identity::<M>(), bytes).map_err(|e| {
+            match fmu_state_bytes::decode::<State>(guid::<M>(), bytes) {
+                Ok(_) => "this is an FMI 2.0 FMU state of this model; an FMI 3.0 instance \
+                          restores FMI 3.0 states only"
                     .to_string(),
-            ),
-            Err(e) => Err(e.to_string()),
-        }
+                Err(_) => e,
+            }
+        })
     }
 }
 

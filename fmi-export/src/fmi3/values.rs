@@ -19,8 +19,44 @@ pub(crate) struct Dependencies<'a> {
     pub(crate) kinds: &'a mut [c_int],
 }
 
-impl<M: FmuModel> Instance<M> {
-    pub(crate) fn other_type(&mut self, call: Call, type_name: &str, vr: Option<&[u32]>) -> Status {
+/// FMI 3.0's value calls beyond the shared ones, a supertrait of its `AnyInstance`.
+pub(crate) trait Fmi3Values {
+    /// A getter or setter of a type no variable of this FMU has (Float32, Int8 … UInt64 but
+    /// Int32, Binary, Clock): fmi3Error naming the type and the variables asked for.
+    fn other_type(&mut self, call: Call, type_name: &str, vr: Option<&[u32]>) -> Status;
+    fn dependency_count(&mut self, vr: u32, out: Option<&mut usize>) -> Status;
+    fn dependencies(&mut self, vr: u32, out: Result<Dependencies<'_>, &'static str>) -> Status;
+}
+
+/// The inputs `vr` depends on directly, as value references, ascending.
+fn dependency_list<M: FmuModel>(vr: u32) -> Result<Vec<u32>, String> {
+    let table = M::VARIABLES;
+    let Some(var) = table.get(vr as usize) else {
+        return Err(if vr == time_vr::<M>() {
+            format!("\"{TIME_NAME}\" (vr {vr}) is the independent variable; it depends on nothing")
+        } else {
+            unknown::<State>(table.len(), vr)
+        });
+    };
+    if var.causality != Causality::Output {
+        return Err(format!(
+            "{} is a {}; dependencies are declared for outputs only",
+            who(var, vr),
+            var.causality.xml_name()
+        ));
+    }
+    // Not declared: on every input, which is what modelDescription.xml says by leaving
+    // `dependencies` out.
+    let list = var.depends_on_inputs(table).unwrap_or_else(|| {
+        (0..table.len())
+            .filter(|&i| table[i].causality == Causality::Input)
+            .collect()
+    });
+    Ok(list.into_iter().map(|i| i as u32).collect())
+}
+
+impl<M: FmuModel> Fmi3Values for Instance<M> {
+    fn other_type(&mut self, call: Call, type_name: &str, vr: Option<&[u32]>) -> Status {
         if !self.enter(call) {
             return Status::Error;
         }
@@ -48,36 +84,7 @@ impl<M: FmuModel> Instance<M> {
         )
     }
 
-    /// The inputs `vr` depends on directly, as value references, ascending.
-    fn dependency_list(&self, vr: u32) -> Result<Vec<u32>, String> {
-        let table = M::VARIABLES;
-        let Some(var) = table.get(vr as usize) else {
-            return Err(if vr == time_vr::<M>() {
-                format!(
-                    "\"{TIME_NAME}\" (vr {vr}) is the independent variable; it depends on nothing"
-                )
-            } else {
-                unknown::<State>(table.len(), vr)
-            });
-        };
-        if var.causality != Causality::Output {
-            return Err(format!(
-                "{} is a {}; dependencies are declared for outputs only",
-                who(var, vr),
-                var.causality.xml_name()
-            ));
-        }
-        // Not declared: on every input, which is what modelDescription.xml says by leaving
-        // `dependencies` out.
-        let list = var.depends_on_inputs(table).unwrap_or_else(|| {
-            (0..table.len())
-                .filter(|&i| table[i].causality == Causality::Input)
-                .collect()
-        });
-        Ok(list.into_iter().map(|i| i as u32).collect())
-    }
-
-    pub(crate) fn dependency_count(&mut self, vr: u32, out: Option<&mut usize>) -> Status {
+    fn dependency_count(&mut self, vr: u32, out: Option<&mut usize>) -> Status {
         let call = Call::GetNumberOfVariableDependencies;
         if !self.enter(call) {
             return Status::Error;
@@ -85,7 +92,7 @@ impl<M: FmuModel> Instance<M> {
         let Some(out) = out else {
             return self.null(call, "nDependencies");
         };
-        match self.dependency_list(vr) {
+        match dependency_list::<M>(vr) {
             Ok(list) => {
                 *out = list.len();
                 Status::Ok
@@ -94,11 +101,7 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    pub(crate) fn dependencies(
-        &mut self,
-        vr: u32,
-        out: Result<Dependencies<'_>, &'static str>,
-    ) -> Status {
+    fn dependencies(&mut self, vr: u32, out: Result<Dependencies<'_>, &'static str>) -> Status {
         let call = Call::GetVariableDependencies;
         if !self.enter(call) {
             return Status::Error;
@@ -107,7 +110,7 @@ impl<M: FmuModel> Instance<M> {
             Ok(out) => out,
             Err(argument) => return self.null(call, argument),
         };
-        let list = match self.dependency_list(vr) {
+        let list = match dependency_list::<M>(vr) {
             Ok(list) => list,
             Err(message) => return self.fail(call, message),
         };

@@ -18,7 +18,10 @@ fn every_function_in_every_state_follows_the_matrix() {
                 f.c = ptr::null_mut();
                 continue;
             }
-            if let Some(why) = call.foreign() {
+            if let Some(why) = call
+                .absent()
+                .filter(|_| !<State as crate::machine::Table>::allowed_somewhere(call))
+            {
                 assert_eq!(status, Status::Error, "{what}");
                 assert!(f.logged(why), "{what}: {:?}", f.messages());
                 assert!(!illegal, "{what}");

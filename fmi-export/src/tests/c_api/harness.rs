@@ -19,7 +19,6 @@ pub(crate) fn status(s: Status) -> Fmi2Status {
         Status::Discard => Fmi2Status::Discard,
         Status::Error => Fmi2Status::Error,
         Status::Fatal => Fmi2Status::Fatal,
-        Status::Pending => Fmi2Status::Pending,
         other => panic!("not an fmi2Status: {other:?}"),
     }
 }

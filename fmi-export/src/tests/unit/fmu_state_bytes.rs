@@ -53,7 +53,7 @@ fn every_truncation_is_refused() {
         assert!(
             matches!(
                 decode::<Phase>(GUID, &bytes[..n]),
-                Err(StateError::Truncated { len, .. }) if len == n
+                Err(e) if e.starts_with(&format!("truncated FMU state: {n} bytes end before the "))
             ),
             "accepted {n} bytes"
         );
@@ -83,30 +83,18 @@ fn foreign_version_and_model_are_named() {
     let other = decode::<Phase>("{other}", &bytes).unwrap_err();
     assert_eq!(
         other,
-        StateError::NotThisModel {
-            found: GUID.to_string(),
-            expected: "{other}".to_string()
-        }
+        format!(
+            "the FMU state belongs to the model with GUID {GUID}, not to this model ({{other}})"
+        )
     );
     bytes[8..12].copy_from_slice(&7u32.to_le_bytes());
-    let version = decode::<Phase>(GUID, &bytes).unwrap_err();
-    assert_eq!(
-        version,
-        StateError::Version {
-            found: 7,
-            expected: FORMAT_VERSION
-        }
-    );
     // What the FMU's log says (the messages a user reads).
     assert_eq!(
-        version.to_string(),
+        decode::<Phase>(GUID, &bytes).unwrap_err(),
         format!(
             "FMU state format version 7 is not supported (this build reads version {FORMAT_VERSION})"
         )
     );
-    assert!(other
-        .to_string()
-        .starts_with("the FMU state belongs to the model with GUID"));
 }
 
 #[test]
@@ -116,8 +104,9 @@ fn a_state_that_cannot_be_saved_is_refused() {
     let bytes = encode(GUID, &layer, &model);
     assert_eq!(
         decode::<Phase>(GUID, &bytes).unwrap_err(),
-        StateError::FmiStateCode {
-            code: Phase::Broken.code()
-        }
+        format!(
+            "corrupted FMU state: invalid FMI state code {}",
+            Phase::Broken.code()
+        )
     );
 }
