@@ -93,11 +93,12 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
         )
     }
 
-    fn unknown_handle(&mut self, call: S::Call) -> Status {
+    /// The message for a state (`*slot`, with `star` "*") that is not ours.
+    fn unknown_handle(&mut self, call: S::Call, star: &str) -> Status {
         self.fail(
             call,
             format_args!(
-                "{} is not a state of this instance (or was freed)",
+                "{star}{} is not a state of this instance (or was freed)",
                 S::FMU_STATE
             ),
         )
@@ -116,7 +117,7 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
             .get_mut(&key(state))
             .map(|s| s.bytes(S::identity::<M>).len());
         if len.is_none() {
-            self.unknown_handle(call);
+            self.unknown_handle(call, "");
         }
         len
     }
@@ -155,7 +156,7 @@ impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
             return Status::Error;
         }
         let restored = match self.saved.get_mut(&key(state)) {
-            None => return self.unknown_handle(call),
+            None => return self.unknown_handle(call, ""),
             Some(saved) => match saved.copy_mut() {
                 // a state that never left the instance: nothing to decode or check
                 Some((layer, copy)) => self
@@ -200,13 +201,7 @@ impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
             return Status::Ok;
         }
         if self.saved.remove(&key(*slot)).is_none() {
-            return self.fail(
-                call,
-                format_args!(
-                    "*{} is not a state of this instance (or was freed)",
-                    S::FMU_STATE
-                ),
-            );
+            return self.unknown_handle(call, "*");
         }
         *slot = std::ptr::null_mut();
         Status::Ok

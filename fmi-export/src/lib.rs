@@ -7,8 +7,9 @@
 //!
 //! * the exported C API ([`export_fmi2!`], bodies in [`functions`]), dispatching to the model
 //!   whose GUID the importer passes to `fmi2Instantiate` — one shared library serves every
-//!   listed model; the symbols and their bodies are expanded from one list with a row per C
-//!   function (name, arguments, core call or "unsupported"), one list per version;
+//!   listed model; the symbols and their bodies are expanded from `fmi-sys`'s one list per
+//!   version, a row per C function (name, arguments), each body chosen by the C name (the
+//!   core call, or "not supported" with the reason the state machine's table gives);
 //! * one version-neutral core (`instance_core.rs`, `machine.rs`, `fmu_state_api.rs`): the
 //!   instance over a version's state machine, its life cycle and step, value checks, logging
 //!   and FMU states; it speaks neither version (a call ends in one [`status::Status`], which

@@ -29,21 +29,9 @@ pub(crate) struct Logger {
     enabled: [bool; LogCategory::ALL.len()],
 }
 
-/// Where `category` sits in `LogCategory::ALL`; a `const fn`, so that the index of a category
-/// known at compile time (every call trace asks for `logAll`'s) costs nothing per call.
-const fn index(category: LogCategory) -> usize {
-    let mut i = 0;
-    while i < LogCategory::ALL.len() {
-        if LogCategory::ALL[i] as u8 == category as u8 {
-            return i;
-        }
-        i += 1;
-    }
-    LogCategory::ALL.len() - 1
-}
-
-/// `logAll`'s flag, which every call's trace reads.
-const ALL: usize = index(LogCategory::All);
+/// `logAll`'s flag, which every call's trace reads. A category's flag is at its discriminant,
+/// which is its place in `LogCategory::ALL` (the unit tests check that).
+const ALL: usize = LogCategory::All as usize;
 
 fn category_cstr(category: LogCategory) -> &'static CStr {
     match category {
@@ -74,7 +62,7 @@ impl Logger {
         matches!(
             category,
             LogCategory::StatusError | LogCategory::StatusFatal
-        ) || self.enabled[index(category)]
+        ) || self.enabled[category as usize]
             || self.enabled[ALL]
     }
 
@@ -103,7 +91,7 @@ impl Logger {
             }
         }
         for c in chosen {
-            self.enabled[index(c)] = on;
+            self.enabled[c as usize] = on;
         }
         Ok(())
     }

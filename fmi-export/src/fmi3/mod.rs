@@ -5,7 +5,7 @@
 //! * the C types of the standard's headers, re-exported from `fmi-sys` (this module's
 //!   `fmi3*` items, [`Functions`], [`FUNCTION_NAMES`]);
 //! * [`export_fmi3!`](crate::export_fmi3) and the bodies of the functions it exports
-//!   ([`functions`]), both from the one list of rows in `export.rs`;
+//!   ([`functions`]), both from `fmi-sys`'s one list of the FMI 3.0 functions;
 //! * modelDescription.xml for FMI 3.0 ([`model_description`]).
 //!
 //! One binary exports both versions: the product crate invokes `export_fmi2!` and

@@ -33,3 +33,15 @@ fn a_line_is_the_lossless_c_string_of_its_text_at_any_length() {
         }
     }
 }
+
+#[test]
+fn a_category_s_flag_is_at_its_place_in_the_list() {
+    for (i, c) in LogCategory::ALL.into_iter().enumerate() {
+        assert_eq!(c as usize, i, "{}", c.name());
+    }
+    let mut log = Logger::new("x", None, false);
+    log.set_debug_logging(true, &["logStatusWarning"]).unwrap();
+    assert!(log.is_enabled(LogCategory::StatusWarning));
+    assert!(!log.is_enabled(LogCategory::Events));
+    assert!(!log.is_enabled(LogCategory::All));
+}
