@@ -72,6 +72,9 @@ pub struct ModelInfo {
     pub model_name: &'static str,
     pub model_identifier: &'static str,
     pub description: &'static str,
+    /// What the model's `logEvents` lines report: the category's description in
+    /// modelDescription.xml, since this layer knows no model's events.
+    pub events: &'static str,
     pub units: &'static [Unit],
     /// (startTime, stopTime, stepSize) of `DefaultExperiment`.
     pub default_experiment: (f64, f64, f64),

@@ -109,12 +109,14 @@ impl LogCategory {
         }
     }
 
-    pub fn description(self) -> &'static str {
+    /// The category's description in modelDescription.xml; `events` is the model's
+    /// ([`ModelInfo::events`](crate::model::ModelInfo::events)).
+    pub fn description(self, events: &'static str) -> &'static str {
         match self {
-            LogCategory::Events => "mode switches, cycle evaluations, supervisor stops",
-            LogCategory::StatusWarning => "calls answered fmi2Warning",
-            LogCategory::StatusError => "calls answered fmi2Error",
-            LogCategory::StatusFatal => "calls answered fmi2Fatal",
+            LogCategory::Events => events,
+            LogCategory::StatusWarning => "calls answered with a warning",
+            LogCategory::StatusError => "calls answered with an error",
+            LogCategory::StatusFatal => "calls answered with a fatal error",
             LogCategory::All => "every log line, including call traces",
         }
     }

@@ -258,7 +258,7 @@ pub(crate) fn write_units_categories_experiment(
             "Category",
             &[
                 ("name", c.name().into()),
-                ("description", c.description().into()),
+                ("description", c.description(info.events).into()),
             ],
         )?;
     }

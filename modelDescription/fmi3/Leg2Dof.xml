@@ -61,10 +61,10 @@
     </Unit>
   </UnitDefinitions>
   <LogCategories>
-    <Category name="logEvents" description="mode switches, cycle evaluations, supervisor stops"/>
-    <Category name="logStatusWarning" description="calls answered fmi2Warning"/>
-    <Category name="logStatusError" description="calls answered fmi2Error"/>
-    <Category name="logStatusFatal" description="calls answered fmi2Fatal"/>
+    <Category name="logEvents" description="none: the leg logs no events"/>
+    <Category name="logStatusWarning" description="calls answered with a warning"/>
+    <Category name="logStatusError" description="calls answered with an error"/>
+    <Category name="logStatusFatal" description="calls answered with a fatal error"/>
     <Category name="logAll" description="every log line, including call traces"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="280" stepSize="0.001"/>

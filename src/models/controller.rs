@@ -107,6 +107,7 @@ static INFO: ModelInfo = ModelInfo {
     description: "Multi-mode adaptive controller for a lower-limb rehabilitation robot \
         (Liang et al. 2024): robot-dominant, patient-dominant and safety-stop modes. \
         Samples its inputs at the start of each step and holds tau over the step.",
+    events: "mode switches, cycle evaluations, supervisor stops",
     units: table::UNITS,
     default_experiment: (0.0, 280.0, 0.001),
     can_handle_variable_communication_step_size: true,

@@ -37,6 +37,7 @@ static INFO: ModelInfo = ModelInfo {
     model_identifier: "Leg2Dof",
     description: "2-DOF human-robot leg (Eq 55 of Liang et al. 2024) with a virtual patient \
         that applies the interaction force at the robot end, driven by a scenario.",
+    events: "none: the leg logs no events",
     units: table::UNITS,
     default_experiment: (0.0, 280.0, 0.001),
     can_handle_variable_communication_step_size: true,

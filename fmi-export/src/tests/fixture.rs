@@ -91,6 +91,7 @@ static LAG_INFO: ModelInfo = ModelInfo {
     model_name: "Lag",
     model_identifier: "Lag",
     description: "First-order lag <test fixture> & friends",
+    events: "none: a test model",
     units: UNITS,
     default_experiment: (0.0, 10.0, 0.01),
     can_handle_variable_communication_step_size: true,
@@ -379,6 +380,7 @@ static GAIN_INFO: ModelInfo = ModelInfo {
     model_name: "Gain",
     model_identifier: "Gain",
     description: "y = g u",
+    events: "none: a test model",
     units: &[],
     default_experiment: (0.0, 1.0, 0.1),
     can_handle_variable_communication_step_size: false,
@@ -472,6 +474,7 @@ static BROKEN_INFO: ModelInfo = ModelInfo {
     model_name: "Broken",
     model_identifier: "Broken model",
     description: "",
+    events: "none: a test model",
     units: &[Unit {
         name: "m",
         kg: 0,

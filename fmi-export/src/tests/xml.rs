@@ -159,6 +159,20 @@ fn units_and_log_categories() {
             "logAll"
         ]
     );
+    // The events are the model's to describe; the statuses are said in neither version's
+    // names, since the FMI 3.0 description lists the same categories.
+    let descriptions: Vec<&str> = root
+        .child("LogCategories")
+        .unwrap()
+        .children
+        .iter()
+        .map(|c| c.attr("description").unwrap())
+        .collect();
+    assert_eq!(descriptions[0], Lag::INFO.events);
+    assert!(
+        descriptions.iter().all(|d| !d.contains("fmi2")),
+        "{descriptions:?}"
+    );
 }
 
 #[test]
