@@ -4,21 +4,7 @@
 use super::guid::guid;
 use super::model::FmuModel;
 use super::xml::{format_real, start_values};
-
-pub(crate) fn escape_html(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
+use quick_xml::escape::escape;
 
 const STYLE: &str = "body{font-family:sans-serif;max-width:70em;margin:2em auto;padding:0 1em;\
 line-height:1.4}table{border-collapse:collapse;width:100%}th,td{border:1px solid #bbb;\
@@ -36,19 +22,19 @@ pub fn documentation_html<M: FmuModel>(prose_html: &str) -> String {
     html.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
     html.push_str(&format!(
         "<title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n",
-        escape_html(info.model_name)
+        escape(info.model_name)
     ));
     html.push_str(&format!(
         "<h1>{}</h1>\n<p>{}</p>\n",
-        escape_html(info.model_name),
-        escape_html(info.description)
+        escape(info.model_name),
+        escape(info.description)
     ));
     html.push_str(prose_html);
     html.push_str("\n<h2>Variables</h2>\n");
     if let Err(e) = &starts {
         html.push_str(&format!(
             "<p>Start values could not be read: {}</p>\n",
-            escape_html(&e.to_string())
+            escape(e.to_string())
         ));
     }
     html.push_str(
@@ -64,12 +50,12 @@ pub fn documentation_html<M: FmuModel>(prose_html: &str) -> String {
         html.push_str(&format!(
             "<tr><td>{}</td><td class=\"num\">{vr}</td><td>{}</td><td>{}</td><td>{}</td>\
              <td class=\"num\">{}</td><td>{}</td></tr>\n",
-            escape_html(var.name),
+            escape(var.name),
             var.causality.xml_name(),
             var.variability.xml_name(),
-            escape_html(var.unit.unwrap_or("")),
-            escape_html(&start),
-            escape_html(var.description)
+            escape(var.unit.unwrap_or("")),
+            escape(&start),
+            escape(var.description)
         ));
     }
     html.push_str("</tbody>\n</table>\n");
@@ -84,8 +70,8 @@ pub fn documentation_html<M: FmuModel>(prose_html: &str) -> String {
     html.push_str(&format!(
         "<p>modelIdentifier <code>{}</code>, GUID <code>{}</code>. The variable table above \
          is generated from the same source as modelDescription.xml.</p>\n</body>\n</html>\n",
-        escape_html(info.model_identifier),
-        escape_html(guid::<M>())
+        escape(info.model_identifier),
+        escape(guid::<M>())
     ));
     html
 }

@@ -11,6 +11,7 @@ use super::model::FmuModel;
 use super::png;
 use super::variables::Causality;
 use super::xml::format_real;
+use quick_xml::escape::escape;
 
 /// A terminal: variables a tool should connect together, matched by name (`plug`).
 #[derive(Debug, Clone, Copy)]
@@ -86,13 +87,6 @@ fn place<M: FmuModel>(groups: &[TerminalGroup]) -> Result<Vec<Placed<'_>>, Strin
     Ok(placed)
 }
 
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
 /// terminalsAndIcons.xml.
 fn xml(placed: &[Placed]) -> String {
     let e = format_real(EXTENT);
@@ -118,7 +112,7 @@ fn xml(placed: &[Placed]) -> String {
             s.push_str(&format!(
                 "      <TerminalMemberVariable variableName=\"{0}\" memberName=\"{0}\" \
                  variableKind=\"signal\"/>\n",
-                escape(m)
+                escape(*m)
             ));
         }
         let [x1, y1, x2, y2] = p.rect.map(format_real);
