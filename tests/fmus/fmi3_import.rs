@@ -8,12 +8,14 @@ use crate::common;
 use fmi_import::fmi3::{Fmu3, Instance3, VarType3, PLATFORM3};
 use fmi_import::{Error, Status};
 
-fn unpack(name: &str) -> Fmu3 {
+/// The packaged FMI 3.0 archive `name`, unpacked (also for `fmi3_trajectory`).
+pub(crate) fn unpack(name: &str) -> Fmu3 {
     let path = common::packaged::packaged_fmi3(name);
     Fmu3::unpack(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-fn instantiate(fmu: &Fmu3, name: &str, logging_on: bool) -> Instance3 {
+/// A Co-Simulation instance of `fmu` with its token and resources (also for `fmi3_trajectory`).
+pub(crate) fn instantiate(fmu: &Fmu3, name: &str, logging_on: bool) -> Instance3 {
     let md = fmu.model_description();
     fmu.load()
         .unwrap()

@@ -4,29 +4,12 @@
 //! gait.csv (read from the FMI 3.0 archive's resources) is the FMI 2.0 run, bit for bit.
 
 use crate::common;
+use crate::fmi3_import::{instantiate, unpack};
 
 use fmi_import::fmi3::{Fmu3, Instance3, VarType3};
 use fmi_import::{Fmu, Instance, Status};
 
 const H: f64 = 1e-3;
-
-fn unpack3(name: &str) -> Fmu3 {
-    let path = common::packaged::packaged_fmi3(name);
-    Fmu3::unpack(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-fn instance3(fmu: &Fmu3, name: &str) -> Instance3 {
-    let md = fmu.model_description();
-    fmu.load()
-        .unwrap()
-        .instantiate_co_simulation(
-            name,
-            &md.instantiation_token,
-            Some(&fmu.resource_path()),
-            false,
-        )
-        .unwrap()
-}
 
 fn vr3(fmu: &Fmu3, name: &str) -> u32 {
     fmu.model_description()
@@ -50,7 +33,7 @@ fn refused(c: &Instance3, parts: &[&str]) -> String {
 
 #[test]
 fn an_unsafe_table_is_refused_with_fmi3_error_and_a_good_one_after_it_works() {
-    let fmu = unpack3("RehabController");
+    let fmu = unpack("RehabController");
     let dir = std::env::temp_dir().join(format!("rehab-traj-fmi3-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.csv");
@@ -63,7 +46,7 @@ fn an_unsafe_table_is_refused_with_fmi3_error_and_a_good_one_after_it_works() {
     let bad = bad.to_str().unwrap();
     let trajectory = vr3(&fmu, "trajectory");
     let period = vr3(&fmu, "trajectory_period");
-    let c = instance3(&fmu, "controller");
+    let c = instantiate(&fmu, "controller", false);
     type Setup<'a> = (&'a str, f64, &'a [&'a str]);
     let cases: [Setup; 3] = [
         (
@@ -144,8 +127,11 @@ fn weak_on_gait_csv_through_fmi3_is_the_fmi2_run_bit_for_bit() {
         );
     }
     // FMI 3.0
-    let (c3f, l3f) = (unpack3("RehabController"), unpack3("Leg2Dof"));
-    let (c3, l3) = (instance3(&c3f, "c3"), instance3(&l3f, "l3"));
+    let (c3f, l3f) = (unpack("RehabController"), unpack("Leg2Dof"));
+    let (c3, l3) = (
+        instantiate(&c3f, "c3", false),
+        instantiate(&l3f, "l3", false),
+    );
     assert_eq!(
         c3.set_string(&[vr3(&c3f, "trajectory")], &["gait.csv"])
             .unwrap(),
