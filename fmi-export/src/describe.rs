@@ -12,7 +12,7 @@ use super::xml::{
 pub use super::documentation::documentation_html;
 pub use super::guid::{guid, Guid};
 use super::model::FmuModel;
-pub use super::table_check::{check_variables, Problem, VariableProblems};
+pub use super::table_check::{check_variables, VariableProblems};
 pub use super::xml::DescribeError;
 
 /// modelDescription.xml for `M`. `Err` when the variable table fails [`check_variables`] or

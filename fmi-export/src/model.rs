@@ -10,7 +10,8 @@ use std::path::Path;
 /// Why a model refused a life-cycle call (instantiate, exit_initialization, a tunable change,
 /// a restore). `message` is the whole text the layer logs after the function's name;
 /// `variable` names the offending variable when there is one, so a caller can tell which.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{message}")]
 pub struct ModelError {
     pub message: String,
     pub variable: Option<String>,
@@ -42,14 +43,6 @@ impl ModelError {
         }
     }
 }
-
-impl fmt::Display for ModelError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.message)
-    }
-}
-
-impl std::error::Error for ModelError {}
 
 impl From<String> for ModelError {
     fn from(message: String) -> ModelError {

@@ -6,63 +6,20 @@ use super::model::FmuModel;
 use super::variables::{Access, Causality, Initial, VarType, Variability, Variable};
 use super::xml::format_real;
 use std::collections::HashSet;
-use std::fmt;
 
-/// One thing wrong with a model's table or info: the variable it concerns (none for the
-/// model as a whole) and what is wrong, as [`check_variables`] reports it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Problem {
-    pub variable: Option<&'static str>,
-    pub message: String,
-}
-
-/// Everything [`check_variables`] found wrong with a model, in table order. Shown as
-/// "{model}: {problem}; {problem}; …".
-#[derive(Debug, Clone, PartialEq)]
+/// Everything [`check_variables`] found wrong with a model, in table order, each message
+/// naming the variable it concerns. Shown as "{model}: {problem}; {problem}; …".
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{model}: {}", problems.join("; "))]
 pub struct VariableProblems {
     pub model: &'static str,
-    pub problems: Vec<Problem>,
+    pub problems: Vec<String>,
 }
 
 impl VariableProblems {
     /// Whether some problem's message contains `text`.
     pub fn contains(&self, text: &str) -> bool {
-        self.problems.iter().any(|p| p.message.contains(text))
-    }
-}
-
-impl fmt::Display for VariableProblems {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: ", self.model)?;
-        for (i, p) in self.problems.iter().enumerate() {
-            if i > 0 {
-                f.write_str("; ")?;
-            }
-            f.write_str(&p.message)?;
-        }
-        Ok(())
-    }
-}
-
-impl std::error::Error for VariableProblems {}
-
-/// The problems found so far, each said of the variable being checked (`variable`).
-#[derive(Default)]
-struct Collector {
-    variable: Option<&'static str>,
-    list: Vec<Problem>,
-}
-
-impl Collector {
-    fn push(&mut self, message: String) {
-        self.list.push(Problem {
-            variable: self.variable,
-            message,
-        });
-    }
-
-    fn is_empty(&self) -> bool {
-        self.list.is_empty()
+        self.problems.iter().any(|p| p.contains(text))
     }
 }
 
@@ -104,7 +61,7 @@ fn is_c_identifier(s: &str) -> bool {
 pub fn check_variables<M: FmuModel>() -> Result<(), VariableProblems> {
     let info = M::INFO;
     let vars = M::VARIABLES;
-    let mut problems = Collector::default();
+    let mut problems = Vec::new();
     if !is_c_identifier(info.model_identifier) {
         problems.push(format!(
             "modelIdentifier \"{}\" is not a C identifier",
@@ -126,7 +83,6 @@ pub fn check_variables<M: FmuModel>() -> Result<(), VariableProblems> {
     let mut names = HashSet::new();
     for var in vars {
         let n = var.name;
-        problems.variable = Some(n);
         if n.is_empty() || n.contains(['\r', '\n', '\t']) {
             problems.push(format!(
                 "variable name {n:?} is empty or has a control character"
@@ -209,7 +165,6 @@ pub fn check_variables<M: FmuModel>() -> Result<(), VariableProblems> {
             ));
         }
     }
-    problems.variable = None;
     if problems.is_empty() {
         match M::instantiate(None) {
             Ok(model) => {
@@ -232,13 +187,12 @@ pub fn check_variables<M: FmuModel>() -> Result<(), VariableProblems> {
     } else {
         Err(VariableProblems {
             model: info.model_identifier,
-            problems: problems.list,
+            problems,
         })
     }
 }
 
-fn check_start_range<M>(var: &Variable<M>, v: f64, problems: &mut Collector) {
-    problems.variable = Some(var.name);
+fn check_start_range<M>(var: &Variable<M>, v: f64, problems: &mut Vec<String>) {
     if !v.is_finite() {
         problems.push(format!("\"{}\": start value {v} is not finite", var.name));
     } else if var.min.is_some_and(|lo| v < lo) || var.max.is_some_and(|hi| v > hi) {

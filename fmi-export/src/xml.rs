@@ -12,51 +12,23 @@ use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::name::QName;
 use quick_xml::Writer;
 use std::borrow::Cow;
-use std::fmt;
 
 /// Why modelDescription.xml (or the start values it holds) cannot be written.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DescribeError {
     /// The table fails [`check_variables`](crate::check_variables).
-    Variables(VariableProblems),
+    #[error("{0}")]
+    Variables(#[from] VariableProblems),
     /// The model does not instantiate, so its start values cannot be read.
+    #[error("cannot instantiate {model} to read start values: {error}")]
     Instantiate {
         model: &'static str,
+        #[source]
         error: ModelError,
     },
     /// The XML could not be written (the writer's or the text's problem, said in `message`).
+    #[error("{message}")]
     Xml { message: String },
-}
-
-impl fmt::Display for DescribeError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            DescribeError::Variables(p) => write!(f, "{p}"),
-            DescribeError::Instantiate { model, error } => {
-                write!(
-                    f,
-                    "cannot instantiate {model} to read start values: {error}"
-                )
-            }
-            DescribeError::Xml { message } => f.write_str(message),
-        }
-    }
-}
-
-impl std::error::Error for DescribeError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            DescribeError::Variables(p) => Some(p),
-            DescribeError::Instantiate { error, .. } => Some(error),
-            DescribeError::Xml { .. } => None,
-        }
-    }
-}
-
-impl From<VariableProblems> for DescribeError {
-    fn from(p: VariableProblems) -> DescribeError {
-        DescribeError::Variables(p)
-    }
 }
 
 /// A Real as the shortest decimal that parses back to the same `f64`, in a form xs:double
