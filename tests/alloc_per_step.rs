@@ -369,8 +369,9 @@ fn logging_off<F: Face>() {
 }
 
 fn log_events_on<F: Face>() {
-    // The lines are formatted on the stack and handed to the logger callback; this test's
-    // callback only counts them, so every allocation counted would be the FMU's.
+    // The lines are formatted in the buffer the logger reserved at instantiation and handed
+    // to the logger callback; this test's callback only counts them, so every allocation
+    // counted would be the FMU's.
     let mut l = Loop::<F>::new(false);
     for fmu in [&l.ctrl, &l.leg] {
         fmu.enable_log_categories(&[c"logEvents", c"logStatusWarning"]);

@@ -9,6 +9,7 @@
 use super::model::EventSink;
 use super::status::Status;
 use super::variables::LogCategory;
+use std::cell::RefCell;
 use std::ffi::{CStr, CString};
 use std::fmt;
 use std::rc::Rc;
@@ -20,13 +21,30 @@ pub(crate) trait LogSink {
     fn emit(&self, instance_name: &CStr, status: Status, category: &CStr, message: &CStr);
 }
 
-#[derive(Clone)]
 pub(crate) struct Logger {
     name: CString,
     /// `None` when the importer gave no callback (FMI 3.0 allows that): nothing is told.
     sink: Option<Rc<dyn LogSink>>,
     /// Indexed like `LogCategory::ALL`.
     enabled: [bool; LogCategory::ALL.len()],
+    /// The line being formatted, as the C string the callback receives, its memory reused.
+    line: RefCell<String>,
+}
+
+/// Bytes reserved for a log line when a logger is made; every line the models log is far
+/// shorter, so logging with events on allocates nothing either. A longer line grows it.
+const LINE: usize = 512;
+
+/// A clone has a line of its own, reserved as [`Logger::new`] reserves it.
+impl Clone for Logger {
+    fn clone(&self) -> Self {
+        Logger {
+            name: self.name.clone(),
+            sink: self.sink.clone(),
+            enabled: self.enabled,
+            line: RefCell::new(String::with_capacity(LINE)),
+        }
+    }
 }
 
 /// `logAll`'s flag, which every call's trace reads. A category's flag is at its discriminant,
@@ -55,6 +73,7 @@ impl Logger {
             name: lossless_cstring(name),
             sink,
             enabled: [logging_on; LogCategory::ALL.len()],
+            line: RefCell::new(String::with_capacity(LINE)),
         }
     }
 
@@ -127,72 +146,18 @@ impl Logger {
         let Some(sink) = &self.sink else {
             return;
         };
-        let mut text = LineBuffer::new();
-        // Writing to a LineBuffer cannot fail; a Display impl that errs leaves a partial line,
+        let mut line = self.line.borrow_mut();
+        line.clear();
+        // Writing to a String cannot fail; a Display impl that errs leaves a partial line,
         // which is still worth passing on.
-        let _ = fmt::Write::write_fmt(&mut text, message);
-        sink.emit(&self.name, status, category_cstr(category), text.as_c_str());
-    }
-}
-
-/// Bytes of a log line kept on the stack, the NUL included; every line the models log is far
-/// shorter, so logging with events on allocates nothing either. Longer lines move to the heap
-/// whole rather than being cut.
-const STACK_LINE: usize = 512;
-
-/// A log line being formatted, as the C string the callback receives: interior NULs become
-/// U+FFFD, as in [`lossless_cstring`].
-struct LineBuffer {
-    stack: [u8; STACK_LINE],
-    len: usize,
-    heap: Option<Vec<u8>>,
-}
-
-impl LineBuffer {
-    fn new() -> Self {
-        LineBuffer {
-            stack: [0; STACK_LINE],
-            len: 0,
-            heap: None,
+        let _ = fmt::Write::write_fmt(&mut *line, message);
+        if line.contains('\0') {
+            *line = line.replace('\0', "\u{FFFD}");
         }
-    }
-
-    fn push(&mut self, bytes: &[u8]) {
-        if let Some(heap) = &mut self.heap {
-            heap.extend_from_slice(bytes);
-        } else if self.len + bytes.len() < STACK_LINE {
-            self.stack[self.len..self.len + bytes.len()].copy_from_slice(bytes);
-            self.len += bytes.len();
-        } else {
-            let mut heap = Vec::with_capacity(2 * (self.len + bytes.len()) + 1);
-            heap.extend_from_slice(&self.stack[..self.len]);
-            heap.extend_from_slice(bytes);
-            self.heap = Some(heap);
-        }
-    }
-
-    fn as_c_str(&mut self) -> &CStr {
-        self.push(&[0]);
-        let bytes = match &self.heap {
-            Some(heap) => &heap[..],
-            None => &self.stack[..self.len],
-        };
-        // Exactly one NUL, at the end: `write_str` replaced every other.
-        CStr::from_bytes_with_nul(bytes).unwrap_or_default()
-    }
-}
-
-impl fmt::Write for LineBuffer {
-    fn write_str(&mut self, s: &str) -> fmt::Result {
-        let mut parts = s.split('\0');
-        if let Some(first) = parts.next() {
-            self.push(first.as_bytes());
-        }
-        for part in parts {
-            self.push("\u{FFFD}".as_bytes());
-            self.push(part.as_bytes());
-        }
-        Ok(())
+        line.push('\0');
+        // Exactly one NUL, at the end.
+        let text = CStr::from_bytes_with_nul(line.as_bytes()).unwrap_or_default();
+        sink.emit(&self.name, status, category_cstr(category), text);
     }
 }
 

@@ -3,10 +3,23 @@
 
 use super::*;
 
+/// Keeps the last line it was given.
+#[derive(Default)]
+struct Last(std::cell::RefCell<Vec<u8>>);
+
+impl LogSink for Last {
+    fn emit(&self, _: &CStr, _: Status, _: &CStr, message: &CStr) {
+        *self.0.borrow_mut() = message.to_bytes_with_nul().to_vec();
+    }
+}
+
+/// The line the logger of a clone (the instance's) hands its callback for `args`.
 fn line(args: fmt::Arguments<'_>) -> Vec<u8> {
-    let mut b = LineBuffer::new();
-    fmt::Write::write_fmt(&mut b, args).unwrap();
-    b.as_c_str().to_bytes_with_nul().to_vec()
+    let last = Rc::new(Last::default());
+    let log = Logger::new("x", Some(last.clone()), true).clone();
+    log.emit(Status::Ok, LogCategory::Events, args);
+    let bytes = last.0.borrow().clone();
+    bytes
 }
 
 #[test]
@@ -19,7 +32,7 @@ fn a_line_is_the_lossless_c_string_of_its_text_at_any_length() {
                 expected.as_bytes_with_nul(),
                 "{len}"
             );
-            // Pieces that cross the stack's end one at a time.
+            // Pieces that cross the reserved length one at a time.
             assert_eq!(
                 line(format_args!(
                     "{}{}{}",
