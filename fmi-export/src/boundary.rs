@@ -43,13 +43,9 @@ pub(super) unsafe fn with_instance<I: ?Sized>(
 }
 
 pub(super) fn panic_message(payload: &(dyn Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        format!("panic: {s}")
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        format!("panic: {s}")
-    } else {
-        "panic".to_string()
-    }
+    let text = (payload.downcast_ref::<&str>().copied())
+        .or_else(|| payload.downcast_ref::<String>().map(String::as_str));
+    text.map_or("panic".to_string(), |s| format!("panic: {s}"))
 }
 
 /// Runs an instantiation function's `body` with every panic caught, for either face: a panic

@@ -58,28 +58,22 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
             return false;
         }
         let info = M::INFO;
-        if !info.can_get_and_set_fmu_state {
-            self.fail(
-                call,
-                format_args!(
-                    "not supported: this FMU cannot save and restore its state \
-                     (canGetAndSet{} = false)",
-                    S::FMU_STATE
-                ),
-            );
-            return false;
-        }
-        if serialize && !info.can_serialize_fmu_state {
-            self.fail(
-                call,
-                format_args!(
-                    "not supported: this FMU cannot serialize its state (canSerialize{} = false)",
-                    S::FMU_STATE
-                ),
-            );
-            return false;
-        }
-        true
+        let missing = if !info.can_get_and_set_fmu_state {
+            ("save and restore", "GetAndSet")
+        } else if serialize && !info.can_serialize_fmu_state {
+            ("serialize", "Serialize")
+        } else {
+            return true;
+        };
+        let (what, flag) = missing;
+        let fmu_state = S::FMU_STATE;
+        self.fail(
+            call,
+            format_args!(
+                "not supported: this FMU cannot {what} its state (can{flag}{fmu_state} = false)"
+            ),
+        );
+        false
     }
 
     /// The message for a `*slot` that is neither NULL nor ours.
@@ -136,7 +130,7 @@ impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
         };
         let layer = self.layer_state();
         if slot.is_null() {
-            let mut saved = Box::new(Saved::<M, S>::empty());
+            let mut saved = Box::new(Saved::<M, S>::of_bytes(Vec::new()));
             saved.save(S::identity::<M>, layer, &mut self.model);
             self.keep(slot, saved);
             return Status::Ok;

@@ -93,17 +93,10 @@ pub(crate) struct Saved<M, S> {
 }
 
 impl<M: FmuModel, S: StateCode> Saved<M, S> {
-    /// A state of the bytes `bytes`, which `decode` accepted.
+    /// A state of the bytes `bytes`, which `decode` accepted; of none, a state with nothing
+    /// saved in it yet, for [`Saved::save`].
     pub(crate) fn of_bytes(bytes: Vec<u8>) -> Self {
         Saved { copy: None, bytes }
-    }
-
-    /// A state with nothing saved in it yet, for [`Saved::save`].
-    pub(crate) fn empty() -> Self {
-        Saved {
-            copy: None,
-            bytes: Vec::new(),
-        }
     }
 
     /// Saves `model` and `layer` (GetFMUstate) into `self`, reusing the memory of the model's
@@ -173,18 +166,6 @@ impl<'a> Cursor<'a> {
         Ok(a)
     }
 
-    fn u8(&mut self, what: &'static str) -> Result<u8, Refusal> {
-        Ok(self.array::<1>(what)?[0])
-    }
-
-    fn u32(&mut self, what: &'static str) -> Result<u32, Refusal> {
-        Ok(u32::from_le_bytes(self.array(what)?))
-    }
-
-    fn u64(&mut self, what: &'static str) -> Result<u64, Refusal> {
-        Ok(u64::from_le_bytes(self.array(what)?))
-    }
-
     fn f64(&mut self, what: &'static str) -> Result<f64, Refusal> {
         let v = f64::from_le_bytes(self.array(what)?);
         if v.is_finite() {
@@ -195,7 +176,7 @@ impl<'a> Cursor<'a> {
     }
 
     fn optional_f64(&mut self, what: &'static str) -> Result<Option<f64>, Refusal> {
-        let flag = self.u8(what)?;
+        let [flag] = self.array(what)?;
         let v = self.f64(what)?;
         match flag {
             0 => Ok(None),
@@ -216,14 +197,14 @@ pub(crate) fn decode<'a, S: StateCode>(
     if c.take(MAGIC.len(), "format tag")? != MAGIC {
         return Err("not an FMU state of this FMU (unknown format tag)".into());
     }
-    let version = c.u32("format version")?;
+    let version = u32::from_le_bytes(c.array("format version")?);
     if version != FORMAT_VERSION {
         return Err(format!(
             "FMU state format version {version} is not supported (this build reads version \
              {FORMAT_VERSION})"
         ));
     }
-    let guid_len = c.u32("model GUID")? as usize;
+    let guid_len = u32::from_le_bytes(c.array("model GUID")?) as usize;
     let stored_guid = c.take(guid_len, "model GUID")?;
     if stored_guid != guid.as_bytes() {
         return Err(format!(
@@ -232,15 +213,15 @@ pub(crate) fn decode<'a, S: StateCode>(
         ));
     }
     let body_end = (bytes.len().checked_sub(8)).ok_or("truncated FMU state: no checksum")?;
-    let code = c.u8("FMI state")?;
+    let [code] = c.array("FMI state")?;
     let start_time = c.f64("start time")?;
     let time = c.f64("current time")?;
     let stop_time = c.optional_f64("stop time")?;
     let step_size = c.optional_f64("step size")?;
-    let model_len = usize::try_from(c.u64("model data length")?)
+    let model_len = usize::try_from(u64::from_le_bytes(c.array("model data length")?))
         .map_err(|_| "corrupted FMU state: model data length too large")?;
     let model = c.take(model_len, "end of the model data")?;
-    let stored_sum = c.u64("checksum")?;
+    let stored_sum = u64::from_le_bytes(c.array("checksum")?);
     if c.at != bytes.len() {
         return Err(format!(
             "corrupted FMU state: {} bytes after the end of the state",

@@ -1,20 +1,15 @@
 //! The FMI 2.0 face of an instance: the core instance (`instance_core.rs`) over the FMI 2.0
 //! state machine (`state_machine.rs`), and the calls only FMI 2.0 has or answers its own way
-//! (fmi2SetupExperiment, initialization without arguments, fmi2Get*Status). Value access lives in `values.rs`; the FMU-state calls and the shared life
-//! cycle are the core's (`fmu_state_api.rs`, `instance_core.rs`).
-//!
-//! Error policy: every call answered fmi2Error puts the instance in the `Error` state (see
-//! `state_machine.rs` for what is still allowed there), and no refused call changes a value, the
-//! time or the model: each call checks everything before it writes anything.
+//! (fmi2SetupExperiment, initialization without arguments, fmi2Get*Status). Values, the
+//! FMU-state calls, the shared life cycle and the error policy are the core's (`values.rs`,
+//! `fmu_state_api.rs`, `instance_core.rs`); `state_machine.rs` says what `Error` allows.
 
 use super::fmu_state_api::FmuStates;
 use super::instance_core::LifeCycle;
 use super::model::FmuModel;
 use super::state_machine::{Call, FmiState};
 use super::status::Status;
-use super::types::{
-    fmi2DoStepStatus, fmi2False, fmi2LastSuccessfulTime, fmi2Terminated, Fmi2Status,
-};
+use super::types::{fmi2DoStepStatus, fmi2False, fmi2LastSuccessfulTime, fmi2Terminated};
 use super::values::Values;
 use libc::c_int;
 
@@ -43,6 +38,8 @@ pub(crate) trait AnyInstance: Values<FmiState> + FmuStates + LifeCycle<Call = Ca
 /// An FMI 2.0 instance: the core instance over the FMI 2.0 state machine.
 pub(crate) type Instance<M> = crate::instance_core::Instance<M, FmiState>;
 
+// The status kinds are matched by the header's names.
+#[allow(non_upper_case_globals)]
 impl<M: FmuModel> AnyInstance for Instance<M> {
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
         let call = Call::SetupExperiment;
@@ -71,29 +68,11 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
         if !self.enter(call) {
             return Status::Error;
         }
-        match (out, kind) {
-            (StatusOut::Status(value), k) if k == fmi2DoStepStatus => {
-                // Every step is synchronous, so the last one is always finished and fine.
-                let Some(value) = value else {
-                    return self.null(call, "value");
-                };
-                *value = Fmi2Status::Ok.raw();
-                Status::Ok
-            }
-            (StatusOut::Real(value), k) if k == fmi2LastSuccessfulTime => {
-                let Some(value) = value else {
-                    return self.null(call, "value");
-                };
-                *value = self.time;
-                Status::Ok
-            }
-            (StatusOut::Boolean(value), k) if k == fmi2Terminated => {
-                let Some(value) = value else {
-                    return self.null(call, "value");
-                };
-                *value = fmi2False;
-                Status::Ok
-            }
+        // Every step is synchronous, so the last one is always finished and fine.
+        let written = match (out, kind) {
+            (StatusOut::Status(value), fmi2DoStepStatus) => value.map(|v| *v = Status::Ok.raw()),
+            (StatusOut::Real(value), fmi2LastSuccessfulTime) => value.map(|v| *v = self.time),
+            (StatusOut::Boolean(value), fmi2Terminated) => value.map(|v| *v = fmi2False),
             _ => {
                 // fmi2Discard: "the information is not available", which is not an error and
                 // leaves the state as it is.
@@ -105,8 +84,12 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
                         call.name()
                     ),
                 );
-                Status::Discard
+                return Status::Discard;
             }
+        };
+        match written {
+            Some(()) => Status::Ok,
+            None => self.null(call, "value"),
         }
     }
 }

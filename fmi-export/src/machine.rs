@@ -183,12 +183,6 @@ macro_rules! state_machine {
             pub(crate) fn allowed_in(self, state: $State) -> bool {
                 self.mask() & state.bit() != 0
             }
-
-            pub(crate) fn absent(self) -> Option<&'static str> {
-                match self {
-                    $($Call::$call => None $(.or(Some($why)))?,)+
-                }
-            }
         }
 
         impl $crate::machine::Table for $State {
@@ -209,7 +203,9 @@ macro_rules! state_machine {
             }
 
             fn absent(call: $Call) -> Option<&'static str> {
-                call.absent()
+                match call {
+                    $($Call::$call => None $(.or(Some($why)))?,)+
+                }
             }
 
             fn allowed_somewhere(call: $Call) -> bool {

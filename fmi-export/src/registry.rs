@@ -30,35 +30,19 @@ pub struct ModelEntry {
     instantiate_fmi3: InstantiateFmi3,
 }
 
-fn model_identifier<M: FmuModel>() -> &'static str {
-    M::INFO.model_identifier
-}
-
-fn instantiate<M: FmuModel>(
-    log: Logger,
-    resources: Option<PathBuf>,
-) -> Result<Box<dyn AnyInstance>, ModelError> {
-    Ok(Box::new(Instance::<M>::new(log, resources)?))
-}
-
-fn instantiate_fmi3<M: FmuModel>(
-    log: Logger,
-    resources: Option<PathBuf>,
-) -> Result<Box<dyn crate::fmi3::AnyInstance>, ModelError> {
-    Ok(Box::new(crate::fmi3::Instance::<M>::new(log, resources)?))
-}
-
 /// The registry entry of `M`; `const` so the registry can be a plain `static` array.
 pub const fn entry<M: FmuModel>() -> ModelEntry {
     ModelEntry {
-        identifier: model_identifier::<M>,
+        identifier: || M::INFO.model_identifier,
         guid: describe::guid::<M>,
         model_description: describe::model_description::<M>,
         documentation_html: describe::documentation_html::<M>,
         terminals_and_icons: terminals::terminals_and_icons::<M>,
-        instantiate: instantiate::<M>,
+        instantiate: |log, resources| Ok(Box::new(Instance::<M>::new(log, resources)?)),
         model_description_fmi3: crate::fmi3::model_description::<M>,
-        instantiate_fmi3: instantiate_fmi3::<M>,
+        instantiate_fmi3: |log, resources| {
+            Ok(Box::new(crate::fmi3::Instance::<M>::new(log, resources)?))
+        },
     }
 }
 

@@ -19,9 +19,8 @@
 //! writes; each string is NULL or NUL-terminated; no two calls on one instance run at once.
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
-use super::instance::{AnyInstance, StepOut};
+use super::instance::AnyInstance;
 use super::state_machine::Call;
-use super::values::Dependencies;
 use super::*;
 use crate::assign::SetValues;
 use crate::boundary::{self, c_str, c_strings, on_instance, slice, slice_mut};
@@ -91,7 +90,9 @@ macro_rules! body {
             (vr, n) => |i, _| i.dependency_count(vr, n.as_mut()));
     };
     (fmi3GetVariableDependencies $($f:tt)*) => { on_instance!(fmi3GetVariableDependencies $($f)*,
-        (vr, a, b, c, d, n) => |i, _| i.dependencies(vr, dependencies(a, b, c, d, n))); };
+        (vr, a, b, c, d, n) => |i, _| i.dependencies(vr, all_four((slice_mut(a, n),
+            slice_mut(b, n), slice_mut(c, n), slice_mut(d, n)), &["elementIndicesOfDependent",
+            "independents", "elementIndicesOfIndependents", "dependencyKinds"]))); };
     (fmi3GetFMUState $($f:tt)*) => { on_instance!(fmi3GetFMUState $($f)*,
         (state,) => |i, _| i.get_fmu_state(state.as_mut())); };
     (fmi3SetFMUState $($f:tt)*) => { on_instance!(fmi3SetFMUState $($f)*,
@@ -110,7 +111,9 @@ macro_rules! body {
     (fmi3ExitConfigurationMode $($f:tt)*) => { on_instance!(fmi3ExitConfigurationMode $($f)*,
         () => |i, _| i.exit_configuration_mode()); };
     (fmi3DoStep $($f:tt)*) => { on_instance!(fmi3DoStep $($f)*, (t, h, _, a, b, c, d) =>
-        |i, _| i.do_step(t, h, step_out(a, b, c, d))); };
+        |i, _| i.do_step(t, h, all_four((a.as_mut(), b.as_mut(), c.as_mut(), d.as_mut()),
+            &["eventHandlingNeeded", "terminateSimulation", "earlyReturn", "lastSuccessfulTime"])));
+    };
     (@get $name:ident $sig:tt -> $ret:ty, $kind:ident) => { on_instance!($name $sig -> $ret,
         (vr, nvr, values, n) => |i, call| i.get_values(call, slice(vr, nvr),
             slice_mut(values, n).map(GetValues::$kind))); };
@@ -136,64 +139,17 @@ macro_rules! body {
 
 fmi_sys::fmi3_api!(body);
 
-/// fmi3DoStep's out-arguments, or the name of the first that is NULL.
-#[inline]
-unsafe fn step_out<'a>(
-    event_handling_needed: *mut fmi3Boolean,
-    terminate_simulation: *mut fmi3Boolean,
-    early_return: *mut fmi3Boolean,
-    last_successful_time: *mut fmi3Float64,
-) -> Result<StepOut<'a>, &'static str> {
-    // SAFETY: the module contract: each out-pointer is NULL or writable.
-    unsafe {
-        match (
-            event_handling_needed.as_mut(),
-            terminate_simulation.as_mut(),
-            early_return.as_mut(),
-            last_successful_time.as_mut(),
-        ) {
-            (None, ..) => Err("eventHandlingNeeded"),
-            (_, None, ..) => Err("terminateSimulation"),
-            (_, _, None, _) => Err("earlyReturn"),
-            (_, _, _, None) => Err("lastSuccessfulTime"),
-            (Some(a), Some(b), Some(c), Some(d)) => Ok(StepOut {
-                event_handling_needed: a,
-                terminate_simulation: b,
-                early_return: c,
-                last_successful_time: d,
-            }),
-        }
-    }
-}
-
-/// fmi3GetVariableDependencies' out-arrays of `n` elements, or the name of the first that is
-/// NULL while `n` > 0.
-unsafe fn dependencies<'a>(
-    element_indices_of_dependent: *mut usize,
-    independents: *mut fmi3ValueReference,
-    element_indices_of_independents: *mut usize,
-    dependency_kinds: *mut fmi3DependencyKind,
-    n: usize,
-) -> Result<Dependencies<'a>, &'static str> {
-    // SAFETY: the module contract: each array is NULL or holds `n` writable elements.
-    unsafe {
-        match (
-            slice_mut(element_indices_of_dependent, n),
-            slice_mut(independents, n),
-            slice_mut(element_indices_of_independents, n),
-            slice_mut(dependency_kinds, n),
-        ) {
-            (None, ..) => Err("elementIndicesOfDependent"),
-            (_, None, ..) => Err("independents"),
-            (_, _, None, _) => Err("elementIndicesOfIndependents"),
-            (_, _, _, None) => Err("dependencyKinds"),
-            (Some(a), Some(b), Some(c), Some(d)) => Ok(Dependencies {
-                element_indices_of_dependent: a,
-                independents: b,
-                element_indices_of_independents: c,
-                kinds: d,
-            }),
-        }
+/// Four out-arguments, or the name (`names`) of the first that is NULL.
+fn all_four<A, B, C, D>(
+    out: (Option<A>, Option<B>, Option<C>, Option<D>),
+    names: &[&'static str; 4],
+) -> Result<(A, B, C, D), &'static str> {
+    match out {
+        (Some(a), Some(b), Some(c), Some(d)) => Ok((a, b, c, d)),
+        (None, ..) => Err(names[0]),
+        (_, None, ..) => Err(names[1]),
+        (_, _, None, _) => Err(names[2]),
+        _ => Err(names[3]),
     }
 }
 

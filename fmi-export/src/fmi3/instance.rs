@@ -1,11 +1,9 @@
 //! The FMI 3.0 face of a Co-Simulation instance: the core instance (`../instance_core.rs`)
 //! over the FMI 3.0 state machine (`state_machine.rs`), and the calls FMI 3.0 has or answers
 //! its own way (initialization with the experiment's times, configuration mode, fmi3DoStep's
-//! out-arguments, its unsupported functions). Values live in `values.rs`; the FMU-state calls
-//! and the shared life cycle are the core's (`../fmu_state_api.rs`, `../instance_core.rs`).
-//!
-//! Error policy, as in FMI 2.0: every call answered fmi3Error puts the instance in `Error`,
-//! and no refused call changes a value, the time or the model.
+//! out-arguments, its unsupported functions). What FMI 3.0 adds to the values is `values.rs`;
+//! the values, FMU-state calls, shared life cycle and error policy are the core's
+//! (`../values.rs`, `../fmu_state_api.rs`, `../instance_core.rs`).
 
 use super::state_machine::{Call, State};
 use super::values::Fmi3Values;
@@ -15,13 +13,9 @@ use crate::model::FmuModel;
 use crate::status::Status;
 use crate::values::Values;
 
-/// The out-arguments of fmi3DoStep.
-pub(crate) struct StepOut<'a> {
-    pub(crate) event_handling_needed: &'a mut bool,
-    pub(crate) terminate_simulation: &'a mut bool,
-    pub(crate) early_return: &'a mut bool,
-    pub(crate) last_successful_time: &'a mut f64,
-}
+/// The out-arguments of fmi3DoStep: eventHandlingNeeded, terminateSimulation, earlyReturn
+/// and lastSuccessfulTime.
+pub(crate) type StepOut<'a> = (&'a mut bool, &'a mut bool, &'a mut bool, &'a mut f64);
 
 /// The object-safe face of [`Instance`] the extern functions call through; the FMU-state and
 /// life-cycle functions are its supertraits. `None` and `Err` arguments stand for NULL
@@ -96,17 +90,17 @@ impl<M: FmuModel> AnyInstance for Instance<M> {
         if !self.enter(call) {
             return Status::Error;
         }
-        let out = match out {
-            Ok(out) => out,
-            Err(argument) => return self.null(call, argument),
-        };
-        *out.event_handling_needed = false;
-        *out.terminate_simulation = false;
-        *out.early_return = false;
-        *out.last_successful_time = self.time;
+        let (event_handling_needed, terminate_simulation, early_return, last_successful_time) =
+            match out {
+                Ok(out) => out,
+                Err(argument) => return self.null(call, argument),
+            };
+        *event_handling_needed = false;
+        *terminate_simulation = false;
+        *early_return = false;
         let status = self.step(call, t, h);
         // the step's end if it stepped
-        *out.last_successful_time = self.time;
+        *last_successful_time = self.time;
         status
     }
 }

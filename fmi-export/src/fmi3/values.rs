@@ -11,13 +11,14 @@ use crate::values::{time_vr, unknown, TIME_NAME};
 use crate::variables::Causality;
 use libc::c_int;
 
-/// The out-arrays of fmi3GetVariableDependencies, `nDependencies` elements each.
-pub(crate) struct Dependencies<'a> {
-    pub(crate) element_indices_of_dependent: &'a mut [usize],
-    pub(crate) independents: &'a mut [u32],
-    pub(crate) element_indices_of_independents: &'a mut [usize],
-    pub(crate) kinds: &'a mut [c_int],
-}
+/// The out-arrays of fmi3GetVariableDependencies, `nDependencies` elements each:
+/// elementIndicesOfDependent, independents, elementIndicesOfIndependents, dependencyKinds.
+pub(crate) type Dependencies<'a> = (
+    &'a mut [usize],
+    &'a mut [u32],
+    &'a mut [usize],
+    &'a mut [c_int],
+);
 
 /// FMI 3.0's value calls beyond the shared ones, a supertrait of its `AnyInstance`.
 pub(crate) trait Fmi3Values {
@@ -106,7 +107,7 @@ impl<M: FmuModel> Fmi3Values for Instance<M> {
         if !self.enter(call) {
             return Status::Error;
         }
-        let out = match out {
+        let (dependent_elements, independents, independent_elements, kinds) = match out {
             Ok(out) => out,
             Err(argument) => return self.null(call, argument),
         };
@@ -114,22 +115,22 @@ impl<M: FmuModel> Fmi3Values for Instance<M> {
             Ok(list) => list,
             Err(message) => return self.fail(call, message),
         };
-        if out.independents.len() != list.len() {
+        if independents.len() != list.len() {
             return self.fail(
                 call,
                 format_args!(
                     "nDependencies = {} differs from the {} that \
                      fmi3GetNumberOfVariableDependencies gives for vr {vr}",
-                    out.independents.len(),
+                    independents.len(),
                     list.len()
                 ),
             );
         }
         for (i, independent) in list.into_iter().enumerate() {
-            out.element_indices_of_dependent[i] = 0;
-            out.independents[i] = independent;
-            out.element_indices_of_independents[i] = 0;
-            out.kinds[i] = fmi_sys::fmi3::fmi3Dependent;
+            dependent_elements[i] = 0;
+            independents[i] = independent;
+            independent_elements[i] = 0;
+            kinds[i] = fmi_sys::fmi3::fmi3Dependent;
         }
         Status::Ok
     }

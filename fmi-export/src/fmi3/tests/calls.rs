@@ -1,6 +1,7 @@
 //! The FMI 3.0 calling-sequence matrix, NULL instances, bad arguments and FMU states.
 
 use super::*;
+use crate::machine::Table;
 use crate::tests::fixture::vr;
 
 #[test]
@@ -18,9 +19,8 @@ fn every_function_in_every_state_follows_the_matrix() {
                 f.c = ptr::null_mut();
                 continue;
             }
-            if let Some(why) = call
-                .absent()
-                .filter(|_| !<State as crate::machine::Table>::allowed_somewhere(call))
+            if let Some(why) = <State as Table>::absent(call)
+                .filter(|_| !<State as Table>::allowed_somewhere(call))
             {
                 assert_eq!(status, Status::Error, "{what}");
                 assert!(f.logged(why), "{what}: {:?}", f.messages());
