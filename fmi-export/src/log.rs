@@ -146,11 +146,14 @@ impl Logger {
         let Some(sink) = &self.sink else {
             return;
         };
-        let mut line = self.line.borrow_mut();
+        // A callback that calls into the instance again (which no standard allows) finds the
+        // line taken, and that line is formatted apart rather than refused.
+        let (mut taken, mut apart) = (self.line.try_borrow_mut(), String::new());
+        let line = taken.as_deref_mut().unwrap_or(&mut apart);
         line.clear();
         // Writing to a String cannot fail; a Display impl that errs leaves a partial line,
         // which is still worth passing on.
-        let _ = fmt::Write::write_fmt(&mut *line, message);
+        let _ = fmt::Write::write_fmt(line, message);
         if line.contains('\0') {
             *line = line.replace('\0', "\u{FFFD}");
         }

@@ -58,3 +58,32 @@ fn a_category_s_flag_is_at_its_place_in_the_list() {
     assert!(!log.is_enabled(LogCategory::Events));
     assert!(!log.is_enabled(LogCategory::All));
 }
+
+/// Keeps every line, and logs one line of its own through `logger` from inside its first.
+#[derive(Default)]
+struct Reentrant {
+    logger: std::cell::RefCell<std::rc::Weak<Logger>>,
+    lines: std::cell::RefCell<Vec<Vec<u8>>>,
+}
+
+impl LogSink for Reentrant {
+    fn emit(&self, _: &CStr, _: Status, _: &CStr, message: &CStr) {
+        self.lines.borrow_mut().push(message.to_bytes().to_vec());
+        let first = self.lines.borrow().len() == 1;
+        if let Some(log) = self.logger.borrow().upgrade().filter(|_| first) {
+            log.emit(Status::Ok, LogCategory::Events, format_args!("inner"));
+        }
+    }
+}
+
+#[test]
+fn a_callback_that_logs_again_gets_both_lines_whole() {
+    let sink = Rc::new(Reentrant::default());
+    let log = Rc::new(Logger::new("x", Some(sink.clone()), true));
+    *sink.logger.borrow_mut() = Rc::downgrade(&log);
+    log.emit(Status::Ok, LogCategory::Events, format_args!("outer {}", 1));
+    assert_eq!(
+        *sink.lines.borrow(),
+        [b"outer 1".to_vec(), b"inner".to_vec()]
+    );
+}
