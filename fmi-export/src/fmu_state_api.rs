@@ -42,7 +42,7 @@ pub(crate) trait FmuStates {
 }
 
 impl<M: FmuModel, S: Machine> Instance<M, S> {
-    fn layer_state(&self) -> LayerState<S> {
+    fn layer_state(&self) -> LayerState {
         LayerState {
             fmi_state: self.state,
             start_time: self.start_time,
@@ -99,8 +99,8 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
     }
 
     /// Keeps `saved` in the table and hands its address to the master in `*slot`.
-    fn keep(&mut self, slot: &mut FmuState, mut saved: Box<Saved<M, S>>) {
-        let handle = (&mut *saved as *mut Saved<M, S>).cast::<c_void>();
+    fn keep(&mut self, slot: &mut FmuState, mut saved: Box<Saved<M>>) {
+        let handle = (&mut *saved as *mut Saved<M>).cast::<c_void>();
         self.saved.insert(key(handle), saved);
         *slot = handle;
     }
@@ -130,7 +130,7 @@ impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
         };
         let layer = self.layer_state();
         if slot.is_null() {
-            let mut saved = Box::new(Saved::<M, S>::of_bytes(Vec::new()));
+            let mut saved = Box::new(Saved::<M>::of_bytes(Vec::new()));
             saved.save(S::identity::<M>, layer, &mut self.model);
             self.keep(slot, saved);
             return Status::Ok;
@@ -264,7 +264,7 @@ impl<M: FmuModel, S: Machine> FmuStates for Instance<M, S> {
         if let Err(message) = S::decode::<M>(bytes) {
             return self.fail(call, message);
         }
-        let saved = Box::new(Saved::<M, S>::of_bytes(bytes.to_vec()));
+        let saved = Box::new(Saved::<M>::of_bytes(bytes.to_vec()));
         if slot.is_null() {
             self.keep(slot, saved);
             return Status::Ok;

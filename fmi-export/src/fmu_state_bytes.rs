@@ -8,7 +8,7 @@
 //! magic        8 bytes  "RHBFMUST"
 //! version      u32      FORMAT_VERSION
 //! guid         u32 length + UTF-8 bytes   (the model the state belongs to)
-//! fmi state    u8       the face's StateCode
+//! fmi state    u8       State::code, one table for both faces
 //! start time   f64
 //! time         f64      where the next DoStep must start
 //! stop time    u8 flag + f64
@@ -24,6 +24,7 @@
 //! same as if they had been encoded at GetFMUstate.
 
 use super::hash::Fnv1a;
+use super::machine::State;
 use super::model::FmuModel;
 
 const MAGIC: &[u8; 8] = b"RHBFMUST";
@@ -41,25 +42,18 @@ fn checksum(bytes: &[u8]) -> u64 {
 /// name and rows' lines), the `trajectory` parameter and `trajectory_period`.
 pub(crate) const FORMAT_VERSION: u32 = 5;
 
-/// Where in its life cycle an instance of a face stood, as the format stores it: one byte. The
-/// faces share one table of codes, so the byte means the same whichever version wrote it.
-pub(crate) trait StateCode: Copy {
-    fn code(self) -> u8;
-    /// The state `code` stands for, if a state saved by this face can carry it.
-    fn from_code(code: u8) -> Option<Self>;
-}
-
 /// What the layer itself must restore, besides the model.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct LayerState<S> {
-    pub(crate) fmi_state: S,
+pub(crate) struct LayerState {
+    /// stored as its code (`State::code`), one table for both versions
+    pub(crate) fmi_state: State,
     pub(crate) start_time: f64,
     pub(crate) time: f64,
     pub(crate) stop_time: Option<f64>,
     pub(crate) step_size: Option<f64>,
 }
 
-pub(crate) fn encode<S: StateCode>(guid: &str, layer: &LayerState<S>, model: &[u8]) -> Vec<u8> {
+pub(crate) fn encode(guid: &str, layer: &LayerState, model: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(80 + guid.len() + model.len());
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
@@ -85,14 +79,14 @@ pub(crate) fn encode<S: StateCode>(guid: &str, layer: &LayerState<S>, model: &[u
 /// first asks for them (SerializedFMUstateSize), then kept: a state that never leaves the
 /// instance is never encoded, checksummed or decoded. Otherwise, and for the states
 /// DeSerializeFMUstate makes, the state is its bytes.
-pub(crate) struct Saved<M, S> {
+pub(crate) struct Saved<M> {
     /// the model's copy and the layer's fields at GetFMUstate
-    copy: Option<(LayerState<S>, M)>,
+    copy: Option<(LayerState, M)>,
     /// the state's bytes; empty while a copy's are not encoded yet (a state's never are)
     bytes: Vec<u8>,
 }
 
-impl<M: FmuModel, S: StateCode> Saved<M, S> {
+impl<M: FmuModel> Saved<M> {
     /// A state of the bytes `bytes`, which `decode` accepted; of none, a state with nothing
     /// saved in it yet, for [`Saved::save`].
     pub(crate) fn of_bytes(bytes: Vec<u8>) -> Self {
@@ -105,7 +99,7 @@ impl<M: FmuModel, S: StateCode> Saved<M, S> {
     pub(crate) fn save<I: AsRef<str>>(
         &mut self,
         identity: impl FnOnce() -> I,
-        layer: LayerState<S>,
+        layer: LayerState,
         model: &mut M,
     ) {
         let mut copy = self.copy.take().map(|(_, m)| m);
@@ -118,7 +112,7 @@ impl<M: FmuModel, S: StateCode> Saved<M, S> {
     }
 
     /// The model's copy and the layer's fields, if the state holds a copy.
-    pub(crate) fn copy_mut(&mut self) -> Option<(LayerState<S>, &mut M)> {
+    pub(crate) fn copy_mut(&mut self) -> Option<(LayerState, &mut M)> {
         self.copy.as_mut().map(|(layer, m)| (*layer, m))
     }
 
@@ -187,12 +181,14 @@ impl<'a> Cursor<'a> {
 }
 
 /// Checks `bytes` against the format and this model's GUID; returns the layer's fields and
-/// the model's part. Header problems are reported before the checksum so that a state from
-/// another model or version says so rather than "corrupted".
-pub(crate) fn decode<'a, S: StateCode>(
+/// the model's part; a life-cycle state `savable` refuses (one no state is saved in) is
+/// corrupted. Header problems are reported before the checksum so that a state from another
+/// model or version says so rather than "corrupted".
+pub(crate) fn decode<'a>(
     guid: &str,
     bytes: &'a [u8],
-) -> Result<(LayerState<S>, &'a [u8]), Refusal> {
+    savable: impl Fn(State) -> bool,
+) -> Result<(LayerState, &'a [u8]), Refusal> {
     let mut c = Cursor { bytes, at: 0 };
     if c.take(MAGIC.len(), "format tag")? != MAGIC {
         return Err("not an FMU state of this FMU (unknown format tag)".into());
@@ -231,7 +227,8 @@ pub(crate) fn decode<'a, S: StateCode>(
     if checksum(&bytes[..body_end]) != stored_sum {
         return Err("corrupted FMU state: checksum mismatch".into());
     }
-    let fmi_state = S::from_code(code)
+    let fmi_state = State::from_code(code)
+        .filter(|s| savable(*s))
         .ok_or_else(|| format!("corrupted FMU state: invalid FMI state code {code}"))?;
     let layer = LayerState {
         fmi_state,

@@ -7,7 +7,7 @@
 use super::fmu_state_api::FmuStates;
 use super::instance_core::LifeCycle;
 use super::model::FmuModel;
-use super::state_machine::{Call, FmiState};
+use super::state_machine::{Call, Fmi2};
 use super::status::Status;
 use super::types::{fmi2DoStepStatus, fmi2False, fmi2LastSuccessfulTime, fmi2Terminated};
 use super::values::Values;
@@ -28,7 +28,7 @@ pub(crate) enum StatusOut<'a> {
 /// `fmu_state_api.rs` and `instance_core.rs`. Slices and references stand for the master's
 /// arrays and out-parameters; `None` means the master passed NULL where something was needed,
 /// which the instance reports after its state check.
-pub(crate) trait AnyInstance: Values<FmiState> + FmuStates + LifeCycle<Call = Call> {
+pub(crate) trait AnyInstance: Values<Fmi2> + FmuStates + LifeCycle<Call = Call> {
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status;
     fn enter_initialization_mode(&mut self) -> Status;
     fn do_step(&mut self, t: f64, h: f64) -> Status;
@@ -36,7 +36,7 @@ pub(crate) trait AnyInstance: Values<FmiState> + FmuStates + LifeCycle<Call = Ca
 }
 
 /// An FMI 2.0 instance: the core instance over the FMI 2.0 state machine.
-pub(crate) type Instance<M> = crate::instance_core::Instance<M, FmiState>;
+pub(crate) type Instance<M> = crate::instance_core::Instance<M, Fmi2>;
 
 // The status kinds are matched by the header's names.
 #[allow(non_upper_case_globals)]

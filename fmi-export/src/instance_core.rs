@@ -1,20 +1,21 @@
 //! The version-neutral instance: [`Instance`], one model value with the bookkeeping both
 //! faces share (life-cycle state, experiment times, logger, strings handed out, saved FMU
-//! states), generic over the face's state machine ([`Machine`], `machine.rs`); the calls
+//! states), moving through the one [`State`] machine of both versions and checking each
+//! call against the face's matrix over it ([`Machine`], `machine.rs`); the calls
 //! both versions answer alike ([`LifeCycle`]) and the parts of the others they share (the
 //! experiment's checks, the step). The FMU-state calls are a further `impl` block in
 //! `fmu_state_api.rs`; each face's values and call mapping are `impl` blocks on its own
 //! instantiation (`instance.rs`, `fmi3/instance.rs`).
 //!
 //! Error policy, for both versions: every call answered with an error puts the instance in
-//! the machine's `Error` state, and no refused call changes a value, the time or the model:
+//! the `Error` state, and no refused call changes a value, the time or the model:
 //! each call checks everything before it writes anything.
 
 use crate::assign::{no_getter, FAST_VALUES};
 use crate::fmu_state_bytes::Saved;
 use crate::guid::guid;
 use crate::log::Logger;
-use crate::machine::Machine;
+use crate::machine::{Machine, State};
 use crate::model::{FmuModel, ModelError, StepOutcome};
 use crate::status::Status;
 use crate::time::time_tolerance;
@@ -22,6 +23,7 @@ use crate::variables::{Access, Variable};
 use std::collections::HashMap;
 use std::ffi::{CStr, CString};
 use std::fmt::Display;
+use std::marker::PhantomData;
 use std::path::PathBuf;
 
 /// The calls both versions answer alike, a supertrait of each face's `AnyInstance` as
@@ -43,11 +45,11 @@ pub(crate) trait LifeCycle {
     fn unsupported(&mut self, call: Self::Call) -> Status;
 }
 
-/// One instance of the model `M` under the state machine `S` of one FMI version.
+/// One instance of the model `M` under the calling-sequence matrix `S` of one FMI version.
 pub(crate) struct Instance<M: FmuModel, S: Machine> {
     pub(crate) log: Logger,
     pub(crate) resources: Option<PathBuf>,
-    pub(crate) state: S,
+    pub(crate) state: State,
     pub(crate) start_time: f64,
     pub(crate) stop_time: Option<f64>,
     /// Where the next step must start; in FMI 3.0 also the value of the variable `time`.
@@ -61,7 +63,8 @@ pub(crate) struct Instance<M: FmuModel, S: Machine> {
     /// Saved FMU states, keyed by the address handed to the master. Owning them here means a
     /// pointer is only ever looked up, never dereferenced: a stale or foreign pointer is
     /// refused instead of read, and freeing the instance frees what the master forgot.
-    pub(crate) saved: HashMap<usize, Box<Saved<M, S>>>,
+    pub(crate) saved: HashMap<usize, Box<Saved<M>>>,
+    face: PhantomData<S>,
 }
 
 impl<M: FmuModel, S: Machine> Instance<M, S> {
@@ -82,7 +85,7 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
         Ok(Instance {
             log,
             resources,
-            state: S::INSTANTIATED,
+            state: State::Instantiated,
             start_time: 0.0,
             stop_time: None,
             time: 0.0,
@@ -90,6 +93,7 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
             model,
             strings: Vec::new(),
             saved: HashMap::new(),
+            face: PhantomData,
         })
     }
 
@@ -111,7 +115,7 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
         let message = format!(
             "illegal call sequence: {} in state {}",
             S::call_name(call),
-            self.state.state_name()
+            S::state_name(self.state)
         );
         self.log.error(&message);
         self.enter_error();
@@ -119,9 +123,16 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
     }
 
     fn enter_error(&mut self) {
-        if self.state != S::FATAL {
-            self.state = S::ERROR;
+        if self.state != State::Fatal {
+            self.state = State::Error;
         }
+    }
+
+    /// Whether the instance is in configuration mode (FMI 3.0), where only structural
+    /// parameters can be set; a constant `false` for a version without it.
+    #[inline(always)]
+    pub(crate) fn configuring(&self) -> bool {
+        S::CONFIGURES && self.state == State::ConfigurationMode
     }
 
     /// Logs `message` under the function's name and answers with an error.
@@ -163,7 +174,7 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
 
     /// Enters initialization mode (after the caller's state check).
     pub(crate) fn initialize(&mut self) -> Status {
-        self.state = S::INITIALIZATION_MODE;
+        self.state = State::InitializationMode;
         self.model.refresh_outputs();
         Status::Ok
     }
@@ -271,7 +282,7 @@ impl<M: FmuModel, S: Machine> LifeCycle for Instance<M, S> {
         // (FMI 3.0's eventModeUsed = false) the instance goes straight to stepping.
         match self.model.exit_initialization(self.start_time) {
             Ok(()) => {
-                self.state = S::STEPPING;
+                self.state = State::StepMode;
                 self.time = self.start_time;
                 Status::Ok
             }
@@ -283,7 +294,7 @@ impl<M: FmuModel, S: Machine> LifeCycle for Instance<M, S> {
         if !self.enter(S::CALLS.terminate) {
             return Status::Error;
         }
-        self.state = S::TERMINATED;
+        self.state = State::Terminated;
         Status::Ok
     }
 
@@ -295,7 +306,7 @@ impl<M: FmuModel, S: Machine> LifeCycle for Instance<M, S> {
         match M::instantiate(self.resources.as_deref()) {
             Ok(model) => {
                 self.model = model;
-                self.state = S::INSTANTIATED;
+                self.state = State::Instantiated;
                 self.start_time = 0.0;
                 self.time = 0.0;
                 self.stop_time = None;
@@ -323,7 +334,7 @@ impl<M: FmuModel, S: Machine> LifeCycle for Instance<M, S> {
     }
 
     fn panicked(&mut self, call: S::Call, message: &str) {
-        self.state = S::FATAL;
+        self.state = State::Fatal;
         self.log.fatal(&format!(
             "{}: internal error: {message}; the instance can only be freed",
             S::call_name(call)

@@ -1,28 +1,105 @@
-//! What the core needs of a version's state machine: [`Table`], the calling-sequence matrix
-//! each face declares with [`state_machine!`](crate::machine::state_machine), and
-//! [`Machine`], the version's facts around it (its special states, the calls the core
-//! answers, how it names and stamps FMU states).
-//!
-//! The two state machines stay two tables behind these traits rather than one superset
-//! table with ConfigurationMode: each is its standard's matrix verbatim (FMI 2.0's
-//! StepInProgress/StepFailed/StepCanceled, FMI 3.0's ConfigurationMode and its calls of
-//! other interface types), which the tests pin column by column, while all the core needs of
-//! them is a handful of states and one lookup. A superset would carry every call and column
-//! of both versions in each face's matrix and make the tests translate between them.
+//! The one state machine of both versions: [`State`], the superset of FMI 2.0's and FMI
+//! 3.0's Co-Simulation states, which the core moves between; [`Table`], the calling-sequence
+//! matrix each face declares over it with [`state_machine!`](crate::machine::state_machine)
+//! (its calls, the states it has and its names for them); and [`Machine`], the version's
+//! facts around it (the calls the core answers, how it names and stamps FMU states).
 
 use crate::assign::CBoolean;
-use crate::fmu_state_bytes::{self, LayerState, StateCode};
+use crate::fmu_state_bytes::{self, LayerState};
 use crate::model::FmuModel;
 use crate::variables::VarType;
 use std::borrow::Cow;
 
-/// A calling-sequence matrix: states, calls, their names and which call each state allows.
-pub(crate) trait Table: Copy + Eq + 'static {
+/// Where an instance is in its life cycle, for both versions. Each version reaches only its
+/// own states: FMI 2.0 never `ConfigurationMode`, FMI 3.0 never `StepInProgress`,
+/// `StepFailed` or `StepCanceled`. `Error` and `Fatal` are ours (each face's table says what
+/// they allow). The discriminant is the code the FMU-state bytes store.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub(crate) enum State {
+    Instantiated,
+    InitializationMode,
+    /// Between steps: FMI 2.0's StepComplete, FMI 3.0's StepMode.
+    StepMode,
+    /// Only after an asynchronous fmi2DoStep returned fmi2Pending; this FMU is synchronous
+    /// and never enters it, but FMI 2.0's matrix keeps the column so it stays the standard's.
+    StepInProgress,
+    /// Only after fmi2DoStep returned fmi2Discard, which this layer never answers.
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    /// Entered by every call answered with an error.
+    Error,
+    /// Entered on a panic.
+    Fatal,
+    /// FMI 3.0's, between fmi3EnterConfigurationMode and fmi3ExitConfigurationMode.
+    ConfigurationMode,
+}
+
+// One bit per state, for the faces' masks of the states a call is allowed in.
+pub(crate) const INST: u16 = State::Instantiated.bit();
+pub(crate) const INIT: u16 = State::InitializationMode.bit();
+pub(crate) const STEP: u16 = State::StepMode.bit();
+pub(crate) const BUSY: u16 = State::StepInProgress.bit();
+pub(crate) const FAILED: u16 = State::StepFailed.bit();
+pub(crate) const CANCELED: u16 = State::StepCanceled.bit();
+pub(crate) const TERM: u16 = State::Terminated.bit();
+pub(crate) const ERROR: u16 = State::Error.bit();
+pub(crate) const FATAL: u16 = State::Fatal.bit();
+pub(crate) const CONF: u16 = State::ConfigurationMode.bit();
+
+impl State {
+    /// Every state, in the order of their codes.
+    pub(crate) const ALL: [State; 10] = [
+        State::Instantiated,
+        State::InitializationMode,
+        State::StepMode,
+        State::StepInProgress,
+        State::StepFailed,
+        State::StepCanceled,
+        State::Terminated,
+        State::Error,
+        State::Fatal,
+        State::ConfigurationMode,
+    ];
+
+    #[inline(always)]
+    pub(crate) const fn bit(self) -> u16 {
+        1 << self as u16
+    }
+
+    /// Whether this is a state before initialization ends (instantiated, initialization
+    /// mode), where a value is set if it has a start value; a state saved here is restored
+    /// with `FmuModel::restore_before_initialization`.
+    #[inline(always)]
+    pub(crate) fn before_initialization(self) -> bool {
+        matches!(self, State::Instantiated | State::InitializationMode)
+    }
+
+    /// The byte the FMU-state format stores: one table for both versions, so the byte means
+    /// the same whichever wrote it.
+    pub(crate) fn code(self) -> u8 {
+        self as u8
+    }
+
+    pub(crate) fn from_code(code: u8) -> Option<State> {
+        State::ALL.get(usize::from(code)).copied()
+    }
+}
+
+/// A version's calling-sequence matrix over [`State`]: its calls, their names, its names of
+/// the states and which call each state allows; implemented by the face's marker type.
+pub(crate) trait Table: 'static {
     /// The version's functions that act on an instance.
     type Call: Copy;
-    fn state_name(self) -> &'static str;
+    /// The core's states this version has.
+    const STATES: &'static [State];
+    /// Whether the version has configuration mode, known at compile time so that a version
+    /// without it never asks for it.
+    const CONFIGURES: bool = holds(Self::STATES, State::ConfigurationMode);
+    fn state_name(state: State) -> &'static str;
     fn call_name(call: Self::Call) -> &'static str;
-    fn allowed(call: Self::Call, state: Self) -> bool;
+    fn allowed(call: Self::Call, state: State) -> bool;
     /// Why this FMU does not support `call`, for a function of a capability or an interface
     /// type it declares absent.
     fn absent(call: Self::Call) -> Option<&'static str>;
@@ -31,12 +108,20 @@ pub(crate) trait Table: Copy + Eq + 'static {
     fn allowed_somewhere(call: Self::Call) -> bool;
 }
 
-/// What the core needs of a version's state machine; implemented by its state type.
-pub(crate) trait Machine: Table + StateCode {
-    const INSTANTIATED: Self;
-    const ERROR: Self;
-    const FATAL: Self;
+/// Whether `states` holds `state`, for [`Table::CONFIGURES`].
+const fn holds(states: &[State], state: State) -> bool {
+    let mut i = 0;
+    while i < states.len() {
+        if states[i] as u8 == state as u8 {
+            return true;
+        }
+        i += 1;
+    }
+    false
+}
 
+/// What the core needs of a version besides its matrix; implemented by the face's marker type.
+pub(crate) trait Machine: Table {
     /// The C function that creates an instance, and what it calls the GUID, for the trace.
     const INSTANTIATE: &'static str;
     const TOKEN: &'static str;
@@ -45,24 +130,8 @@ pub(crate) trait Machine: Table + StateCode {
     const FMU_STATE: &'static str;
     /// The version's names of the calls the core answers.
     const CALLS: Calls<Self::Call>;
-    const INITIALIZATION_MODE: Self;
-    /// The state initialization leaves the instance in, where it steps.
-    const STEPPING: Self;
-    const TERMINATED: Self;
     /// The call that sets the stop time, for the message of a step past it.
     const STOP_TIME_FROM: &'static str;
-
-    /// Whether this is a state before initialization ends (instantiated, initialization
-    /// mode), where a value is set if it has a start value; a state saved here is restored
-    /// with `FmuModel::restore_before_initialization`.
-    fn before_initialization(self) -> bool;
-
-    /// Whether this is configuration mode (FMI 3.0), where only structural parameters can be
-    /// set.
-    #[inline(always)]
-    fn configuring(self) -> bool {
-        false
-    }
 
     /// The version's C boolean as its getters write it and as its setters receive it.
     type GetBoolean: From<bool>;
@@ -83,8 +152,14 @@ pub(crate) trait Machine: Table + StateCode {
     fn identity<M: FmuModel>() -> Cow<'static, str>;
 
     /// Checks `bytes` as a state of `M` saved by this version.
-    fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState<Self>, &[u8]), String> {
-        fmu_state_bytes::decode(&Self::identity::<M>(), bytes)
+    fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState, &[u8]), String> {
+        fmu_state_bytes::decode(&Self::identity::<M>(), bytes, Self::savable)
+    }
+
+    /// Whether a state can be saved, and so restored, in `state`: where the version's
+    /// GetFMUState is allowed.
+    fn savable(state: State) -> bool {
+        Self::allowed(Self::CALLS.get_fmu_state, state)
     }
 }
 
@@ -103,42 +178,23 @@ pub(crate) struct Calls<C> {
     pub(crate) deserialize_fmu_state: C,
 }
 
-/// Declares a version's state machine from its table: the state enum (one bit constant per
-/// state, for the masks), and the call enum with one row per call, the states it is allowed
-/// in, and for a function of a capability or an interface type the FMU declares absent
+/// Declares a version's state machine: its marker type (`face`), the core states it has
+/// (`states`, each under the version's own name where that differs: `StepMode =
+/// "StepComplete"`), and the call enum with one row per call, the states it is allowed in,
+/// and for a function of a capability or an interface type the FMU declares absent
 /// (`Call [REASON] => states`) why it is not supported. A call's C name is the version's
-/// prefix and its variant (`fmi3` + `DoStep`). Both enums
-/// get `ALL` (the tests walk the matrix), `name()`, and `Call::allowed_in`; the state type
-/// implements [`Table`].
+/// prefix and its variant (`fmi3` + `DoStep`). The call enum gets `ALL` (the tests walk the
+/// matrix), `name()` and `allowed_in`; the marker implements [`Table`].
 macro_rules! state_machine {
     (
-        $(#[$state_meta:meta])*
-        states $State:ident { $($(#[$one_state_meta:meta])* $state:ident = $BIT:ident,)+ }
+        $(#[$face_meta:meta])*
+        face $Face:ident;
+        states { $($state:ident $(= $state_name:literal)?,)+ }
         $(#[$call_meta:meta])*
         calls $Call:ident($prefix:literal) { $($call:ident $([$why:expr])? => $mask:expr,)+ }
     ) => {
-        $(#[$state_meta])*
-        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        pub(crate) enum $State {
-            $($(#[$one_state_meta])* $state,)+
-        }
-
-        $(const $BIT: u16 = 1 << $State::$state as u16;)+
-
-        impl $State {
-            #[cfg_attr(not(test), allow(dead_code))]
-            pub(crate) const ALL: [$State; [$($State::$state),+].len()] = [$($State::$state),+];
-
-            pub(crate) fn name(self) -> &'static str {
-                match self {
-                    $($State::$state => stringify!($state),)+
-                }
-            }
-
-            fn bit(self) -> u16 {
-                1 << (self as u16)
-            }
-        }
+        $(#[$face_meta])*
+        pub(crate) struct $Face;
 
         $(#[$call_meta])*
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -180,16 +236,23 @@ macro_rules! state_machine {
             }
 
             #[inline(always)]
-            pub(crate) fn allowed_in(self, state: $State) -> bool {
+            pub(crate) fn allowed_in(self, state: State) -> bool {
                 self.mask() & state.bit() != 0
             }
         }
 
-        impl $crate::machine::Table for $State {
+        impl $crate::machine::Table for $Face {
             type Call = $Call;
+            const STATES: &'static [State] = &[$(State::$state),+];
 
-            fn state_name(self) -> &'static str {
-                self.name()
+            fn state_name(state: State) -> &'static str {
+                match state {
+                    // the version's name where it gives one, else the core's
+                    $(State::$state => [$($state_name,)? stringify!($state)][0],)+
+                    // No call of this version leads there.
+                    #[allow(unreachable_patterns)]
+                    _ => "(a state of another FMI version)",
+                }
             }
 
             fn call_name(call: $Call) -> &'static str {
@@ -198,7 +261,7 @@ macro_rules! state_machine {
 
             // Inlined always: the core's state check calls it on every C call.
             #[inline(always)]
-            fn allowed(call: $Call, state: $State) -> bool {
+            fn allowed(call: $Call, state: State) -> bool {
                 call.allowed_in(state)
             }
 

@@ -1,7 +1,8 @@
 //! The models a binary serves, as the product crate lists them for
-//! [`export_fmi2!`](crate::export_fmi2). One shared library may carry several FMUs, so
-//! fmi2Instantiate picks the model by the GUID the importer read from the archive's
-//! modelDescription.xml.
+//! [`export_fmi2!`](crate::export_fmi2) and [`export_fmi3!`](crate::export_fmi3). One shared
+//! library may carry several FMUs, so instantiation picks the model by the GUID the importer
+//! read from the archive's modelDescription.xml. The registry sits above both faces, beside
+//! the C APIs (an entry makes either version's instance); the core below imports neither.
 
 use super::boundary::c_str;
 use super::describe::{self, DescribeError};

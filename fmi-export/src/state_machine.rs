@@ -1,9 +1,11 @@
-//! The FMI 2.0 state machine and what the core needs of it (`Machine`); FMU states are
-//! `fmu_state_api.rs` and `fmu_state_bytes.rs`.
+//! The FMI 2.0 face's state machine: its calling-sequence matrix over the core's states
+//! (`machine.rs`), its names for them, and what the core needs of it (`Machine`); FMU states
+//! are `fmu_state_api.rs` and `fmu_state_bytes.rs`.
 //!
-//! The FMI 2.0 Co-Simulation calling-sequence matrix (standard §4.2.4).
-//!
-//! Columns Instantiated … Terminated are the standard's table verbatim. Two states are ours:
+//! The FMI 2.0 Co-Simulation calling-sequence matrix (standard §4.2.4): columns Instantiated
+//! … Terminated are the standard's table verbatim, the core's `StepMode` under FMI 2.0's name
+//! StepComplete; `ConfigurationMode` is not FMI 2.0's, and no call leads there. Two states
+//! are ours:
 //!
 //! * `Error`, entered by every call answered fmi2Error. The standard says that after fmi2Error
 //!   the simulation cannot be continued with the instance except by restoring an FMU state
@@ -15,30 +17,27 @@
 //! * `Fatal`, entered on a panic: only fmi2FreeInstance.
 
 use crate::assign::CBoolean;
-use crate::fmu_state_bytes::StateCode;
 use crate::guid::guid;
-use crate::machine::{state_machine, Calls, Machine};
+use crate::machine::{state_machine, Calls, Machine, State};
+use crate::machine::{BUSY, CANCELED, ERROR, FAILED, FATAL, INIT, INST, STEP, TERM};
 use crate::model::FmuModel;
 use crate::types::{fmi2Boolean, fmi2False, fmi2True};
 use crate::variables::VarType;
 use std::borrow::Cow;
 
 state_machine! {
-    /// Where an instance is in its life cycle.
-    states FmiState {
-        Instantiated = INST,
-        InitializationMode = INIT,
-        StepComplete = DONE,
-        /// Only after an asynchronous fmi2DoStep returned fmi2Pending; this FMU is synchronous
-        /// and never enters it, but the matrix keeps the column so the table stays the
-        /// standard's.
-        StepInProgress = BUSY,
-        /// Only after fmi2DoStep returned fmi2Discard, which this layer never answers.
-        StepFailed = FAILED,
-        StepCanceled = CANCELED,
-        Terminated = TERM,
-        Error = ERROR,
-        Fatal = FATAL,
+    /// The FMI 2.0 face's state machine.
+    face Fmi2;
+    states {
+        Instantiated,
+        InitializationMode,
+        StepMode = "StepComplete",
+        StepInProgress,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+        Fatal,
     }
 
     /// Every FMI function that acts on an instance, with the states it is allowed in.
@@ -48,16 +47,16 @@ state_machine! {
         SetupExperiment => INST,
         EnterInitializationMode => INST,
         ExitInitializationMode => INIT,
-        Terminate => DONE | FAILED,
+        Terminate => STEP | FAILED,
         Reset => ANY_BUT_BUSY | ERROR,
         GetReal => GETTABLE,
         GetInteger => GETTABLE,
         GetBoolean => GETTABLE,
         GetString => GETTABLE,
-        SetReal => INST | INIT | DONE,
-        SetInteger => INST | INIT | DONE,
-        SetBoolean => INST | INIT | DONE,
-        SetString => INST | INIT | DONE,
+        SetReal => INST | INIT | STEP,
+        SetInteger => INST | INIT | STEP,
+        SetBoolean => INST | INIT | STEP,
+        SetString => INST | INIT | STEP,
         GetFMUstate => ANY_BUT_BUSY,
         SetFMUstate => ANY_BUT_BUSY | ERROR,
         FreeFMUstate => ANY_BUT_BUSY | ERROR,
@@ -65,9 +64,9 @@ state_machine! {
         SerializeFMUstate => ANY_BUT_BUSY | ERROR,
         DeSerializeFMUstate => ANY_BUT_BUSY | ERROR,
         GetDirectionalDerivative [NO_DIRECTIONAL_DERIVATIVES] => GETTABLE,
-        SetRealInputDerivatives [NO_INPUT_INTERPOLATION] => INST | INIT | DONE,
-        GetRealOutputDerivatives [NO_OUTPUT_DERIVATIVES] => DONE | FAILED | CANCELED | TERM | ERROR,
-        DoStep => DONE,
+        SetRealInputDerivatives [NO_INPUT_INTERPOLATION] => INST | INIT | STEP,
+        GetRealOutputDerivatives [NO_OUTPUT_DERIVATIVES] => STEP | FAILED | CANCELED | TERM | ERROR,
+        DoStep => STEP,
         CancelStep [SYNCHRONOUS] => BUSY,
         GetStatus => STATUS,
         GetRealStatus => STATUS,
@@ -77,10 +76,10 @@ state_machine! {
     }
 }
 
-const ANY_BUT_BUSY: u16 = INST | INIT | DONE | FAILED | CANCELED | TERM;
+const ANY_BUT_BUSY: u16 = INST | INIT | STEP | FAILED | CANCELED | TERM;
 /// Where values (and directional derivatives) can be read.
-const GETTABLE: u16 = INIT | DONE | FAILED | CANCELED | TERM | ERROR;
-const STATUS: u16 = DONE | BUSY | FAILED | TERM;
+const GETTABLE: u16 = INIT | STEP | FAILED | CANCELED | TERM | ERROR;
+const STATUS: u16 = STEP | BUSY | FAILED | TERM;
 
 // Why the functions of the capabilities this FMU declares absent are not supported.
 const NO_DIRECTIONAL_DERIVATIVES: &str = "not supported: this FMU provides no directional \
@@ -92,25 +91,7 @@ const NO_OUTPUT_DERIVATIVES: &str =
 const SYNCHRONOUS: &str = "not supported: steps are synchronous, there is nothing to cancel \
      (canRunAsynchronuously = false)";
 
-impl StateCode for FmiState {
-    /// The state's place in the matrix; the format's table of codes is this one.
-    fn code(self) -> u8 {
-        self as u8
-    }
-
-    /// Only states a snapshot can be taken in.
-    fn from_code(code: u8) -> Option<FmiState> {
-        FmiState::ALL
-            .into_iter()
-            .find(|s| s.code() == code)
-            .filter(|s| Call::GetFMUstate.allowed_in(*s))
-    }
-}
-
-impl Machine for FmiState {
-    const INSTANTIATED: Self = FmiState::Instantiated;
-    const ERROR: Self = FmiState::Error;
-    const FATAL: Self = FmiState::Fatal;
+impl Machine for Fmi2 {
     const INSTANTIATE: &'static str = "fmi2Instantiate";
     const TOKEN: &'static str = "GUID";
     const FMU_STATE: &'static str = "FMUstate";
@@ -127,15 +108,7 @@ impl Machine for FmiState {
         serialize_fmu_state: Call::SerializeFMUstate,
         deserialize_fmu_state: Call::DeSerializeFMUstate,
     };
-    const INITIALIZATION_MODE: Self = FmiState::InitializationMode;
-    const STEPPING: Self = FmiState::StepComplete;
-    const TERMINATED: Self = FmiState::Terminated;
     const STOP_TIME_FROM: &'static str = "fmi2SetupExperiment";
-
-    #[inline(always)]
-    fn before_initialization(self) -> bool {
-        matches!(self, FmiState::Instantiated | FmiState::InitializationMode)
-    }
 
     type GetBoolean = fmi2Boolean;
     type SetBoolean = fmi2Boolean;

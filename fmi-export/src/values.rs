@@ -9,7 +9,7 @@
 
 use crate::assign::{check_value, no_setter, who, write, SetValues, Undo, Write, FAST_VALUES};
 use crate::instance_core::Instance;
-use crate::machine::Machine;
+use crate::machine::{Machine, State};
 use crate::model::FmuModel;
 use crate::status::Status;
 use crate::variables::{Access, Causality, VarType, Variability, Variable};
@@ -191,7 +191,7 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
     #[inline]
     fn may_set_ok(&self, var: &Variable<M>) -> bool {
         var.variability != Variability::Constant
-            && if self.state.configuring() {
+            && if self.configuring() {
                 // Only structural parameters, and these FMUs have none.
                 false
             } else if self.state.before_initialization() {
@@ -217,7 +217,7 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
     fn refusal(&self, var: &Variable<M>, vr: u32) -> String {
         if var.variability == Variability::Constant {
             format!("{} is a constant and cannot be set", who(var, vr))
-        } else if self.state.configuring() {
+        } else if self.configuring() {
             format!(
                 "{} is not a structural parameter; in configuration mode only structural \
                  parameters can be set, and this FMU has none",
@@ -255,6 +255,8 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
             return None;
         }
         let table = M::VARIABLES;
+        // asked once: the state does not change while the values are checked
+        let configuring = self.configuring();
         let mut setters: [fn(&mut M, f64); FAST_VALUES] = [no_setter::<M>; FAST_VALUES];
         for ((&r, &x), slot) in vr.iter().zip(v).zip(&mut setters) {
             let var = table.get(r as usize)?;
@@ -266,13 +268,13 @@ impl<M: FmuModel, S: Machine> Instance<M, S> {
             // call in but configuration mode, unless it is a constant: the input is asked
             // first, so that the values of a step's call are not looked at.
             let ok = if var.causality == Causality::Input {
-                var.variability != Variability::Constant && !self.state.configuring()
+                var.variability != Variability::Constant && !configuring
             } else {
                 x.is_finite()
                     && self.may_set_ok(var)
                     && !(var.causality == Causality::Parameter
                         && var.variability == Variability::Tunable
-                        && self.state == S::STEPPING)
+                        && self.state == State::StepMode)
             };
             if !ok {
                 return None;
@@ -403,7 +405,7 @@ impl<M: FmuModel, S: Machine> Values<S> for Instance<M, S> {
                 write(var, &values, i, model);
             }
         };
-        if tunable && self.state == S::STEPPING {
+        if tunable && self.state == State::StepMode {
             let mut previous = Undo::new();
             for v in vars() {
                 if let Some(w) = Write::current(v, &self.model) {

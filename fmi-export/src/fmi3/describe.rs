@@ -7,7 +7,7 @@
 //! with the value reference one past the table's last row so that every other variable keeps
 //! its FMI 2.0 value reference; `ModelStructure` names variables by value reference.
 
-use super::state_machine::State;
+use super::state_machine::Fmi3;
 use crate::guid::guid;
 use crate::machine::Machine;
 use crate::model::FmuModel;
@@ -83,7 +83,7 @@ pub fn model_description<M: FmuModel>() -> Result<String, DescribeError> {
     for (vr, (var, start)) in vars.iter().zip(&starts).enumerate() {
         let mut attrs = variable_attributes(var, vr);
         unit_and_bounds(var, &mut attrs);
-        let element = State::type_name(var.var_type());
+        let element = Fmi3::type_name(var.var_type());
         match (var.var_type(), start) {
             (VarType::String, Some(start)) => {
                 x.open(element, &attrs)?;

@@ -5,10 +5,11 @@
 //! the values, FMU-state calls, shared life cycle and error policy are the core's
 //! (`../values.rs`, `../fmu_state_api.rs`, `../instance_core.rs`).
 
-use super::state_machine::{Call, State};
+use super::state_machine::{Call, Fmi3};
 use super::values::Fmi3Values;
 use crate::fmu_state_api::FmuStates;
 use crate::instance_core::LifeCycle;
+use crate::machine::State;
 use crate::model::FmuModel;
 use crate::status::Status;
 use crate::values::Values;
@@ -22,7 +23,7 @@ pub(crate) type StepOut<'a> = (&'a mut bool, &'a mut bool, &'a mut bool, &'a mut
 /// pointers the master passed where something was needed, which the instance reports after
 /// its state check.
 pub(crate) trait AnyInstance:
-    Values<State> + Fmi3Values + FmuStates + LifeCycle<Call = Call>
+    Values<Fmi3> + Fmi3Values + FmuStates + LifeCycle<Call = Call>
 {
     fn enter_initialization_mode(&mut self, start_time: f64, stop_time: Option<f64>) -> Status;
     fn enter_configuration_mode(&mut self) -> Status;
@@ -55,7 +56,7 @@ fn other_type(call: Call) -> Option<&'static str> {
 }
 
 /// An FMI 3.0 instance: the core instance over the FMI 3.0 state machine.
-pub(crate) type Instance<M> = crate::instance_core::Instance<M, State>;
+pub(crate) type Instance<M> = crate::instance_core::Instance<M, Fmi3>;
 
 impl<M: FmuModel> AnyInstance for Instance<M> {
     fn enter_initialization_mode(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {

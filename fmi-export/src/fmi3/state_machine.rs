@@ -1,9 +1,12 @@
-//! The FMI 3.0 state machine and what the core needs of it (`Machine`); FMU states are
+//! The FMI 3.0 face's state machine: its calling-sequence matrix over the core's states
+//! (`../machine.rs`) and what the core needs of it (`Machine`); FMU states are
 //! `../fmu_state_api.rs` and `../fmu_state_bytes.rs`.
 //!
 //! The FMI 3.0 Co-Simulation calling-sequence matrix this layer implements (the standard's
 //! state machine of §4.3, restricted to what a Co-Simulation FMU without event mode, clocks
-//! or intermediate updates can reach); `docs/fmi3-cs-states.md` shows it as a table.
+//! or intermediate updates can reach); `docs/fmi3-cs-states.md` shows it as a table. FMI
+//! 2.0's StepInProgress, StepFailed and StepCanceled are not FMI 3.0's, and no call leads
+//! there.
 //!
 //! As in the FMI 2.0 layer, two states are ours: `Error`, entered by every call answered
 //! fmi3Error (the getters, fmi3SetFMUState and the FMU-state bookkeeping, fmi3Reset and
@@ -12,23 +15,25 @@
 //! every state with the reason, and the XML declares the capabilities they need absent.
 
 use crate::assign::CBoolean;
-use crate::fmu_state_bytes::{self, LayerState, StateCode};
+use crate::fmu_state_bytes::{self, LayerState};
 use crate::guid::guid;
-use crate::machine::{state_machine, Calls, Machine};
+use crate::machine::{state_machine, Calls, Machine, State};
+use crate::machine::{CONF, ERROR, FATAL, INIT, INST, STEP, TERM};
 use crate::model::FmuModel;
 use crate::variables::VarType;
 use std::borrow::Cow;
 
 state_machine! {
-    /// Where an FMI 3.0 instance is in its life cycle.
-    states State {
-        Instantiated = INST,
-        ConfigurationMode = CONF,
-        InitializationMode = INIT,
-        StepMode = STEP,
-        Terminated = TERM,
-        Error = ERROR,
-        Fatal = FATAL,
+    /// The FMI 3.0 face's state machine.
+    face Fmi3;
+    states {
+        Instantiated,
+        ConfigurationMode,
+        InitializationMode,
+        StepMode,
+        Terminated,
+        Error,
+        Fatal,
     }
 
     /// Every FMI 3.0 function that acts on an instance, with the states it is allowed in
@@ -130,36 +135,7 @@ const NO_ADJOINT_DERIVATIVES: &str = "not supported: this FMU provides no adjoin
 const NO_OUTPUT_DERIVATIVES: &str = "not supported: this FMU provides no output derivatives \
      (maxOutputDerivativeOrder = 0)";
 
-/// The FMU-state bytes store the life-cycle state as one byte from a table both faces share;
-/// FMI 3.0's states take the codes of their FMI 2.0 counterparts: Instantiated,
-/// InitializationMode and Terminated those of the same names, StepMode that of StepComplete
-/// (the state a step leaves an FMI 2.0 instance in). Configuration mode cannot be saved.
-impl StateCode for State {
-    fn code(self) -> u8 {
-        match self {
-            State::Instantiated => 0,
-            State::InitializationMode => 1,
-            State::Terminated => 6,
-            // GetFMUState is refused in every other state before it gets here.
-            _ => 2,
-        }
-    }
-
-    fn from_code(code: u8) -> Option<State> {
-        match code {
-            0 => Some(State::Instantiated),
-            1 => Some(State::InitializationMode),
-            2 => Some(State::StepMode),
-            6 => Some(State::Terminated),
-            _ => None,
-        }
-    }
-}
-
-impl Machine for State {
-    const INSTANTIATED: Self = State::Instantiated;
-    const ERROR: Self = State::Error;
-    const FATAL: Self = State::Fatal;
+impl Machine for Fmi3 {
     const INSTANTIATE: &'static str = "fmi3InstantiateCoSimulation";
     const TOKEN: &'static str = "instantiationToken";
     const FMU_STATE: &'static str = "FMUState";
@@ -176,20 +152,7 @@ impl Machine for State {
         serialize_fmu_state: Call::SerializeFMUState,
         deserialize_fmu_state: Call::DeserializeFMUState,
     };
-    const INITIALIZATION_MODE: Self = State::InitializationMode;
-    const STEPPING: Self = State::StepMode;
-    const TERMINATED: Self = State::Terminated;
     const STOP_TIME_FROM: &'static str = "fmi3EnterInitializationMode";
-
-    #[inline(always)]
-    fn before_initialization(self) -> bool {
-        matches!(self, State::Instantiated | State::InitializationMode)
-    }
-
-    #[inline(always)]
-    fn configuring(self) -> bool {
-        self == State::ConfigurationMode
-    }
 
     type GetBoolean = bool;
     /// Booleans arrive as the bytes of C `bool`s, read as `u8` so that a byte other than 0
@@ -221,9 +184,9 @@ impl Machine for State {
     }
 
     /// An FMI 2.0 state of the same model is named as such.
-    fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState<State>, &[u8]), String> {
-        fmu_state_bytes::decode(&Self::identity::<M>(), bytes).map_err(|e| {
-            match fmu_state_bytes::decode::<State>(guid::<M>(), bytes) {
+    fn decode<M: FmuModel>(bytes: &[u8]) -> Result<(LayerState, &[u8]), String> {
+        fmu_state_bytes::decode(&Self::identity::<M>(), bytes, Self::savable).map_err(|e| {
+            match fmu_state_bytes::decode(guid::<M>(), bytes, |_| true) {
                 Ok(_) => "this is an FMI 2.0 FMU state of this model; an FMI 3.0 instance \
                           restores FMI 3.0 states only"
                     .to_string(),

@@ -2,7 +2,7 @@
 //! getters and setters of types this FMU has no variables of, and the variable dependencies.
 
 use super::instance::Instance;
-use super::state_machine::{Call, State};
+use super::state_machine::{Call, Fmi3};
 use crate::assign::who;
 use crate::machine::Machine;
 use crate::model::FmuModel;
@@ -36,7 +36,7 @@ fn dependency_list<M: FmuModel>(vr: u32) -> Result<Vec<u32>, String> {
         return Err(if vr == time_vr::<M>() {
             format!("\"{TIME_NAME}\" (vr {vr}) is the independent variable; it depends on nothing")
         } else {
-            unknown::<State>(table.len(), vr)
+            unknown::<Fmi3>(table.len(), vr)
         });
     };
     if var.causality != Causality::Output {
@@ -72,12 +72,12 @@ impl<M: FmuModel> Fmi3Values for Instance<M> {
             Some(var) => format!(
                 "{} is a {} variable, not {type_name}",
                 who(var, first),
-                State::type_name(var.var_type())
+                Fmi3::type_name(var.var_type())
             ),
             None if first == time_vr::<M>() => {
                 format!("\"{TIME_NAME}\" (vr {first}) is a Float64 variable, not {type_name}")
             }
-            None => unknown::<State>(table.len(), first),
+            None => unknown::<Fmi3>(table.len(), first),
         };
         self.fail(
             call,

@@ -6,22 +6,20 @@ use crate::tests::fixture::vr;
 
 #[test]
 fn every_function_in_every_state_follows_the_matrix() {
-    for state in State::ALL {
+    for &state in Fmi3::STATES {
         for call in Call::ALL {
             let f = lag_in(state);
             // SAFETY: a live instance; `invoke` passes harmless arguments.
             let status = unsafe { invoke(call, f.c) };
             let illegal = f.logged("illegal call sequence");
-            let what = format!("{} in {}", call.name(), state.name());
+            let what = format!("{} in {}", call.name(), Fmi3::state_name(state));
             if call == Call::FreeInstance {
                 // Allowed everywhere; the instance is gone, so Drop must not free it again.
                 let mut f = f;
                 f.c = ptr::null_mut();
                 continue;
             }
-            if let Some(why) = <State as Table>::absent(call)
-                .filter(|_| !<State as Table>::allowed_somewhere(call))
-            {
+            if let Some(why) = Fmi3::absent(call).filter(|_| !Fmi3::allowed_somewhere(call)) {
                 assert_eq!(status, Status::Error, "{what}");
                 assert!(f.logged(why), "{what}: {:?}", f.messages());
                 assert!(!illegal, "{what}");
@@ -32,7 +30,7 @@ fn every_function_in_every_state_follows_the_matrix() {
                 let expected = format!(
                     "illegal call sequence: {} in state {}",
                     call.name(),
-                    state.name()
+                    Fmi3::state_name(state)
                 );
                 assert!(f.logged(&expected), "{what}: {:?}", f.messages());
                 f.assert_failed(state == State::Fatal, &what);
@@ -49,6 +47,35 @@ fn fatal_allows_only_free_instance() {
             call == Call::FreeInstance,
             "{}",
             call.name()
+        );
+    }
+}
+
+/// FMI 3.0 walks the core's states but FMI 2.0's step states, and saves in four of them.
+#[test]
+fn fmi3_has_the_core_states_but_fmi2_s_step_states_and_saves_in_four() {
+    let fmi2_only = [
+        State::StepInProgress,
+        State::StepFailed,
+        State::StepCanceled,
+    ];
+    for state in State::ALL {
+        let own = Fmi3::STATES.contains(&state);
+        assert_eq!(own, !fmi2_only.contains(&state), "{state:?}");
+        if !own {
+            for call in Call::ALL {
+                assert!(!call.allowed_in(state), "{} in {state:?}", call.name());
+            }
+        }
+        let savable = [
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepMode,
+            State::Terminated,
+        ];
+        assert_eq!(
+            <Fmi3 as crate::machine::Machine>::savable(state),
+            savable.contains(&state)
         );
     }
 }

@@ -6,10 +6,11 @@ mod calls;
 mod describe;
 
 use super::functions::*;
-use super::state_machine::{Call, State};
+use super::state_machine::{Call, Fmi3};
 use super::Fmi3Status as Status;
 use super::*;
 use crate::guid;
+pub(crate) use crate::machine::State;
 use crate::tests::fixture::Lag;
 use std::ffi::{CStr, CString};
 use std::ptr;
@@ -400,6 +401,7 @@ pub(crate) fn lag_in(state: State) -> Fmu {
                 );
                 assert_eq!(f.step(0.0, 0.1).0, Status::Fatal);
             }
+            other => panic!("{other:?} is not an FMI 3.0 state"),
         }
     }
     f.clear();

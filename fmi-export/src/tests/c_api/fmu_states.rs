@@ -4,7 +4,7 @@
 use super::harness::{gain_guid, lag_guid, Fmu};
 use crate::fmu_state_bytes::{self, LayerState};
 use crate::functions::*;
-use crate::state_machine::FmiState;
+use crate::machine::State;
 use crate::tests::fixture::vr;
 use crate::types::*;
 use std::ptr;
@@ -95,7 +95,7 @@ fn damaged_or_foreign_bytes_are_refused_and_change_nothing() {
     let source = stepped();
     let bytes = source.serialize(source.get_state());
     let layer = LayerState {
-        fmi_state: FmiState::StepComplete,
+        fmi_state: State::StepMode,
         start_time: 0.0,
         time: 0.3,
         stop_time: None,

@@ -2,7 +2,7 @@
 
 use super::harness::Fmu;
 use crate::functions::*;
-use crate::state_machine::FmiState;
+use crate::machine::State;
 use crate::tests::fixture::{vr, MAX_GAIN};
 use crate::types::*;
 use std::ptr;
@@ -114,9 +114,9 @@ fn after_initialization_only_inputs_and_tunable_parameters_can_be_set() {
 
 #[test]
 fn outputs_constants_and_calculated_parameters_cannot_be_set() {
-    for state in [FmiState::Instantiated, FmiState::StepComplete] {
+    for state in [State::Instantiated, State::StepMode] {
         let make = || {
-            if state == FmiState::Instantiated {
+            if state == State::Instantiated {
                 Fmu::lag()
             } else {
                 Fmu::lag_running()

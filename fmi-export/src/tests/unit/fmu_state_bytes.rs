@@ -5,29 +5,14 @@ use super::*;
 
 const GUID: &str = "{00000000-0000-8000-8000-000000000000}";
 
-/// A face's states: one that a state is saved in, one that it is never saved in.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Phase {
-    Stepping,
-    Broken,
+/// The states a face saves in, here only between steps.
+fn savable(state: State) -> bool {
+    state == State::StepMode
 }
 
-impl StateCode for Phase {
-    fn code(self) -> u8 {
-        match self {
-            Phase::Stepping => 2,
-            Phase::Broken => 7,
-        }
-    }
-
-    fn from_code(code: u8) -> Option<Self> {
-        (code == 2).then_some(Phase::Stepping)
-    }
-}
-
-fn sample() -> (LayerState<Phase>, Vec<u8>) {
+fn sample() -> (LayerState, Vec<u8>) {
     let layer = LayerState {
-        fmi_state: Phase::Stepping,
+        fmi_state: State::StepMode,
         start_time: 0.0,
         time: 1.25,
         stop_time: Some(10.0),
@@ -40,7 +25,7 @@ fn sample() -> (LayerState<Phase>, Vec<u8>) {
 fn round_trip() {
     let (layer, model) = sample();
     let bytes = encode(GUID, &layer, &model);
-    let (back, model_back) = decode::<Phase>(GUID, &bytes).unwrap();
+    let (back, model_back) = decode(GUID, &bytes, savable).unwrap();
     assert_eq!(back, layer);
     assert_eq!(model_back, &model[..]);
 }
@@ -52,7 +37,7 @@ fn every_truncation_is_refused() {
     for n in 0..bytes.len() {
         assert!(
             matches!(
-                decode::<Phase>(GUID, &bytes[..n]),
+                decode(GUID, &bytes[..n], savable),
                 Err(e) if e.starts_with(&format!("truncated FMU state: {n} bytes end before the "))
             ),
             "accepted {n} bytes"
@@ -69,7 +54,7 @@ fn every_single_bit_flip_is_refused() {
             let mut damaged = bytes.clone();
             damaged[i] ^= 1 << bit;
             assert!(
-                decode::<Phase>(GUID, &damaged).is_err(),
+                decode(GUID, &damaged, savable).is_err(),
                 "accepted flip at {i}.{bit}"
             );
         }
@@ -80,7 +65,7 @@ fn every_single_bit_flip_is_refused() {
 fn foreign_version_and_model_are_named() {
     let (layer, model) = sample();
     let mut bytes = encode(GUID, &layer, &model);
-    let other = decode::<Phase>("{other}", &bytes).unwrap_err();
+    let other = decode("{other}", &bytes, savable).unwrap_err();
     assert_eq!(
         other,
         format!(
@@ -90,7 +75,7 @@ fn foreign_version_and_model_are_named() {
     bytes[8..12].copy_from_slice(&7u32.to_le_bytes());
     // What the FMU's log says (the messages a user reads).
     assert_eq!(
-        decode::<Phase>(GUID, &bytes).unwrap_err(),
+        decode(GUID, &bytes, savable).unwrap_err(),
         format!(
             "FMU state format version 7 is not supported (this build reads version {FORMAT_VERSION})"
         )
@@ -100,13 +85,13 @@ fn foreign_version_and_model_are_named() {
 #[test]
 fn a_state_that_cannot_be_saved_is_refused() {
     let (mut layer, model) = sample();
-    layer.fmi_state = Phase::Broken;
+    layer.fmi_state = State::Error;
     let bytes = encode(GUID, &layer, &model);
     assert_eq!(
-        decode::<Phase>(GUID, &bytes).unwrap_err(),
+        decode(GUID, &bytes, savable).unwrap_err(),
         format!(
             "corrupted FMU state: invalid FMI state code {}",
-            Phase::Broken.code()
+            State::Error.code()
         )
     );
 }
