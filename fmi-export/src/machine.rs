@@ -110,14 +110,7 @@ pub(crate) trait Table: 'static {
 
 /// Whether `states` holds `state`, for [`Table::CONFIGURES`].
 const fn holds(states: &[State], state: State) -> bool {
-    let mut i = 0;
-    while i < states.len() {
-        if states[i] as u8 == state as u8 {
-            return true;
-        }
-        i += 1;
-    }
-    false
+    matches!(states, [first, rest @ ..] if *first as u8 == state as u8 || holds(rest, state))
 }
 
 /// What the core needs of a version besides its matrix; implemented by the face's marker type.
