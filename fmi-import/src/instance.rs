@@ -11,7 +11,7 @@ use std::sync::{Arc, Mutex};
 
 use crate::ffi::{self, fmi2Boolean, fmi2Component, fmi2FMUstate, Functions};
 use crate::fmu_state::{self, FmuStateCalls, State};
-use crate::loaded::c_str_to_string;
+use crate::loaded::{c_str_to_string, same_length};
 use crate::{Error, Library, LogLine, LogSink, Status, StatusKind};
 
 fn fmi_bool(value: bool) -> fmi2Boolean {
@@ -20,14 +20,6 @@ fn fmi_bool(value: bool) -> fmi2Boolean {
     } else {
         ffi::fmi2False
     }
-}
-
-#[track_caller]
-fn same_length(what: &str, vrs: usize, values: usize) {
-    assert_eq!(
-        vrs, values,
-        "{what}: {vrs} value references but {values} values"
-    );
 }
 
 /// A live `fmi2Component` created with `fmi2Instantiate(…, fmi2CoSimulation, …)`.

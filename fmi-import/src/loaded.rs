@@ -206,3 +206,13 @@ pub(crate) unsafe fn c_str_to_string(ptr: *const std::ffi::c_char) -> Option<Str
         )
     }
 }
+
+/// The check every array call of both versions makes before it calls the FMU: one value per
+/// value reference.
+#[track_caller]
+pub(crate) fn same_length(what: &str, vrs: usize, values: usize) {
+    assert_eq!(
+        vrs, values,
+        "{what}: {vrs} value references but {values} values"
+    );
+}

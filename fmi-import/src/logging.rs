@@ -1,5 +1,6 @@
 //! The callbacks handed to `fmi2Instantiate`: a logger that records every
-//! message, and `calloc`/`free` for the FMU's memory.
+//! message, and `calloc`/`free` for the FMU's memory; the record ([`LogSink`]) is also
+//! the one FMI 3.0's logger keeps (`fmi3/instance.rs`).
 
 use std::ffi::{c_char, c_int, c_void};
 use std::io::Write;
@@ -109,7 +110,8 @@ impl LogSink {
             .unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
-    fn record(&self, line: LogLine) {
+    /// Keeps `line`, echoing it first if asked to; for both versions' loggers.
+    pub(crate) fn record(&self, line: LogLine) {
         if self.echo {
             // Not eprintln!: it panics if stderr is gone, and a panic cannot
             // unwind out of the FMU's call into this callback.

@@ -5,10 +5,9 @@
 //! their FMI 2.0 namesakes).
 
 use std::ffi::{c_char, CString};
-use std::io::Write;
 use std::path::Path;
 use std::ptr;
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::{Arc, Mutex};
 
 use super::ffi::{
     fmi3FMUState, fmi3Instance, fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3Status,
@@ -16,8 +15,8 @@ use super::ffi::{
 };
 use super::Library3;
 use crate::fmu_state::{self, FmuStateCalls, State};
-use crate::loaded::c_str_to_string;
-use crate::{Error, LogLine, Status, ECHO_ENV_VAR};
+use crate::loaded::{c_str_to_string, same_length};
+use crate::{Error, LogLine, LogSink, Status};
 
 /// An `fmi3Status` as a [`Status`]; anything outside `fmi3OK` … `fmi3Fatal` stays a number.
 #[inline]
@@ -25,27 +24,12 @@ pub fn status3(raw: fmi3Status) -> Status {
     Status::from_raw3(raw)
 }
 
-#[track_caller]
-fn same_length(what: &str, vrs: usize, values: usize) {
-    assert_eq!(
-        vrs, values,
-        "{what}: {vrs} value references but {values} values"
-    );
-}
-
-/// Where the logger of one instance records its messages; boxed, since its address is the
-/// instance environment.
+/// Where the logger of one instance records its messages, with the instance's name (FMI
+/// 3.0's logger is not given it); boxed, since its address is the instance environment.
 #[derive(Debug)]
 struct Sink3 {
     instance: String,
-    lines: Arc<Mutex<Vec<LogLine>>>,
-    echo: bool,
-}
-
-impl Sink3 {
-    fn lock(&self) -> MutexGuard<'_, Vec<LogLine>> {
-        self.lines.lock().unwrap_or_else(|p| p.into_inner())
-    }
+    log: Box<LogSink>,
 }
 
 /// The recording `fmi3LogMessageCallback`: unlike FMI 2.0's, not variadic, so plain Rust.
@@ -71,24 +55,12 @@ unsafe extern "C" fn record_message(
             c_str_to_string(message).unwrap_or_default(),
         )
     };
-    let line = LogLine {
+    sink.log.record(LogLine {
         instance: sink.instance.clone(),
         status: status3(status),
         category,
         message,
-    };
-    if sink.echo {
-        // Not eprintln!: a panic cannot unwind out of this callback.
-        let _ = writeln!(
-            std::io::stderr(),
-            "[{}] {} {}: {}",
-            line.status,
-            line.instance,
-            line.category,
-            line.message
-        );
-    }
-    sink.lock().push(line);
+    });
 }
 
 /// What `fmi3DoStep` answered: its status and its out-arguments.
@@ -139,8 +111,7 @@ impl Instance3 {
             .transpose()?;
         let sink = Box::new(Sink3 {
             instance: instance_name.to_owned(),
-            lines: Arc::default(),
-            echo: std::env::var_os(ECHO_ENV_VAR).is_some_and(|v| !v.is_empty() && v != "0"),
+            log: LogSink::new(),
         });
         let (env, log_message) = logger.unwrap_or((
             (&*sink as *const Sink3).cast_mut().cast(),
@@ -166,7 +137,7 @@ impl Instance3 {
             )
         };
         if instance.is_null() {
-            let log = std::mem::take(&mut *sink.lock());
+            let log = sink.log.take();
             return Err(Error::Instantiate3 {
                 instance_name: instance_name.to_owned(),
                 log,
@@ -204,17 +175,17 @@ impl Instance3 {
 
     /// Every message logged so far (a copy; the record is kept).
     pub fn log_lines(&self) -> Vec<LogLine> {
-        self.sink.lock().clone()
+        self.sink.log.lines()
     }
 
     /// Every message logged so far, clearing the record.
     pub fn take_log(&self) -> Vec<LogLine> {
-        std::mem::take(&mut *self.sink.lock())
+        self.sink.log.take()
     }
 
     /// The shared record of log lines.
     pub fn log_handle(&self) -> Arc<Mutex<Vec<LogLine>>> {
-        Arc::clone(&self.sink.lines)
+        self.sink.log.handle()
     }
 
     /// `fmi3SetDebugLogging`. Fails before calling the FMU only if a category contains NUL.
